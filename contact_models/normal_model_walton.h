@@ -1,0 +1,313 @@
+/* ----------------------------------------------------------------------
+   Normal contact law "walton": Walton–Braun linear hysteresis, with the
+   adhesive (simplified Luding) variant selected per type pair by
+   adhesionRatio = alpha_c.  Reference: ../shared/reference/contact_laws.md
+   sections 1–3 and 5.  GPL-2.0-or-later, like LIGGGHTS.
+
+   Stiffnesses (section 1), per contact, for grains A and B:
+     k_n^X = E_n^X R^X        (a wall/obstacle uses the touching grain's R)
+     k1 = 2 k_n^A k_n^B / (k_n^A + k_n^B)      loading
+     k2 = k1 / e_n^2                           un/reloading
+     k3 = alpha_c k1                           adhesive branch (slope -k3)
+     k_s = harmonic mean of nu^X k_n^X         (handed to walton_coulomb)
+
+   History: delta_c (plastic overlap: where the k2 line crosses F_n = 0),
+   state.  With f2 = k2 (delta - delta_c) the trial force on the k2 line:
+
+   | state | condition                    | F_n       | delta_c update          |
+   |-------|------------------------------|-----------|-------------------------|
+   | 1     | f2 >= k1 delta               | k1 delta  | delta (1 - k1/k2)       |
+   | 2     | 0 < f2 < k1 delta            | f2        | kept                    |
+   | 3     | alpha_c = 0 and f2 <= 0      | 0         | kept                    |
+   | 3     | -k3 delta < f2 <= 0          | f2 (< 0)  | kept                    |
+   | 4     | f2 <= -k3 delta              | -k3 delta | delta (k2 + k3) / k2    |
+
+   Tracking delta_c in state 1 (the k2 line through the current point) is
+   the state table of contact_laws.md written without the overlap-rate
+   sign: on the first separating step f2 < k1 delta, so 1 -> 2 with
+   delta_c = delta_max (1 - k1/k2); 2 -> 1 when f2 reaches k1 delta; 2 -> 3
+   once delta <= delta_c; 3 <-> 4 on the k3 line, where delta_c follows
+   the current point.  The contact ends when delta <= 0 (LIGGGHTS calls
+   surfacesClose and the history is reset).
+
+   Largest attraction of the contact (section 3), kept up to date with
+   delta_c (it changes exactly in states 1 and 4, where the study says
+   F_n^adh is re-determined):
+     F_n^adh = -k3 k2 delta_c / (k2 + k3) = -k1 delta_c a r / (r + a),
+     with r = k2/k1 = 1/e_n^2 and a = k3/k1 = alpha_c.
+   It is handed to the tangential model in sidata.Ft (a field that no
+   shipped LIGGGHTS model uses) and the state-dependent tangential stiffness
+   in sidata.kt:  k_s (state 1), k_s k2/k1 (states 2, 3 adhesive, 4),
+   0 (state 3 of the non-adhesive law).  No viscous damping.
+
+   Time-step guard (section 5): at the first force computation, and again
+   whenever the atom count or the time step changes, every grain i and
+   every type j (a type without atoms is a wall: mirror grain of radius
+   R_i) give dt_crit = min( sqrt(m_i / max(k2, k3)), sqrt(J_i / (k_s2 R_i^2)) ),
+   J = 2/5 m R^2, k_s2 = k_s k2/k1.  The run stops if
+   timestep > criticalTimeStepFactor * dt_crit (optional global scalar
+   property, default 0.5; see README "Time step").
+------------------------------------------------------------------------- */
+
+#ifdef NORMAL_MODEL
+NORMAL_MODEL(WALTON,walton,40)
+#else
+#ifndef NORMAL_MODEL_WALTON_H_
+#define NORMAL_MODEL_WALTON_H_
+
+#include "contact_models.h"
+#include "normal_model_base.h"
+#include "walton_properties.h"
+#include <cmath>
+#include <cstdio>
+#include <vector>
+#include "atom.h"
+#include "comm.h"
+#include "force.h"
+#include "update.h"
+#include "error.h"
+#include "global_properties.h"
+
+namespace LIGGGHTS {
+namespace ContactModels {
+
+  template<>
+  class NormalModel<WALTON> : public NormalModelBase
+  {
+  public:
+    NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
+      NormalModelBase(lmp, hsetup, c),
+      cmb_(c),
+      stiffnessModulus_(NULL), stiffnessRatio_(NULL),
+      k2_over_k1_(NULL), alpha_(NULL),
+      one_minus_k1_over_k2_(NULL), k4_over_k2_(NULL), adhesion_factor_(NULL),
+      max_type_(0), checked_natoms_(-1), checked_dt_(-1.0)
+    {
+      history_offset_ = hsetup->add_history_value("walton_delta_c", "0");
+      hsetup->add_history_value("walton_state", "0");
+      c->add_history_offset("walton_delta_c", history_offset_);
+    }
+
+    ~NormalModel()
+    {
+      WaltonProperties::free_matrix(k2_over_k1_);
+      WaltonProperties::free_matrix(one_minus_k1_over_k2_);
+      WaltonProperties::free_matrix(k4_over_k2_);
+      WaltonProperties::free_matrix(adhesion_factor_);
+    }
+
+    inline void registerSettings(Settings &) {}
+    inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
+
+    inline void connectToProperties(PropertyRegistry & registry)
+    {
+      WaltonProperties::connect_walton(registry, "model walton",
+                                       stiffnessModulus_, stiffnessRatio_,
+                                       coefficientRestitution_, alpha_);
+      // per type pair constants, so the hot path has no division by e_n
+      max_type_ = registry.max_type();   // atom and wall types in use
+      const int n = max_type_ + 1;
+      WaltonProperties::free_matrix(k2_over_k1_);
+      WaltonProperties::free_matrix(one_minus_k1_over_k2_);
+      WaltonProperties::free_matrix(k4_over_k2_);
+      WaltonProperties::free_matrix(adhesion_factor_);
+      k2_over_k1_ = WaltonProperties::new_matrix(n);
+      one_minus_k1_over_k2_ = WaltonProperties::new_matrix(n);
+      k4_over_k2_ = WaltonProperties::new_matrix(n);
+      adhesion_factor_ = WaltonProperties::new_matrix(n);
+      for (int i = 1; i < n; i++)
+        for (int j = 1; j < n; j++) {
+          const double e = coefficientRestitution_[i][j];
+          const double r = 1.0 / (e * e);          // k2/k1
+          const double a = alpha_[i][j];           // k3/k1
+          k2_over_k1_[i][j] = r;
+          one_minus_k1_over_k2_[i][j] = 1.0 - e * e;
+          k4_over_k2_[i][j] = (r + a) / r;         // (k2 + k3)/k2
+          adhesion_factor_[i][j] = a * r / (r + a); // k3 k2 / ((k2 + k3) k1)
+        }
+      safety_factor_ = WaltonProperties::critical_time_step_factor(lmp, "model walton");
+      checked_natoms_ = -1;                        // re-check at the next pass
+    }
+
+    inline double stressStrainExponent() { return 1.; }
+
+    inline void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
+    {
+      const int itype = sidata.itype;
+      const int jtype = sidata.jtype;
+      const double deltan = sidata.deltan;
+      const double radi = sidata.radi;
+      const double radj = sidata.is_wall ? sidata.radi : sidata.radj; // mirror grain
+
+      const double kni = stiffnessModulus_[itype] * radi;
+      const double knj = stiffnessModulus_[jtype] * radj;
+      const double k1 = 2.0 * kni * knj / (kni + knj);
+      const double ksi = stiffnessRatio_[itype] * kni;
+      const double ksj = stiffnessRatio_[jtype] * knj;
+      const double ks = (ksi + ksj > 0.0) ? 2.0 * ksi * ksj / (ksi + ksj) : 0.0;
+      const double r21 = k2_over_k1_[itype][jtype];
+      const double k2 = k1 * r21;
+      const double k3 = k1 * alpha_[itype][jtype];
+
+      if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
+      double * const history = &sidata.contact_history[history_offset_];
+      double delta_c = history[0];
+
+      double Fn, kt;
+      int state;
+      const double f2 = k2 * (deltan - delta_c);
+      const double f1 = k1 * deltan;
+      if (f2 >= f1) {
+        state = 1; Fn = f1; kt = ks;
+        delta_c = deltan * one_minus_k1_over_k2_[itype][jtype];
+      } else if (f2 > 0.0) {
+        state = 2; Fn = f2; kt = ks * r21;
+      } else if (k3 <= 0.0) {
+        state = 3; Fn = 0.0; kt = 0.0;
+      } else if (f2 > -k3 * deltan) {
+        state = 3; Fn = f2; kt = ks * r21;
+      } else {
+        state = 4; Fn = -k3 * deltan; kt = ks * r21;
+        delta_c = deltan * k4_over_k2_[itype][jtype];
+      }
+
+      if (sidata.computeflag && sidata.shearupdate) {
+        history[0] = delta_c;
+        history[1] = (double) state;
+      }
+
+      sidata.Fn = Fn;
+      sidata.Ft = -k1 * adhesion_factor_[itype][jtype] * delta_c; // F_n^adh <= 0
+      sidata.kn = k1;
+      sidata.kt = kt;
+      sidata.gamman = 0.0;
+      sidata.gammat = 0.0;
+
+      if (sidata.is_wall) {
+        const double Fn_ = Fn * sidata.area_ratio;
+        i_forces.delta_F[0] += Fn_ * sidata.en[0];
+        i_forces.delta_F[1] += Fn_ * sidata.en[1];
+        i_forces.delta_F[2] += Fn_ * sidata.en[2];
+      } else {
+        const double fx = Fn * sidata.en[0];
+        const double fy = Fn * sidata.en[1];
+        const double fz = Fn * sidata.en[2];
+        i_forces.delta_F[0] += fx;
+        i_forces.delta_F[1] += fy;
+        i_forces.delta_F[2] += fz;
+        j_forces.delta_F[0] -= fx;
+        j_forces.delta_F[1] -= fy;
+        j_forces.delta_F[2] -= fz;
+      }
+    }
+
+    inline void surfacesClose(SurfacesCloseData & scdata, ForceData &, ForceData &)
+    {
+      if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_NORMAL_MODEL;
+      if (!scdata.contact_history) return;
+      double * const history = &scdata.contact_history[history_offset_];
+      history[0] = 0.0;
+      history[1] = 0.0;
+    }
+
+    // called once per pair-force pass on every rank (collective-safe)
+    inline void beginPass(SurfacesIntersectData &, ForceData &, ForceData &)
+    {
+      if (cmb_->is_wall()) return;
+      if (atom->natoms != checked_natoms_ || update->dt != checked_dt_) {
+        check_time_step();
+        checked_natoms_ = atom->natoms;
+        checked_dt_ = update->dt;
+      }
+    }
+    inline void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
+
+  private:
+    void check_time_step()
+    {
+      const int ntypes = max_type_;
+      std::vector<double> rmax_local(ntypes + 1, 0.0), rmax(ntypes + 1, 0.0);
+      const int nlocal = atom->nlocal;
+      const int * const type = atom->type;
+      const double * const radius = atom->radius;
+      const double * const rmass = atom->rmass;
+      if (!radius || !rmass)
+        error->all(FLERR, "model walton needs atom_style sphere (per-atom radius and mass)");
+      for (int i = 0; i < nlocal; i++) {
+        if (type[i] > ntypes)
+          error->one(FLERR, "model walton: atom type above the types known at set-up");
+        if (radius[i] > rmax_local[type[i]]) rmax_local[type[i]] = radius[i];
+      }
+      MPI_Allreduce(&rmax_local[0], &rmax[0], ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+
+      struct { double dt; int pair; } local_min = { 1.0e300, 0 }, global_min;
+      for (int i = 0; i < nlocal; i++) {
+        const int it = type[i];
+        const double ri = radius[i];
+        const double mi = rmass[i];
+        for (int jt = 1; jt <= ntypes; jt++) {
+          const double rj = rmax[jt] > 0.0 ? rmax[jt] : ri;  // no atoms: wall type
+          const double kni = stiffnessModulus_[it] * ri;
+          const double knj = stiffnessModulus_[jt] * rj;
+          const double k1 = 2.0 * kni * knj / (kni + knj);
+          const double ksi = stiffnessRatio_[it] * kni;
+          const double ksj = stiffnessRatio_[jt] * knj;
+          const double ks = (ksi + ksj > 0.0) ? 2.0 * ksi * ksj / (ksi + ksj) : 0.0;
+          const double k2 = k1 * k2_over_k1_[it][jt];
+          const double k3 = k1 * alpha_[it][jt];
+          const double kmax = k2 > k3 ? k2 : k3;
+          double dt = sqrt(mi / kmax);
+          const double ks2 = ks * k2_over_k1_[it][jt];
+          if (ks2 > 0.0) {
+            const double dt_ro = sqrt(0.4 * mi / ks2);   // J/(k_s2 R^2), J = 2/5 m R^2
+            if (dt_ro < dt) dt = dt_ro;
+          }
+          if (dt < local_min.dt) { local_min.dt = dt; local_min.pair = it * (ntypes + 1) + jt; }
+        }
+      }
+      MPI_Allreduce(&local_min, &global_min, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+      if (atom->natoms == 0 || global_min.dt >= 1.0e299) return;
+
+      const int ti = global_min.pair / (ntypes + 1), tj = global_min.pair % (ntypes + 1);
+      const double dt = update->dt;
+      const double safe = safety_factor_ * global_min.dt;
+      char msg[512];
+      snprintf(msg, sizeof(msg),
+               "walton: timestep %.6g s, dt_crit %.6g s (sqrt(m/k2), types %d-%d), "
+               "safe step %.6g s = %.3g x dt_crit, timestep/dt_crit = %.4g",
+               dt, global_min.dt, ti, tj, safe, safety_factor_, dt / global_min.dt);
+      if (comm->me == 0) {
+        if (screen) fprintf(screen, "%s\n", msg);
+        if (logfile) fprintf(logfile, "%s\n", msg);
+      }
+      if (dt > safe) {
+        char err[640];
+        snprintf(err, sizeof(err),
+                 "walton: timestep %.6g s exceeds the safe step %.6g s "
+                 "(criticalTimeStepFactor %.3g x dt_crit %.6g s for types %d-%d); "
+                 "lower 'timestep'", dt, safe, safety_factor_, global_min.dt, ti, tj);
+        error->all(FLERR, err);
+      }
+    }
+
+    ContactModelBase * cmb_;
+    double * stiffnessModulus_;
+    double * stiffnessRatio_;
+    double ** coefficientRestitution_;
+    double ** k2_over_k1_;
+    double ** alpha_;
+    double ** one_minus_k1_over_k2_;
+    double ** k4_over_k2_;
+    double ** adhesion_factor_;
+    double safety_factor_;
+    int history_offset_;
+    int max_type_;
+    bigint checked_natoms_;
+    double checked_dt_;
+  };
+
+}
+}
+
+#endif // NORMAL_MODEL_WALTON_H_
+#endif

@@ -1,0 +1,138 @@
+/* ----------------------------------------------------------------------
+   Property creators and range checks shared by the walton normal model and
+   the walton_coulomb tangential model.  Keys (deck interface):
+     stiffnessModulus       peratomtype      E_n  (Pa)      > 0
+     stiffnessRatio         peratomtype      nu   (-)       >= 0
+     coefficientRestitution peratomtypepair  e_n  (-)       in (0, 1]
+     coefficientFriction    peratomtypepair  tan(phi) (-)   >= 0
+     adhesionRatio          peratomtypepair  alpha_c (-)    >= 0, optional (0)
+     criticalTimeStepFactor scalar           C_t  (-)       in (0, 2], optional (0.5)
+   Errors name the property and the type or type pair, at set-up.
+------------------------------------------------------------------------- */
+#ifndef WALTON_PROPERTIES_H_
+#define WALTON_PROPERTIES_H_
+
+#include "global_properties.h"
+#include "property_registry.h"
+#include "fix_property_global.h"
+#include "modify.h"
+#include "error.h"
+#include "lammps.h"
+#include <cstdio>
+
+namespace WaltonProperties {
+
+  inline double ** new_matrix(int n)
+  {
+    double ** m = new double*[n];
+    m[0] = new double[n * n];
+    for (int i = 0; i < n; i++) {
+      m[i] = m[0] + i * n;
+      for (int j = 0; j < n; j++) m[i][j] = 0.0;
+    }
+    return m;
+  }
+
+  inline void free_matrix(double ** & m)
+  {
+    if (!m) return;
+    delete [] m[0];
+    delete [] m;
+    m = NULL;
+  }
+
+  // --- creators (signature required by PropertyRegistry) -----------------
+  inline VectorProperty * createStiffnessModulus(PropertyRegistry & r, const char * caller, bool)
+  { return MODEL_PARAMS::createPerTypeProperty(r, "stiffnessModulus", caller, false); }
+
+  inline VectorProperty * createStiffnessRatio(PropertyRegistry & r, const char * caller, bool)
+  { return MODEL_PARAMS::createPerTypeProperty(r, "stiffnessRatio", caller, false); }
+
+  // own creator (not MODEL_PARAMS::createCoeffRest, which rejects e_n <= 0.05)
+  inline MatrixProperty * createRestitution(PropertyRegistry & r, const char * caller, bool)
+  { return MODEL_PARAMS::createPerTypePairProperty(r, "coefficientRestitution", caller, false); }
+
+  inline MatrixProperty * createFriction(PropertyRegistry & r, const char * caller, bool)
+  { return MODEL_PARAMS::createPerTypePairProperty(r, "coefficientFriction", caller, false); }
+
+  // optional: without a fix adhesionRatio every pair is non-adhesive
+  inline MatrixProperty * createAdhesionRatio(PropertyRegistry & r, const char * caller, bool)
+  {
+    LAMMPS_NS::LAMMPS * lmp = r.getLAMMPS();
+    if (lmp->modify->find_fix_property("adhesionRatio", "property/global", "peratomtypepair", 0, 0, caller, false))
+      return MODEL_PARAMS::createPerTypePairProperty(r, "adhesionRatio", caller, false);
+    const int n = r.max_type() + 1;
+    return new MatrixProperty(n, n);
+  }
+
+  // --- range checks ------------------------------------------------------
+  inline void fail_type(LAMMPS_NS::LAMMPS * lmp, const char * caller, const char * name,
+                        int i, double v, const char * range)
+  {
+    char msg[512];
+    snprintf(msg, sizeof(msg), "%s: %s of atom type %d is %g, allowed %s", caller, name, i, v, range);
+    lmp->error->all(FLERR, msg);
+  }
+
+  inline void fail_pair(LAMMPS_NS::LAMMPS * lmp, const char * caller, const char * name,
+                        int i, int j, double v, const char * range)
+  {
+    char msg[512];
+    snprintf(msg, sizeof(msg), "%s: %s of type pair (%d,%d) is %g, allowed %s", caller, name, i, j, v, range);
+    lmp->error->all(FLERR, msg);
+  }
+
+  inline void connect_walton(PropertyRegistry & registry, const char * caller,
+                             double * & E, double * & nu, double ** & e, double ** & alpha)
+  {
+    registry.registerProperty("stiffnessModulus", &createStiffnessModulus);
+    registry.registerProperty("stiffnessRatio", &createStiffnessRatio);
+    registry.registerProperty("coefficientRestitution", &createRestitution);
+    registry.registerProperty("adhesionRatio", &createAdhesionRatio);
+    registry.connect("stiffnessModulus", E, caller);
+    registry.connect("stiffnessRatio", nu, caller);
+    registry.connect("coefficientRestitution", e, caller);
+    registry.connect("adhesionRatio", alpha, caller);
+
+    LAMMPS_NS::LAMMPS * lmp = registry.getLAMMPS();
+    const int n = registry.max_type();
+    for (int i = 1; i <= n; i++) {
+      if (!(E[i] > 0.0)) fail_type(lmp, caller, "stiffnessModulus (E_n, Pa)", i, E[i], "> 0");
+      if (!(nu[i] >= 0.0)) fail_type(lmp, caller, "stiffnessRatio (nu)", i, nu[i], ">= 0");
+      for (int j = 1; j <= n; j++) {
+        if (!(e[i][j] > 0.0 && e[i][j] <= 1.0))
+          fail_pair(lmp, caller, "coefficientRestitution (e_n)", i, j, e[i][j], "0 < e_n <= 1");
+        if (!(alpha[i][j] >= 0.0))
+          fail_pair(lmp, caller, "adhesionRatio (alpha_c)", i, j, alpha[i][j], ">= 0");
+      }
+    }
+  }
+
+  inline void connect_friction(PropertyRegistry & registry, const char * caller, double ** & mu)
+  {
+    registry.registerProperty("coefficientFriction", &createFriction);
+    registry.connect("coefficientFriction", mu, caller);
+    LAMMPS_NS::LAMMPS * lmp = registry.getLAMMPS();
+    const int n = registry.max_type();
+    for (int i = 1; i <= n; i++)
+      for (int j = 1; j <= n; j++)
+        if (!(mu[i][j] >= 0.0))
+          fail_pair(lmp, caller, "coefficientFriction (tan phi)", i, j, mu[i][j], ">= 0");
+  }
+
+  inline double critical_time_step_factor(LAMMPS_NS::LAMMPS * lmp, const char * caller)
+  {
+    LAMMPS_NS::FixPropertyGlobal * f = static_cast<LAMMPS_NS::FixPropertyGlobal *>(
+        lmp->modify->find_fix_property("criticalTimeStepFactor", "property/global", "scalar", 0, 0, caller, false));
+    if (!f) return 0.5;
+    const double c = f->compute_scalar();
+    if (!(c > 0.0 && c <= 2.0)) {
+      char msg[256];
+      snprintf(msg, sizeof(msg), "%s: criticalTimeStepFactor is %g, allowed 0 < C_t <= 2", caller, c);
+      lmp->error->all(FLERR, msg);
+    }
+    return c;
+  }
+}
+
+#endif

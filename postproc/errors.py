@@ -1,0 +1,63 @@
+"""Error and warning types of the post-processing package.
+
+Every error raised on a bad input file names the file and, for dumps, the
+snapshot (its index in the file, counting from 0, and its timestep when the
+header got that far), so that a user can go straight to the broken place.
+"""
+
+from __future__ import annotations
+
+from typing import Optional
+
+
+class PostprocError(ValueError):
+    """Base class of the package's input errors."""
+
+
+class DumpFormatError(PostprocError):
+    """A LIGGGHTS/LAMMPS dump file that cannot be read as documented.
+
+    Attributes
+    ----------
+    path : str
+        The file.
+    snapshot : int or None
+        Index of the snapshot in the file (0-based), if known.
+    timestep : int or None
+        Its ``ITEM: TIMESTEP`` value, if it was read.
+    line : int or None
+        1-based line number in the file where the problem was seen.
+    """
+
+    def __init__(self, message: str, path, snapshot: Optional[int] = None,
+                 timestep: Optional[int] = None, line: Optional[int] = None):
+        self.path = str(path)
+        self.snapshot = snapshot
+        self.timestep = timestep
+        self.line = line
+        where = [f"file {self.path}"]
+        if snapshot is not None:
+            where.append(f"snapshot #{snapshot}")
+        if timestep is not None:
+            where.append(f"timestep {timestep}")
+        if line is not None:
+            where.append(f"line {line}")
+        super().__init__(f"{', '.join(where)}: {message}")
+
+
+class ForceFileError(PostprocError):
+    """A force-history file (CSV or ``fix ave/time`` text) that cannot be used."""
+
+    def __init__(self, message: str, path, line: Optional[int] = None):
+        self.path = str(path)
+        self.line = line
+        where = f"file {self.path}" + (f", line {line}" if line is not None else "")
+        super().__init__(f"{where}: {message}")
+
+
+class ParamsError(PostprocError):
+    """A run's ``params.yaml`` lacks a key the reductions need."""
+
+
+class TruncatedSnapshotWarning(UserWarning):
+    """The last snapshot of a dump file is incomplete and was skipped."""
