@@ -1,0 +1,44 @@
+# One-command set-up on a fresh Debian 12 machine (as root), idempotent:
+#   make run    the main job on the small default config
+#   make test   the test suite (pytest, real LIGGGHTS runs)
+SHELL        := /bin/bash
+ROOT         := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
+VENV         := $(ROOT)/.venv
+PY           := $(VENV)/bin/python
+PLUGIN       := $(ROOT)/build/libwalton_contact.so
+NP           ?= 2
+APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
+                python3 python3-venv python3-dev
+
+.PHONY: setup apt venv plugin run test verify bench clean
+
+setup: apt venv plugin
+
+# apt-get only when a package is missing; needs root then
+apt:
+	@if ! dpkg -s $(APT_PACKAGES) >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" != 0 ]; then echo "make apt: missing Debian packages ($(APT_PACKAGES)); run as root" >&2; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $(APT_PACKAGES); \
+	fi
+
+venv: $(VENV)/.installed
+$(VENV)/.installed: requirements.txt
+	@[ -x $(PY) ] || python3 -m venv $(VENV)
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	touch $@
+
+plugin: apt
+	$(MAKE) -s -C contact_models BUILD=$(ROOT)/build
+
+# main job: for now the contact-law verification table (binary collisions)
+run: setup
+	$(PY) workflow/scripts/verify_contact.py --np $(NP)
+
+test: setup
+	$(PY) -m pytest tests -q
+
+bench: setup
+	$(PY) workflow/scripts/bench_contact.py
+
+clean:
+	rm -rf build results .snakemake

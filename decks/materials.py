@@ -1,0 +1,100 @@
+"""Contact parameters of the walton / walton_coulomb laws, per atom type and
+per type pair, and their LIGGGHTS ``fix property/global`` form.
+
+Units: stiffness modulus E_n in Pa, stiffness ratio nu, restitution e_n,
+friction as an angle in degrees (written to the deck as tan(phi)), adhesion
+ratio alpha_c; all dimensionless but E_n.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+
+class ParameterError(ValueError):
+    """A parameter is missing or outside its allowed range (names it)."""
+
+
+@dataclass
+class Materials:
+    """Atom types in deck order (type 1 = ``types[0]``) with their parameters.
+
+    ``per_type[name] = {"E_n": Pa, "nu": -}``;
+    ``per_pair["a-b"] = {"e_n": -, "friction_deg": deg, "alpha_c": -}``
+    (pair keys in either order; alpha_c optional, default 0).
+    """
+
+    types: list[str]
+    per_type: dict[str, dict]
+    per_pair: dict[str, dict] = field(default_factory=dict)
+
+    def type_id(self, name: str) -> int:
+        return self.types.index(name) + 1
+
+    def pair(self, a: str, b: str) -> dict:
+        for key in (f"{a}-{b}", f"{b}-{a}"):
+            if key in self.per_pair:
+                return self.per_pair[key]
+        raise ParameterError(f"materials: no pair parameters for '{a}-{b}'")
+
+    def validate(self) -> None:
+        for name in self.types:
+            if name not in self.per_type:
+                raise ParameterError(f"materials: no parameters for type '{name}'")
+            p = self.per_type[name]
+            if not p.get("E_n", 0) > 0:
+                raise ParameterError(f"materials.{name}.E_n = {p.get('E_n')} Pa, allowed > 0")
+            if not p.get("nu", -1) >= 0:
+                raise ParameterError(f"materials.{name}.nu = {p.get('nu')}, allowed >= 0")
+        for a in self.types:
+            for b in self.types:
+                p = self.pair(a, b)
+                e = p.get("e_n")
+                if e is None or not 0 < e <= 1:
+                    raise ParameterError(f"materials.{a}-{b}.e_n = {e}, allowed 0 < e_n <= 1")
+                f = p.get("friction_deg")
+                if f is None or not 0 <= f < 90:
+                    raise ParameterError(
+                        f"materials.{a}-{b}.friction_deg = {f}, allowed 0 <= phi < 90")
+                al = p.get("alpha_c", 0.0)
+                if not al >= 0:
+                    raise ParameterError(f"materials.{a}-{b}.alpha_c = {al}, allowed >= 0")
+
+    def matrix(self, key: str, default=None, transform=lambda v: v) -> list[float]:
+        out = []
+        for a in self.types:
+            for b in self.types:
+                v = self.pair(a, b).get(key, default)
+                out.append(transform(v))
+        return out
+
+    @property
+    def adhesive(self) -> bool:
+        return any(v > 0 for v in self.matrix("alpha_c", 0.0))
+
+
+def _fmt(values) -> str:
+    return " ".join(f"{v:.10g}" for v in values)
+
+
+def material_lines(m: Materials, time_step_factor: float | None = None) -> str:
+    """The ``fix property/global`` lines of the walton laws for ``m``."""
+    m.validate()
+    n = len(m.types)
+    lines = [
+        f"fix m_E all property/global stiffnessModulus peratomtype "
+        f"{_fmt(m.per_type[t]['E_n'] for t in m.types)}",
+        f"fix m_nu all property/global stiffnessRatio peratomtype "
+        f"{_fmt(m.per_type[t]['nu'] for t in m.types)}",
+        f"fix m_e all property/global coefficientRestitution peratomtypepair {n} "
+        f"{_fmt(m.matrix('e_n'))}",
+        f"fix m_mu all property/global coefficientFriction peratomtypepair {n} "
+        f"{_fmt(m.matrix('friction_deg', transform=lambda d: math.tan(math.radians(d))))}",
+    ]
+    if m.adhesive:
+        lines.append(f"fix m_alpha all property/global adhesionRatio peratomtypepair {n} "
+                     f"{_fmt(m.matrix('alpha_c', 0.0))}")
+    if time_step_factor is not None:
+        lines.append(f"fix m_dt all property/global criticalTimeStepFactor scalar "
+                     f"{time_step_factor:.6g}")
+    return "\n".join(lines)

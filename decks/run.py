@@ -1,0 +1,78 @@
+"""Run a rendered deck with the project's LIGGGHTS launcher (bin/liggghts).
+
+``np > 1`` runs under ``mpirun``; as root, Open MPI needs its
+allow-run-as-root variables, which are set here (and only then).
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+PROJECT_ROOT = Path(__file__).resolve().parent.parent
+LAUNCHER = PROJECT_ROOT / "bin" / "liggghts"
+
+
+class LiggghtsError(RuntimeError):
+    """LIGGGHTS stopped with an error; the message is LIGGGHTS' own ERROR line."""
+
+
+@dataclass
+class RunResult:
+    workdir: Path
+    log: str
+    loop_time_s: float | None
+    nprocs: int
+
+
+def mpi_env(env: dict | None = None) -> dict:
+    env = dict(os.environ if env is None else env)
+    if hasattr(os, "geteuid") and os.geteuid() == 0:
+        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    return env
+
+
+def command(deck: Path, np: int = 1, mpirun: str = "mpirun") -> list[str]:
+    base = [str(LAUNCHER), "-in", str(deck), "-echo", "none", "-log", "log.liggghts"]
+    if np <= 1:
+        return base
+    return [shutil.which(mpirun) or mpirun, "-np", str(np), "--oversubscribe", "--bind-to", "none", *base]
+
+
+_loop_re = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs", re.M)
+_err_re = re.compile(r"^(ERROR.*)$", re.M)
+
+
+def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float | None = None,
+             deck_name: str = "in.deck") -> RunResult:
+    """Write ``deck_text`` to ``workdir/deck_name`` and run it there.
+
+    Raises :class:`LiggghtsError` with LIGGGHTS' ERROR line when the run fails.
+    """
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    deck = workdir / deck_name
+    deck.write_text(deck_text)
+    proc = subprocess.run(command(deck, np), cwd=workdir, env=mpi_env(), capture_output=True,
+                          text=True, timeout=timeout_s)
+    out = proc.stdout + proc.stderr
+    (workdir / "stdout.txt").write_text(out)
+    errors = _err_re.findall(out)
+    if proc.returncode != 0 or errors:
+        msg = errors[0] if errors else out.strip().splitlines()[-1:] or ["(no output)"]
+        raise LiggghtsError(f"{deck}: {msg if isinstance(msg, str) else msg[0]}")
+    loops = _loop_re.findall(out)
+    loop = sum(float(t) for t, _ in loops) if loops else None
+    return RunResult(workdir, out, loop, np)
+
+
+def liggghts_version() -> str:
+    """Version line of the LIGGGHTS binary the launcher runs."""
+    proc = subprocess.run([str(LAUNCHER), "-in", "/dev/null", "-log", "none", "-echo", "none"],
+                          capture_output=True, text=True, env=mpi_env(), cwd="/tmp", timeout=60)
+    m = re.search(r"LIGGGHTS \(([^)]*)\)", proc.stdout + proc.stderr)
+    return m.group(1) if m else "unknown"

@@ -1,0 +1,59 @@
+"""Critical time step of the walton law (contact_laws.md section 5).
+
+Same rule as the plugin's guard (contact_models/normal_model_walton.h), so a
+deck can be checked and its step chosen before LIGGGHTS starts:
+
+    dt_crit = min over grain types i and contact partners j of
+              min( sqrt(m_i / max(k2, k3)), sqrt(J_i / (k_s2 R_i^2)) )
+
+with the grain's own mass m_i (the lightest grain: smallest radius), the
+unloading stiffness k2 = k1 / e_n^2 at the largest radii (stiffest contact),
+k_s2 = k_s k2/k1, J = 2/5 m R^2; a wall or obstacle is a mirror grain of the
+touching grain's radius.  All SI.
+"""
+from __future__ import annotations
+
+import math
+
+from .materials import Materials
+
+
+def harmonic(a: float, b: float) -> float:
+    """2ab/(a+b): two springs in series written as a harmonic mean."""
+    return 2.0 * a * b / (a + b) if a + b > 0 else 0.0
+
+
+def contact_stiffnesses(m: Materials, a: str, b: str, r_a_m: float, r_b_m: float):
+    """(k1, k2, k3, k_s) in N/m for a contact of types a, b with radii in m."""
+    pa, pb = m.per_type[a], m.per_type[b]
+    kna, knb = pa["E_n"] * r_a_m, pb["E_n"] * r_b_m
+    k1 = harmonic(kna, knb)
+    ks = harmonic(pa["nu"] * kna, pb["nu"] * knb)
+    p = m.pair(a, b)
+    k2 = k1 / p["e_n"] ** 2
+    k3 = k1 * p.get("alpha_c", 0.0)
+    return k1, k2, k3, ks
+
+
+def critical_time_step(m: Materials, grains: dict[str, tuple[float, float, float]]) -> tuple[float, str]:
+    """dt_crit in s and the limiting pair "a-b".
+
+    ``grains[type] = (r_min_m, r_max_m, density_kg_m3)`` for every type that
+    has atoms; every other type of ``m`` is a wall (mirror grain).  Both ends
+    of each size range are checked (for the walton law the smallest grain
+    limits, m/k growing with R).
+    """
+    best = (math.inf, "")
+    for a, (rmin, rmax, rho) in grains.items():
+        for ra in (rmin, rmax):
+            mass = rho * 4.0 / 3.0 * math.pi * ra ** 3
+            for b in m.types:
+                rb = grains[b][1] if b in grains else ra
+                _, k2, k3, ks = contact_stiffnesses(m, a, b, ra, rb)
+                dt = math.sqrt(mass / max(k2, k3))
+                ks2 = ks / m.pair(a, b)["e_n"] ** 2
+                if ks2 > 0:
+                    dt = min(dt, math.sqrt(0.4 * mass / ks2))
+                if dt < best[0]:
+                    best = (dt, f"{a}-{b}")
+    return best
