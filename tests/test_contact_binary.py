@@ -1,0 +1,90 @@
+"""Binary collisions with the walton law (scenes.md section 5).
+
+Non-adhesive: restitution v_after/v_before = e_n = sqrt(k1/k2) exactly, for
+any impact speed and stiffness; tolerance 1 % (the issue's), measured error
+is ~1e-5 at dt = 0.02 dt_crit.
+
+Adhesive (alpha_c = k3/k1 > 0), energy balance of one collision: loading on
+k1 to delta_max stores (1/2) k1 delta_max^2 = (1/2) m_eff v0^2; unloading on
+k2 returns (1/2) k1^2 delta_max^2 / k2 down to delta_c = delta_max (1 - k1/k2);
+separating from delta_c to 0 against the attraction costs the triangle
+(0,0)-(delta_c,0)-(delta*, -k3 delta*), delta* = k2 delta_c/(k2+k3), i.e.
+(1/2) k2 k3 delta_c^2 / (k2 + k3).  With e = e_n, a = alpha_c:
+
+    e_eff^2 = e^2 - a (1 - e^2)^2 / (1 + a e^2)        (bound if <= 0)
+
+independent of the speed (the law is linear).  e = 0.5, a = 0.5 is the
+borderline e_eff = 0.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from decks.verification import run_binary, two_type_materials
+
+
+def e_eff_adhesive(e: float, a: float) -> float:
+    v2 = e * e - a * (1 - e * e) ** 2 / (1 + a * e * e)
+    return math.sqrt(v2) if v2 > 0 else 0.0
+
+
+@pytest.mark.parametrize("target", ["grain", "plane", "mesh"])
+@pytest.mark.parametrize("e_n", [0.3, 0.5, 0.9])
+@pytest.mark.parametrize("v_impact", [0.5, 3.0])
+def test_restitution_equals_e_n(tmp_path, target, e_n, v_impact):
+    m = two_type_materials(E_wall=3.5714e5, e_n=e_n)
+    r = run_binary(tmp_path, target=target, v_impact_m_s=v_impact, materials=m)
+    assert r["restitution"] == pytest.approx(e_n, rel=0.01)
+    # the overlap peak is the elastic one of the loading branch: v sqrt(m_eff/k1)
+    assert r["max_overlap_m"] == pytest.approx(v_impact * math.sqrt(r["m_eff"] / r["k1"]), rel=0.02)
+
+
+@pytest.mark.parametrize("target", ["grain", "plane"])
+def test_restitution_independent_of_stiffness(tmp_path, target):
+    e = []
+    for E in (1.0e6, 1.0e7, 1.0e8):
+        m = two_type_materials(E_grain=E, E_wall=E / 28, e_n=0.5)
+        e.append(run_binary(tmp_path / f"E{E:g}", target=target, v_impact_m_s=1.0,
+                            materials=m)["restitution"])
+    assert max(e) - min(e) < 0.005
+    assert np.allclose(e, 0.5, rtol=0.01)
+
+
+@pytest.mark.parametrize("e_n,alpha", [(0.5, 0.1), (0.5, 0.2), (0.5, 0.3), (0.9, 1.0), (0.7, 0.5)])
+@pytest.mark.parametrize("v_impact", [0.5, 2.0])
+def test_adhesive_restitution_energy_balance(tmp_path, e_n, alpha, v_impact):
+    m = two_type_materials(e_n=e_n, alpha_c=alpha)
+    r = run_binary(tmp_path, target="grain", v_impact_m_s=v_impact, materials=m,
+                   duration_factor=4.0)
+    expected = e_eff_adhesive(e_n, alpha)
+    assert expected > 0.1
+    assert r["restitution"] == pytest.approx(expected, rel=0.01)
+    assert r["gap_end_m"] > 0          # the pair has separated
+
+
+@pytest.mark.parametrize("alpha", [0.5, 1.0])
+def test_unbreakable_pair_stays_bound_and_bounded(tmp_path, alpha):
+    """e = 0.5 and alpha >= 0.5: e_eff^2 <= 0, the pair cannot separate. It
+    oscillates on a k2 line (states 2 and 3) with no damping: the overlap
+    stays inside (0, delta_max] and the kinetic energy does not grow."""
+    m = two_type_materials(e_n=0.5, alpha_c=alpha)
+    v0 = 1.0
+    r = run_binary(tmp_path, target="grain", v_impact_m_s=v0, materials=m,
+                   duration_factor=40.0, trace_every=5)
+    tr = r["trace"]
+    t, gap, v1, v2 = tr.T
+    delta_max = v0 * math.sqrt(r["m_eff"] / r["k1"])
+    in_contact = gap < 0
+    first = np.argmax(in_contact)
+    after = slice(first, None)
+    assert in_contact[after].all(), "the bound pair separated"
+    assert (-gap[after]).max() <= delta_max * 1.01
+    rel_speed = np.abs(v2 - v1)
+    n = len(rel_speed[after])
+    early = rel_speed[after][n // 8: n // 4].max()
+    late = rel_speed[after][-n // 8:].max()
+    assert np.isfinite(late) and late <= early * 1.02
+    if alpha == 0.5:
+        # borderline: the pair ends with (almost) no relative motion
+        assert late < 0.05 * v0
