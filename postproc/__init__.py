@@ -1,1 +1,37 @@
-"""postproc"""
+"""postproc: LIGGGHTS dump readers and the reductions of the granular-drag study.
+
+Modules
+-------
+dumpio        streaming readers: dump custom / dump local (text or gzip), force series
+forces        moving average, sigma_mg, steady plateau, F_palier with block-average error
+granular      measurement volumes, thickness, velocity and Phi(y) profiles,
+              coordination, basal velocity and D_c, dead zone
+dimensionless Fr, reference area S_o (choice recorded), Cd
+fits          power-law fits Cd = a Fr^-b by Fr range (R^2, t-based CIs)
+contacts      contact persistence, contacts per normal state
+run           reduce_run(run_dir, params) -> dict
+plots         force history, profiles, Cd(Fr) figures
+synth         writers of LIGGGHTS-format files and synthetic states (tests, benchmark)
+
+Command line: ``python -m postproc summary RUN_DIR`` (see :mod:`postproc.cli`).
+"""
+
+from .errors import (DumpFormatError, ForceFileError, ParamsError, PostprocError,
+                     TruncatedSnapshotWarning)
+from .dumpio import (Snapshot, find_dump_files, gran_local_column_names, iter_dump,
+                     iter_dump_series, read_force_series, rename_columns)
+from .forces import (Plateau, block_average, detect_plateau, moving_average_centered,
+                     plateau_force, sigma_about_smoothed)
+from .dimensionless import drag_coefficient, froude, reference_area
+from .fits import STUDY_FR_RANGES, PowerLawFit, fit_by_ranges, fit_power_law
+from .run import reduce_run
+
+__all__ = [
+    "DumpFormatError", "ForceFileError", "ParamsError", "PostprocError",
+    "TruncatedSnapshotWarning", "Snapshot", "find_dump_files", "gran_local_column_names",
+    "iter_dump", "iter_dump_series", "read_force_series", "rename_columns", "Plateau",
+    "block_average", "detect_plateau", "moving_average_centered", "plateau_force",
+    "sigma_about_smoothed", "drag_coefficient", "froude", "reference_area",
+    "STUDY_FR_RANGES", "PowerLawFit", "fit_by_ranges", "fit_power_law", "reduce_run",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,410 @@
+"""Whole-run reduction: ``reduce_run(run_dir, params) -> dict``.
+
+Run folder layout (written by the scene decks)::
+
+    RUN_DIR/
+      params.yaml                 scene parameter set (read when params is None)
+      force.csv                   time_s,fx_N,fy_N,fz_N[,fn_N,ft_N]  (or a fix ave/time
+                                  text file with a '#' header, see read_force_series)
+      dump/particles.*.txt[.gz]   per-grain dump custom, one file per output step
+                                  (or one file with all snapshots)
+      dump/contacts.*.txt[.gz]    optional dump local of compute pair/gran/local
+
+Parameter keys used (SI units)
+------------------------------
+Required:
+
+* ``grain.mean_radius`` (m) and ``grain.density`` (kg/m^3)
+  (``grains`` is accepted as the section name too, as in parameters.yaml)
+* ``obstacle.width`` l_o (m), ``obstacle.height`` h_o (m),
+  ``obstacle.x_face`` (m, X of the upstream face), ``obstacle.z_centre`` (m)
+* ``gravity``: magnitude in m/s^2 (a 3-vector is accepted: its norm is used)
+
+Optional:
+
+* ``timestep`` (s per step): needed when the dumps have no ``ITEM: TIME`` and
+  when the force file has ``TimeStep`` but no ``time_s``
+* ``flume.width`` (m, 0.20), ``flume.wall_height`` (m, 0.15: the height of the
+  measurement volumes), ``flume.base_y`` (m, 0: Y of the base plane),
+  ``flume.inclination_deg`` (recorded only)
+* ``flow.direction``: +1 (default) if the flow goes toward +X, -1 toward -X
+* ``postproc`` section (defaults in brackets):
+  ``dt_s`` [0.1] smoothing width (s); ``rel_band`` [0.10] plateau band;
+  ``block_s`` [dt_s] block length for the F_palier error (s);
+  ``plateau`` [auto] imposed ``[t_start_s, t_end_s]``;
+  ``reference_area`` ["min"] or "max"; ``width_correction`` [false];
+  ``D_c`` ["auto"] or a distance (m); ``D_o_grid`` [[0.02, 0.50, 0.02]]
+  (start, stop inclusive, step; m); ``drop_frac`` [0.05] (D_c criterion);
+  ``thickness_surface`` ["centre"] or "top"; ``profile_dy`` [0.001] (m);
+  ``phi_planes_per_radius`` [15]; ``dead_zone_v_max`` [1.0] (m/s);
+  ``phi_i`` [Phi at D_c] (for l_zm); ``dead_zone_instants`` [10];
+  ``contact_columns``: a mapping of the contact dump columns to ``id1``,
+  ``id2`` and optionally ``state`` (e.g. ``{id1: "c_pl[7]", id2: "c_pl[8]",
+  state: "c_pl[13]"}``); without it, contact files are not reduced.
+
+Measurement choices (scenes.md section 6 and docstrings of the functions used):
+the centre volume (dx = dz = 4 cm at z = obstacle.z_centre, full wall height)
+gives h, the velocity profile (slices of 1 mm), U = its depth average over
+[0, h], Phi = the mean of the sphere-slicing profile over [0, h] and the
+coordination (mean ``c_ncontact`` when that column is dumped); the wall volume
+(dz = 0.4 cm at z = dz/2) gives the wall velocity and Fr_wall. All are means
+over the snapshots of the force plateau window. The force is
+``direction * fx`` (the X component of the total force on the obstacle, taken
+positive in the flow direction).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import warnings
+from typing import Optional
+
+import numpy as np
+import yaml
+
+from .contacts import IntervalTracker, count_by_state, pair_keys, contact_persistence
+from .dimensionless import drag_coefficient, froude, reference_area
+from .dumpio import find_dump_files, iter_dump, read_force_series, rename_columns
+from .errors import ParamsError
+from .forces import plateau_force
+from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_distance,
+                       centre_volume, dead_zone_length, dead_zone_volume, depth_average,
+                       flow_thickness, influence_length, mean_over_depth, pick_instants,
+                       wall_volume)
+
+__all__ = ["reduce_run", "load_params", "RunConfig", "PARTICLE_REQUIRED"]
+
+#: Per-grain columns the reduction needs in the particle dumps.
+PARTICLE_REQUIRED = ("id", "radius", "x", "y", "z", "vx", "vy", "vz")
+
+
+def load_params(run_dir) -> dict:
+    """Read ``RUN_DIR/params.yaml``."""
+    p = os.path.join(os.fspath(run_dir), "params.yaml")
+    try:
+        with open(p) as fh:
+            return yaml.safe_load(fh) or {}
+    except FileNotFoundError:
+        raise ParamsError(f"{p}: no params.yaml in the run folder") from None
+
+
+def _get(d: dict, path: str, default=KeyError):
+    cur = d
+    for part in path.split("."):
+        if not isinstance(cur, dict) or part not in cur:
+            if default is KeyError:
+                raise ParamsError(f"params: missing key {path!r}")
+            return default
+        cur = cur[part]
+    return cur
+
+
+class RunConfig:
+    """The parameters a reduction uses, resolved with defaults (see module doc)."""
+
+    def __init__(self, params: dict):
+        p = dict(params)
+        if "grain" not in p and "grains" in p:
+            p["grain"] = p["grains"]
+        self.R_m = float(_get(p, "grain.mean_radius"))
+        self.rho = float(_get(p, "grain.density"))
+        self.l_o = float(_get(p, "obstacle.width"))
+        self.h_o = float(_get(p, "obstacle.height"))
+        self.x_face = float(_get(p, "obstacle.x_face"))
+        self.z_centre = float(_get(p, "obstacle.z_centre"))
+        g = _get(p, "gravity")
+        self.g = float(np.linalg.norm(np.atleast_1d(np.asarray(g, dtype=float))))
+        self.timestep = _get(p, "timestep", None)
+        self.timestep = None if self.timestep is None else float(self.timestep)
+        self.width = float(_get(p, "flume.width", 0.20))
+        self.wall_height = float(_get(p, "flume.wall_height", 0.15))
+        self.base_y = float(_get(p, "flume.base_y", 0.0))
+        self.inclination_deg = _get(p, "flume.inclination_deg", None)
+        self.direction = int(_get(p, "flow.direction", 1))
+        pp = p.get("postproc") or {}
+        self.dt_s = float(pp.get("dt_s", 0.1))
+        self.rel_band = float(pp.get("rel_band", 0.10))
+        self.block_s = pp.get("block_s")
+        self.plateau = pp.get("plateau")
+        self.area_choice = pp.get("reference_area", "min")
+        self.width_correction = bool(pp.get("width_correction", False))
+        self.D_c = pp.get("D_c", "auto")
+        g0, g1, gs = pp.get("D_o_grid", [0.02, 0.50, 0.02])
+        grid = np.round(np.arange(g0, g1 + gs / 2, gs), 10)
+        if self.D_c != "auto":
+            self.D_c = float(self.D_c)
+            grid = np.unique(np.round(np.append(grid, self.D_c), 10))
+        self.D_o_grid = grid
+        self.drop_frac = float(pp.get("drop_frac", 0.05))
+        self.surface = pp.get("thickness_surface", "centre")
+        self.profile_dy = float(pp.get("profile_dy", 0.001))
+        self.phi_dy = self.R_m / float(pp.get("phi_planes_per_radius", 15))
+        self.v_dead = float(pp.get("dead_zone_v_max", 1.0))
+        self.phi_i = pp.get("phi_i")
+        self.n_instants = int(pp.get("dead_zone_instants", 10))
+        self.contact_columns = pp.get("contact_columns")
+
+    def as_dict(self) -> dict:
+        d = {k: v for k, v in self.__dict__.items()}
+        d["D_o_grid"] = [float(x) for x in self.D_o_grid]
+        return d
+
+
+def _file_step(path: str) -> Optional[int]:
+    name = os.path.basename(path)
+    m = re.findall(r"\d+", name.replace(".gz", ""))
+    return int(m[-1]) if m else None
+
+
+def _snapshots_in_window(files, t0, t1, timestep, required, margin_s):
+    """Snapshots with time in [t0, t1]; per-step files outside the window are not parsed."""
+    multi = len(files) == 1
+    for f in files:
+        step = _file_step(f)
+        if not multi and step is not None and timestep is not None:
+            t = step * timestep
+            if t < t0 - margin_s or t > t1 + margin_s:
+                continue
+        for snap in iter_dump(f, required=required):
+            t = snap.time_s(timestep)
+            if t0 <= t <= t1:
+                yield t, snap
+
+
+def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
+    """Reduce one run folder to the study's quantities (see module docstring for keys).
+
+    Returns
+    -------
+    dict
+        JSON-serialisable summary: ``F_palier_N``, ``F_palier_sem_N``,
+        ``sigma_mg_N``, ``plateau`` (window), ``D_c_m``, ``h_m``, ``U_m_s``,
+        ``Phi``, ``Fr``, ``Cd``, ``reference_area`` (S_o and the choice made),
+        wall values, dead zone, contacts, and the profiles at D_c.
+    """
+    run_dir = os.fspath(run_dir)
+    if params is None:
+        params = load_params(run_dir)
+    cfg = RunConfig(params)
+    out: dict = {"run_dir": run_dir}
+
+    # ---- force -----------------------------------------------------------
+    fpath = None
+    for name in ("force.csv", "force.txt", "force.csv.gz"):
+        if os.path.exists(os.path.join(run_dir, name)):
+            fpath = os.path.join(run_dir, name)
+            break
+    if fpath is None:
+        raise FileNotFoundError(f"{run_dir}: no force.csv")
+    fdf = read_force_series(fpath, timestep_s=cfg.timestep)
+    t = fdf["time_s"].to_numpy()
+    F = cfg.direction * fdf["fx_N"].to_numpy()
+    pf = plateau_force(t, F, cfg.dt_s, rel_band=cfg.rel_band,
+                       block_s=None if cfg.block_s is None else float(cfg.block_s),
+                       plateau=None if cfg.plateau is None else tuple(cfg.plateau))
+    smoothed = pf.pop("smoothed")
+    t0, t1 = pf["t_start_s"], pf["t_end_s"]
+    force = dict(pf)
+    force["file"] = fpath
+    force["component"] = "fx_N" if cfg.direction == 1 else "-fx_N"
+    win = (t >= t0) & (t <= t1)
+    for extra in ("fn_N", "ft_N", "fy_N", "fz_N"):
+        if extra in fdf.columns:
+            force[f"mean_{extra}"] = float(np.mean(fdf[extra].to_numpy()[win]))
+    out["force"] = force
+    out.update({k: force[k] for k in ("F_palier_N", "F_palier_sem_N", "sigma_mg_N")})
+    out["plateau"] = {"t_start_s": t0, "t_end_s": t1, "duration_s": t1 - t0,
+                      "criterion": f"longest window with smoothed force within "
+                                   f"+-{cfg.rel_band:.0%} of its mean (dt_s = {cfg.dt_s} s)"
+                      if pf["plateau_detected"] else "imposed by params.postproc.plateau"}
+
+    # ---- particle dumps ----------------------------------------------------
+    dump_dir = os.path.join(run_dir, "dump")
+    pfiles = find_dump_files(dump_dir, "particles")
+    grid = cfg.D_o_grid
+    nD = grid.size
+    vols = [centre_volume(cfg.x_face, d, cfg.z_centre, height=cfg.wall_height,
+                          base_y=cfg.base_y, direction=cfg.direction) for d in grid]
+    wvols = [wall_volume(cfg.x_face, d, height=cfg.wall_height, base_y=cfg.base_y,
+                         direction=cfg.direction) for d in grid]
+    prof = [SliceAccumulator(v, cfg.profile_dy) for v in vols]
+    wprof = [SliceAccumulator(v, cfg.profile_dy) for v in wvols]
+    phis = [PhiAccumulator(v, cfg.phi_dy) for v in vols]
+    h_sum = np.zeros(nD)
+    h_n = np.zeros(nD)
+    z_sum = np.zeros(nD)
+    z_n = np.zeros(nD)
+    ub_sum = np.zeros(nD)
+    ub_n = np.zeros(nD)
+    ugrain_sum = np.zeros(nD)
+    ugrain_n = np.zeros(nD)
+    dz_times, dz_vols = [], []
+    residence = IntervalTracker()
+    n_snap = 0
+    xmin = min(v.lo[0] for v in vols)
+    xmax = max(v.hi[0] for v in vols)
+    zlo_c = cfg.z_centre - 0.02
+    zhi_c = cfg.z_centre + 0.02
+    margin = 2 * cfg.R_m * 1.1 + 1e-9
+    D_zone = cfg.D_c if cfg.D_c != "auto" else 0.15
+    for ts, snap in _snapshots_in_window(pfiles, t0, t1, cfg.timestep, PARTICLE_REQUIRED,
+                                         0.0):
+        pos = snap.cols("x", "y", "z")
+        vel = snap.cols("vx", "vy", "vz")
+        rad = snap["radius"]
+        # grains in the x range of the volumes (plus a contact margin)
+        near = (pos[:, 0] >= xmin - margin) & (pos[:, 0] < xmax + margin)
+        cstrip = near & (pos[:, 2] >= zlo_c - margin) & (pos[:, 2] < zhi_c + margin)
+        cpos, cvel, crad = pos[cstrip], vel[cstrip], rad[cstrip]
+        ncont = snap["c_ncontact"][cstrip] if "c_ncontact" in snap else None
+        for k, v in enumerate(vols):
+            h = flow_thickness(cpos, crad, v, base_y=cfg.base_y, surface=cfg.surface)
+            if np.isfinite(h):
+                h_sum[k] += h
+                h_n[k] += 1
+            prof[k].add(cpos, cvel)
+            phis[k].add(cpos, crad)
+            inside = v.contains(cpos)
+            ugrain_sum[k] += cfg.direction * cvel[inside, 0].sum()
+            ugrain_n[k] += inside.sum()
+            if ncont is not None:
+                z_sum[k] += ncont[inside].sum()
+                z_n[k] += inside.sum()
+        wstrip = near & (pos[:, 2] < 0.004 + 1e-9)
+        for k, v in enumerate(wvols):
+            wprof[k].add(pos[wstrip], vel[wstrip])
+        s, c = basal_velocity_vs_distance(cpos, cvel, cfg.x_face, grid, cfg.z_centre,
+                                          base_y=cfg.base_y, direction=cfg.direction)
+        ub_sum += s
+        ub_n += c
+        dz_times.append(ts)
+        dz_vols.append(dead_zone_volume(pos, vel, rad, cfg.x_face,
+                                        cfg.z_centre - cfg.l_o / 2, cfg.z_centre + cfg.l_o / 2,
+                                        upstream_extent=D_zone, v_max=cfg.v_dead,
+                                        direction=cfg.direction))
+        Dg = cfg.direction * (cfg.x_face - pos[:, 0])
+        inzone = (Dg >= 0) & (Dg < D_zone)
+        residence.update(snap["id"][inzone], ts)
+        n_snap += 1
+    out["n_particle_snapshots"] = n_snap
+    if n_snap == 0:
+        warnings.warn(f"{run_dir}: no particle snapshot in the plateau window "
+                      f"[{t0:.4g}, {t1:.4g}] s; only the force is reduced", stacklevel=2)
+        out["reference_area"] = None
+        out["config"] = cfg.as_dict()
+        return _jsonable(out)
+
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u_b = ub_sum / ub_n
+        h_mean = h_sum / h_n
+    out["basal_velocity"] = {"D_o_m": grid.tolist(), "u_m_s": u_b.tolist(),
+                             "count": ub_n.tolist()}
+    infl = influence_length(grid, u_b, cfg.drop_frac)
+    if cfg.D_c == "auto":
+        D_c = infl["D_c_m"]
+        dc_src = f"auto: first drop of {cfg.drop_frac:.0%} below the basal-velocity maximum"
+    else:
+        D_c = cfg.D_c
+        dc_src = "imposed by params.postproc.D_c"
+    out["influence"] = dict(infl, source=dc_src)
+    out["D_c_m"] = D_c
+    if not np.isfinite(D_c):
+        warnings.warn(f"{run_dir}: D_c not found (basal velocity never drops "
+                      f"{cfg.drop_frac:.0%}); no Fr/Cd", stacklevel=2)
+        out["config"] = cfg.as_dict()
+        return _jsonable(out)
+    k = int(np.argmin(np.abs(grid - D_c)))
+    h = float(h_mean[k])
+    y_mid, v_prof, cnt = prof[k].result()
+    yw, vw, cw = wprof[k].result()
+    yp, phi_prof = phis[k].result()
+    U = depth_average(y_mid, cfg.direction * v_prof[:, 0], h, cfg.base_y)
+    U_wall = depth_average(yw, cfg.direction * vw[:, 0], h, cfg.base_y)
+    Phi = mean_over_depth(yp, phi_prof, h, cfg.base_y)
+    area = reference_area(cfg.l_o, cfg.h_o, h, cfg.area_choice, cfg.width_correction, cfg.R_m)
+    Fp = out["F_palier_N"]
+    out.update({
+        "h_m": h, "U_m_s": U, "U_grain_mean_m_s": float(ugrain_sum[k] / ugrain_n[k]),
+        "Phi": Phi, "U_wall_m_s": U_wall,
+        "Z": float(z_sum[k] / z_n[k]) if z_n[k] else None,
+        "Fr": froude(U, h, cfg.g), "Fr_wall": froude(U_wall, h, cfg.g),
+        "reference_area": area,
+        "Cd": drag_coefficient(Fp, cfg.rho, Phi, U, area["S_o_m2"]),
+        "Cd_rel_sem": out["F_palier_sem_N"] / Fp if Fp else None,
+        "measurement": {"centre_volume": vols[k].as_dict(), "wall_volume": wvols[k].as_dict(),
+                        "thickness_surface": cfg.surface, "profile_dy_m": cfg.profile_dy,
+                        "phi_plane_dy_m": cfg.phi_dy,
+                        "U": "depth average of the centre profile over [0, h]",
+                        "g_m_s2": cfg.g},
+    })
+    out["Cd_wall"] = drag_coefficient(Fp, cfg.rho, Phi, U_wall, area["S_o_m2"])
+    out["profiles_at_D_c"] = {
+        "y_m": (y_mid - cfg.base_y).tolist(), "u_centre_m_s": (cfg.direction * v_prof[:, 0]).tolist(),
+        "count_centre": cnt.tolist(), "u_wall_m_s": (cfg.direction * vw[:, 0]).tolist(),
+        "y_phi_m": (yp - cfg.base_y).tolist(), "phi": phi_prof.tolist(),
+    }
+    out["thickness_vs_D_o"] = {"D_o_m": grid.tolist(), "h_m": h_mean.tolist()}
+
+    # ---- dead zone -----------------------------------------------------------
+    idx = pick_instants(dz_times, t0, t1, cfg.n_instants)
+    V = float(np.mean(np.asarray(dz_vols)[idx])) if idx.size else float("nan")
+    phi_i = float(cfg.phi_i) if cfg.phi_i is not None else Phi
+    out["dead_zone"] = {"V_zm_m3": V, "n_instants": int(idx.size),
+                        "instants_s": [float(dz_times[i]) for i in idx],
+                        "phi_i": phi_i, "v_max_m_s": cfg.v_dead,
+                        "upstream_extent_m": D_zone,
+                        "l_zm_m": dead_zone_length(V, phi_i, cfg.l_o, cfg.h_o)}
+
+    # ---- contacts --------------------------------------------------------------
+    res = residence.summary()
+    out["residence"] = res
+    cfiles = find_dump_files(dump_dir, "contacts")
+    if cfiles and cfg.contact_columns:
+        out["contacts"] = _reduce_contacts(cfiles, cfg, t0, t1, res["mean_duration_s"])
+    elif cfiles:
+        out["contacts"] = {"skipped": "set params.postproc.contact_columns to reduce them"}
+    out["config"] = cfg.as_dict()
+    return _jsonable(out)
+
+
+def _reduce_contacts(cfiles, cfg: RunConfig, t0, t1, residence_s) -> dict:
+    cols = dict(cfg.contact_columns)
+    inv = {v: k for k, v in cols.items()}
+    tracker = IntervalTracker()
+    state_tot: dict = {}
+    n = 0
+    need = [cols["id1"], cols["id2"]] + ([cols["state"]] if "state" in cols else [])
+    for ts, snap in _snapshots_in_window(cfiles, t0, t1, cfg.timestep, need, 0.0):
+        snap = rename_columns(snap, inv)
+        tracker.update(pair_keys(snap["id1"], snap["id2"]), ts)
+        if "state" in cols:
+            for s_, c_ in count_by_state(snap["state"]).items():
+                state_tot[s_] = state_tot.get(s_, 0) + c_
+        n += 1
+    summ = tracker.summary()
+    out = {"n_snapshots": n, "duration": summ,
+           "persistence": contact_persistence(summ["mean_duration_s"], residence_s)
+           if residence_s and np.isfinite(residence_s) else None}
+    if state_tot:
+        out["mean_count_per_state"] = {int(k): v / n for k, v in sorted(state_tot.items())}
+    return out
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {str(k) if not isinstance(k, str) else k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, (np.floating,)):
+        x = float(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (np.bool_,)):
+        return bool(x)
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
