@@ -79,6 +79,7 @@ __all__ = [
     "find_dump_files",
     "read_force_series",
     "gran_local_column_names",
+    "rename_columns",
     "INTEGER_COLUMNS",
 ]
 

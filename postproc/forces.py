@@ -146,6 +146,9 @@ def detect_plateau(t_s, smoothed, rel_band: float = 0.10, abs_band_N: float = 0.
     iteration, starting from ``level = max |smoothed|`` (a wider band); it
     stops when the window no longer changes (in practice 2 to 4 passes).
 
+    The window's ends are then trimmed until both lie within ``level +- band``
+    (so a transient ramp enters the window by at most ``band / slope`` in time).
+
     Points closer than ``edge_s`` (s) to either end of the series are not
     eligible (use ``dt_s / 2`` there: the moving average is one-sided).
 
@@ -182,8 +185,21 @@ def detect_plateau(t_s, smoothed, rel_band: float = 0.10, abs_band_N: float = 0.
         window, level = w, new_level
     if window is None:
         raise ValueError("no plateau found")
-    band = max(rel_band * abs(level), abs_band_N)
+    # Trim the ends so that both lie within +-band of the level (the longest-window
+    # search only bounds max - min by 2 band, which lets a ramp's first points in).
     i0, i1 = window
+    for _ in range(max_iter):
+        band = max(rel_band * abs(level), abs_band_N)
+        j0, j1 = i0, i1
+        while j0 < j1 and abs(y[j0] - level) > band:
+            j0 += 1
+        while j1 > j0 and abs(y[j1] - level) > band:
+            j1 -= 1
+        new_level = float(np.mean(y[j0:j1 + 1]))
+        if (j0, j1) == (i0, i1) and new_level == level:
+            break
+        i0, i1, level = j0, j1, new_level
+    band = max(rel_band * abs(level), abs_band_N)
     return Plateau(int(i0), int(i1), float(t[i0]), float(t[i1]), level, band)
 
 

@@ -38,6 +38,8 @@ Optional:
   ``thickness_surface`` ["centre"] or "top"; ``profile_dy`` [0.001] (m);
   ``phi_planes_per_radius`` [15]; ``dead_zone_v_max`` [1.0] (m/s);
   ``phi_i`` [Phi at D_c] (for l_zm); ``dead_zone_instants`` [10];
+  ``dead_zone_extent`` [0.15] (m: the dead zone and the "flow zone" of the
+  residence time are the grains within this distance upstream of the face);
   ``contact_columns``: a mapping of the contact dump columns to ``id1``,
   ``id2`` and optionally ``state`` (e.g. ``{id1: "c_pl[7]", id2: "c_pl[8]",
   state: "c_pl[13]"}``); without it, contact files are not reduced.
@@ -144,6 +146,7 @@ class RunConfig:
         self.v_dead = float(pp.get("dead_zone_v_max", 1.0))
         self.phi_i = pp.get("phi_i")
         self.n_instants = int(pp.get("dead_zone_instants", 10))
+        self.dead_zone_extent = float(pp.get("dead_zone_extent", 0.15))
         self.contact_columns = pp.get("contact_columns")
 
     def as_dict(self) -> dict:
@@ -248,7 +251,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     zlo_c = cfg.z_centre - 0.02
     zhi_c = cfg.z_centre + 0.02
     margin = 2 * cfg.R_m * 1.1 + 1e-9
-    D_zone = cfg.D_c if cfg.D_c != "auto" else 0.15
+    D_zone = cfg.dead_zone_extent
     for ts, snap in _snapshots_in_window(pfiles, t0, t1, cfg.timestep, PARTICLE_REQUIRED,
                                          0.0):
         pos = snap.cols("x", "y", "z")
