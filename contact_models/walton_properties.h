@@ -18,6 +18,7 @@
 #include "modify.h"
 #include "error.h"
 #include "lammps.h"
+#include "atom.h"
 #include <cstdio>
 
 namespace WaltonProperties {
@@ -66,6 +67,26 @@ namespace WaltonProperties {
   }
 
   // --- range checks ------------------------------------------------------
+  inline LAMMPS_NS::FixPropertyGlobal * find(LAMMPS_NS::LAMMPS * lmp, const char * name,
+                                             const char * style, int len, const char * caller, bool required)
+  {
+    return static_cast<LAMMPS_NS::FixPropertyGlobal *>(
+        lmp->modify->find_fix_property(name, "property/global", style, len, len, caller, required));
+  }
+
+  inline double type_value(LAMMPS_NS::LAMMPS * lmp, const char * name, int i, const char * caller)
+  {
+    return find(lmp, name, "peratomtype", lmp->atom->ntypes, caller, true)->compute_vector(i - 1);
+  }
+
+  // value of a per-pair property, or fallback when the optional fix is absent
+  inline double pair_value(LAMMPS_NS::LAMMPS * lmp, const char * name, int i, int j,
+                           const char * caller, double fallback)
+  {
+    LAMMPS_NS::FixPropertyGlobal * f = find(lmp, name, "peratomtypepair", lmp->atom->ntypes, caller, false);
+    return f ? f->compute_array(i - 1, j - 1) : fallback;
+  }
+
   inline void fail_type(LAMMPS_NS::LAMMPS * lmp, const char * caller, const char * name,
                         int i, double v, const char * range)
   {
@@ -94,16 +115,22 @@ namespace WaltonProperties {
     registry.connect("coefficientRestitution", e, caller);
     registry.connect("adhesionRatio", alpha, caller);
 
+    // check every atom type the deck defines, used yet or not (the
+    // registry's tables only cover the types in use)
     LAMMPS_NS::LAMMPS * lmp = registry.getLAMMPS();
-    const int n = registry.max_type();
+    const int n = lmp->atom->ntypes;
     for (int i = 1; i <= n; i++) {
-      if (!(E[i] > 0.0)) fail_type(lmp, caller, "stiffnessModulus (E_n, Pa)", i, E[i], "> 0");
-      if (!(nu[i] >= 0.0)) fail_type(lmp, caller, "stiffnessRatio (nu)", i, nu[i], ">= 0");
+      const double Ei = type_value(lmp, "stiffnessModulus", i, caller);
+      const double nui = type_value(lmp, "stiffnessRatio", i, caller);
+      if (!(Ei > 0.0)) fail_type(lmp, caller, "stiffnessModulus (E_n, Pa)", i, Ei, "> 0");
+      if (!(nui >= 0.0)) fail_type(lmp, caller, "stiffnessRatio (nu)", i, nui, ">= 0");
       for (int j = 1; j <= n; j++) {
-        if (!(e[i][j] > 0.0 && e[i][j] <= 1.0))
-          fail_pair(lmp, caller, "coefficientRestitution (e_n)", i, j, e[i][j], "0 < e_n <= 1");
-        if (!(alpha[i][j] >= 0.0))
-          fail_pair(lmp, caller, "adhesionRatio (alpha_c)", i, j, alpha[i][j], ">= 0");
+        const double eij = pair_value(lmp, "coefficientRestitution", i, j, caller, 0.5);
+        const double aij = pair_value(lmp, "adhesionRatio", i, j, caller, 0.0);
+        if (!(eij > 0.0 && eij <= 1.0))
+          fail_pair(lmp, caller, "coefficientRestitution (e_n)", i, j, eij, "0 < e_n <= 1");
+        if (!(aij >= 0.0))
+          fail_pair(lmp, caller, "adhesionRatio (alpha_c)", i, j, aij, ">= 0");
       }
     }
   }
@@ -113,11 +140,13 @@ namespace WaltonProperties {
     registry.registerProperty("coefficientFriction", &createFriction);
     registry.connect("coefficientFriction", mu, caller);
     LAMMPS_NS::LAMMPS * lmp = registry.getLAMMPS();
-    const int n = registry.max_type();
+    const int n = lmp->atom->ntypes;
     for (int i = 1; i <= n; i++)
-      for (int j = 1; j <= n; j++)
-        if (!(mu[i][j] >= 0.0))
-          fail_pair(lmp, caller, "coefficientFriction (tan phi)", i, j, mu[i][j], ">= 0");
+      for (int j = 1; j <= n; j++) {
+        const double mij = pair_value(lmp, "coefficientFriction", i, j, caller, 0.0);
+        if (!(mij >= 0.0))
+          fail_pair(lmp, caller, "coefficientFriction (tan phi)", i, j, mij, ">= 0");
+      }
   }
 
   inline double critical_time_step_factor(LAMMPS_NS::LAMMPS * lmp, const char * caller)

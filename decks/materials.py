@@ -77,9 +77,12 @@ def _fmt(values) -> str:
     return " ".join(f"{v:.10g}" for v in values)
 
 
-def material_lines(m: Materials, time_step_factor: float | None = None) -> str:
-    """The ``fix property/global`` lines of the walton laws for ``m``."""
-    m.validate()
+def material_lines(m: Materials, time_step_factor: float | None = None, check: bool = True) -> str:
+    """The ``fix property/global`` lines of the walton laws for ``m``.
+
+    ``check=False`` skips the Python range checks (to test the plugin's own)."""
+    if check:
+        m.validate()
     n = len(m.types)
     lines = [
         f"fix m_E all property/global stiffnessModulus peratomtype "
@@ -91,7 +94,7 @@ def material_lines(m: Materials, time_step_factor: float | None = None) -> str:
         f"fix m_mu all property/global coefficientFriction peratomtypepair {n} "
         f"{_fmt(m.matrix('friction_deg', transform=lambda d: math.tan(math.radians(d))))}",
     ]
-    if m.adhesive:
+    if any(v != 0 for v in m.matrix("alpha_c", 0.0)):
         lines.append(f"fix m_alpha all property/global adhesionRatio peratomtypepair {n} "
                      f"{_fmt(m.matrix('alpha_c', 0.0))}")
     if time_step_factor is not None:

@@ -61,10 +61,16 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
                           text=True, timeout=timeout_s)
     out = proc.stdout + proc.stderr
     (workdir / "stdout.txt").write_text(out)
-    errors = _err_re.findall(out)
+    log_file = workdir / "log.liggghts"
+    log_text = log_file.read_text(errors="replace") if log_file.exists() else ""
+    errors = _err_re.findall(out) or _err_re.findall(log_text)
     if proc.returncode != 0 or errors:
-        msg = errors[0] if errors else out.strip().splitlines()[-1:] or ["(no output)"]
-        raise LiggghtsError(f"{deck}: {msg if isinstance(msg, str) else msg[0]}")
+        if errors:
+            msg = errors[0]
+        else:  # no ERROR line: show the end of LIGGGHTS' own log, not MPI's banner
+            tail = [l for l in log_text.strip().splitlines()[-3:]] or out.strip().splitlines()[-3:]
+            msg = f"exit code {proc.returncode}; log ends with: " + " | ".join(tail)
+        raise LiggghtsError(f"{deck}: {msg}")
     loops = _loop_re.findall(out)
     loop = sum(float(t) for t, _ in loops) if loops else None
     return RunResult(workdir, out, loop, np)

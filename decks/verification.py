@@ -72,9 +72,11 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
     approach = gap / v_impact_m_s if target != "grain" else 2 * gap / v_impact_m_s
     if nsteps is None:
         nsteps = int(math.ceil((approach + duration_factor * collision_time_s(m_eff, k1, k2)) / dt))
+    # a drifting pair is placed so that it crosses y = 0 mid-contact
+    y0 = -drift_m_s * (approach + 0.5 * collision_time_s(m_eff, k1, k2))
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    params = dict(target=target, radius_m=radius_m, density=density, v_impact_m_s=v_impact_m_s,
+    params = dict(target=target, y0_m=y0, radius_m=radius_m, density=density, v_impact_m_s=v_impact_m_s,
                   dt_s=dt, nsteps=nsteps, gap_m=gap, drift_m_s=drift_m_s, box_m=box_m,
                   skin_m=0.2 * radius_m, ntypes=len(m.types), materials=material_lines(m),
                   trace_every=trace_every)
@@ -104,8 +106,8 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
 def read_contact_dump(path: str | Path) -> dict:
     """Parse contacts.txt of verification_path: per snapshot one contact.
 
-    Returns arrays step, delta_m, Fn_N (positive repulsive, on the line of
-    centres, from grain 2 onto grain 1), Ft_N (|tangential force|),
+    Returns arrays step, delta_m, Fn_N (on the line of centres, positive
+    repulsive), Ft_N (magnitude of the tangential force),
     delta_c_m, state.  Steps without a contact are absent.
     """
     steps, rows = [], []
@@ -127,10 +129,14 @@ def read_contact_dump(path: str | Path) -> dict:
     if not rows:
         return {k: np.array([]) for k in ("step", "delta_m", "Fn_N", "Ft_N", "delta_c_m", "state")}
     a = np.array(rows)
-    sign = np.where(a[:, 0] == 1, -1.0, 1.0)   # force columns are on the first id
-    fx, fy, fz = a[:, 3] * sign, a[:, 4] * sign, a[:, 5] * sign
-    return {"step": np.array(steps), "delta_m": a[:, 11], "Fn_N": fx,
-            "Ft_N": np.hypot(fy, fz), "delta_c_m": a[:, 6], "state": a[:, 7].astype(int)}
+    x1, x2, ids, force = a[:, 0:3], a[:, 3:6], a[:, 6], a[:, 9:12]
+    # the force columns act on the first atom of the pair; n points from
+    # the other atom to it, so F.n > 0 is repulsion
+    n = (x1 - x2) / np.linalg.norm(x1 - x2, axis=1)[:, None]
+    fn = np.einsum("ij,ij->i", force, n)
+    ft = np.linalg.norm(force - fn[:, None] * n, axis=1)
+    return {"step": np.array(steps), "delta_m": a[:, 17], "Fn_N": fn, "Ft_N": ft,
+            "delta_c_m": a[:, 12], "state": a[:, 13].astype(int), "first_id": ids}
 
 
 def run_path(workdir: str | Path, segments: list[tuple[float, int]], materials: Materials | None = None,
@@ -149,3 +155,37 @@ def run_path(workdir: str | Path, segments: list[tuple[float, int]], materials: 
     out = read_contact_dump(workdir / "contacts.txt")
     out["k"] = contact_stiffnesses(m, "grain", "grain", radius_m, radius_m)
     return out
+
+
+_block = re.compile(r"^RESULT ke (\S+) rke (\S+) vx (\S+) contacts (\S+)", re.M)
+
+
+def block_params(n_per_side: int = 10, radius_m: float = R_MEAN, v_m_s: float = 1.0,
+                 dt_s: float = 1.0e-5, nsteps: int = 1000, processors: str = "* * *",
+                 materials: Materials | None = None, normal_model: str = "walton",
+                 tangential_model: str = "walton_coulomb", density: float = GLASS_DENSITY,
+                 spacing_factor: float = 1.0) -> dict:
+    """Parameters of verification_block: n^3 grains touching (sc lattice)."""
+    m = materials or two_type_materials(E_wall=3.5714e5)
+    a = 2 * radius_m * spacing_factor
+    side = n_per_side * a
+    x0 = radius_m * 1.2
+    return dict(processors=processors, lx_m=x0 + side + v_m_s * nsteps * dt_s + 0.01,
+                half_m=side / 2 + 0.01, ntypes=len(m.types), skin_m=0.4 * radius_m,
+                materials=material_lines(m), normal_model=normal_model,
+                tangential_model=tangential_model, dt_s=dt_s, spacing_m=a,
+                x0_m=x0, x1_m=x0 + side - 1e-9, bh_m=side / 2 - 1e-9, radius_m=radius_m,
+                density=density, v_m_s=v_m_s, nsteps=nsteps)
+
+
+def run_block(workdir: str | Path, np_ranks: int = 1, **kw) -> dict:
+    """Run verification_block; returns ke, rke (J), vx (m/s), contacts, loop time."""
+    p = block_params(**kw)
+    res = run_deck(render_deck("verification_block.in.j2", p), workdir, np=np_ranks)
+    found = _block.findall(res.log)
+    if not found:
+        raise RuntimeError(f"{workdir}: no RESULT line in the LIGGGHTS output")
+    ke, rke, vx, nc = (float(v) for v in found[-1])
+    natoms = int(re.search(r"Created (\d+) atoms", res.log).group(1))
+    return {"ke": ke, "rke": rke, "vx": vx, "contacts": nc, "loop_time_s": res.loop_time_s,
+            "natoms": natoms, "nsteps": p["nsteps"], "log": res.log}
