@@ -265,7 +265,8 @@ def depth_average(y_mid: np.ndarray, u: np.ndarray, h: float, base_y: float = 0.
     slices whose mid-height lies in ``[base_y, base_y + h]`` (equal slice
     widths; empty slices, NaN, are skipped). This is the <U_x> of Fr.
     """
-    m = (y_mid >= base_y) & (y_mid <= base_y + h) & np.isfinite(u)
+    tol = 1e-9  # m: round-off guard for a slice mid-height exactly at h
+    m = (y_mid >= base_y - tol) & (y_mid <= base_y + h + tol) & np.isfinite(u)
     return float(np.mean(u[m])) if m.any() else float("nan")
 
 
@@ -338,7 +339,8 @@ class PhiAccumulator:
 
 def mean_over_depth(y: np.ndarray, phi: np.ndarray, h: float, base_y: float = 0.0) -> float:
     """Mean of a plane profile over ``[base_y, base_y + h]`` (the flow's mean Phi)."""
-    m = (y >= base_y) & (y <= base_y + h) & np.isfinite(phi)
+    tol = 1e-9  # m: round-off guard for a plane exactly at h
+    m = (y >= base_y - tol) & (y <= base_y + h + tol) & np.isfinite(phi)
     return float(np.mean(phi[m])) if m.any() else float("nan")
 
 

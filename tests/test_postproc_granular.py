@@ -1,0 +1,165 @@
+"""Grain-state reductions on states with known answers (lattices, shear flows)."""
+
+import numpy as np
+import pytest
+
+from postproc.granular import (PhiAccumulator, Volume, basal_velocity_vs_distance, centre_volume,
+                               coordination_from_counts, coordination_number, dead_zone_length,
+                               dead_zone_volume, depth_average, flow_thickness, influence_length,
+                               mean_over_depth, pick_instants, solid_fraction_profile,
+                               velocity_profile, wall_volume)
+from postproc.synth import cubic_lattice
+
+R = 0.0025
+
+
+def _phi_lattice_exact(y, layers_y, r=R, spacing=2 * R):
+    """Area fraction of a simple cubic lattice's sphere sections at heights y."""
+    d = y[:, None] - np.asarray(layers_y)[None, :]
+    return np.sum(np.pi * np.clip(r * r - d * d, 0, None), axis=1) / spacing ** 2
+
+
+def test_solid_fraction_lattice_exact():
+    c = cubic_lattice((8, 6, 8), R)                       # x, z in [0, 0.04], y in [0, 0.03]
+    rad = np.full(len(c), R)
+    vol = Volume(0.02, 0.015, 0.02, 0.04, 0.03, 0.04)
+    y, phi = solid_fraction_profile(c, rad, vol, R / 15)
+    assert y[1] - y[0] == pytest.approx(R / 15) and y[0] == pytest.approx(0.0)
+    assert y.size == 181                                  # 0 .. 0.03 inclusive
+    layers = R + 2 * R * np.arange(6)
+    np.testing.assert_allclose(phi, _phi_lattice_exact(y, layers), atol=1e-12)
+    # the mean over whole layers is pi/6 (midpoint rule error ~ 1e-3)
+    assert np.mean(phi[:-1]) == pytest.approx(np.pi / 6, rel=2e-3)
+    # at a layer's mid-plane: one great circle per cell, pi/4
+    k = np.argmin(np.abs(y - layers[2]))
+    assert phi[k] == pytest.approx(np.pi / 4, rel=1e-12)
+    # accumulating two identical snapshots leaves the mean unchanged
+    acc = PhiAccumulator(vol, R / 15)
+    acc.add(c, rad)
+    acc.add(c, rad)
+    np.testing.assert_allclose(acc.result()[1], phi)
+
+
+def test_solid_fraction_looser_lattice_and_partial_volume():
+    a = 2.5 * R                                           # Phi = (4/3) pi R^3 / a^3
+    c = cubic_lattice((40, 10, 40), R, spacing=a)
+    rad = np.full(len(c), R)
+    # a volume not aligned with the lattice: centre-in-footprint rule, close to the bulk value
+    vol = Volume(0.11, 0.0625, 0.12, 0.04, 0.125, 0.04)
+    y, phi = solid_fraction_profile(c, rad, vol, R / 15)
+    bulk = (4 / 3) * np.pi * R ** 3 / a ** 3
+    m = (y > a) & (y < 9 * a)
+    assert np.mean(phi[m]) == pytest.approx(bulk, rel=0.05)
+    assert mean_over_depth(y, phi, 9 * a) == pytest.approx(bulk, rel=0.05)
+
+
+def test_thickness_ignores_saltating_grains():
+    c = cubic_lattice((8, 6, 8), R, origin=(0.08, 0.0, 0.08))
+    salt = np.array([[0.10, 0.06, 0.10], [0.09, 0.05, 0.11]])       # far above, isolated
+    pos = np.vstack([c, salt])
+    rad = np.full(len(pos), R)
+    vol = centre_volume(x_face=0.20, D_o=0.10, z_centre=0.10)      # x, z in [0.08, 0.12]
+    assert flow_thickness(pos, rad, vol) == pytest.approx(11 * R, rel=1e-12)
+    assert flow_thickness(pos, rad, vol, surface="top") == pytest.approx(12 * R, rel=1e-12)
+    # with a contact flag instead of geometry (c_ncontact > 0)
+    flag = np.r_[np.ones(len(c)), 0, 0] > 0
+    assert flow_thickness(pos, rad, vol, in_contact=flag) == pytest.approx(11 * R)
+    # a grain touching only one neighbour counts; two touching saltators count
+    pos2 = np.vstack([pos, [[0.10, 0.06 + 2 * R, 0.10]]])
+    assert flow_thickness(pos2, np.full(len(pos2), R), vol) == pytest.approx(0.06 + 2 * R)
+    # an empty volume gives NaN
+    assert np.isnan(flow_thickness(pos, rad, centre_volume(1.0, 0.1)))
+
+
+def test_shear_flow_velocity_profile():
+    rng = np.random.default_rng(0)
+    n = 40000
+    h, U = 0.03, 2.5
+    pos = np.column_stack([rng.uniform(0.0, 0.04, n), rng.uniform(0, h, n), rng.uniform(0.0, 0.004, n)])
+    vel = np.column_stack([U * pos[:, 1] / h, 0.1 * np.ones(n), np.zeros(n)])
+    vol = wall_volume(x_face=0.12, D_o=0.10, height=0.15)            # z in [0, 0.004), x in [0, 0.04)
+    assert vol.lo[2] == pytest.approx(0.0) and vol.hi[2] == pytest.approx(0.004)
+    y, v, cnt = velocity_profile(pos, vel, vol, dy=0.001)
+    assert y[0] == pytest.approx(0.0005) and y[1] - y[0] == pytest.approx(0.001)
+    full = cnt > 0
+    assert full.sum() == 30 and cnt.sum() == n
+    # slice mean = U y_mid / h, up to the sampling noise of y in the slice (~0.3 mm / sqrt(1300))
+    np.testing.assert_allclose(v[full, 0], U * y[full] / h, atol=U * 0.02 * 0.001 / h + 1e-3)
+    np.testing.assert_allclose(v[full, 1], 0.1)
+    assert np.isnan(v[~full, 0]).all()
+    assert depth_average(y, v[:, 0], h) == pytest.approx(U / 2, rel=2e-3)
+    # a parabolic (concave) profile: depth average 2/3 of the surface velocity
+    vel[:, 0] = U * (1 - (1 - pos[:, 1] / h) ** 2)
+    y, v, cnt = velocity_profile(pos, vel, vol, dy=0.001)
+    assert depth_average(y, v[:, 0], h) == pytest.approx(2 * U / 3, rel=3e-3)
+
+
+def test_coordination_number_lattice():
+    n = 4
+    c = cubic_lattice((n, n, n), R)
+    d = np.linalg.norm(c[:, None, :] - c[None, :, :], axis=2)
+    i, j = np.nonzero(np.triu(np.abs(d - 2 * R) < 1e-12, 1))
+    ids = np.arange(1, len(c) + 1)
+    assert i.size == 3 * n * n * (n - 1)
+    base = ids[np.abs(c[:, 1] - R) < 1e-12]                         # bottom layer on the base
+    Z = coordination_number(ids, ids[i], ids[j], base)
+    assert Z == pytest.approx((2 * 3 * n * n * (n - 1) + n * n) / n ** 3)   # 1.75
+    # a single interior grain: 6 neighbours
+    k = int(np.argmin(np.linalg.norm(c - c.mean(axis=0) + R, axis=1)))
+    assert coordination_number(ids[[k]], ids[i], ids[j]) == pytest.approx(6)
+    assert coordination_from_counts([6, 4, 5]) == pytest.approx(5)
+
+
+def test_basal_velocity_and_influence_length():
+    # grains every 2 mm along x on the base, velocity u(D): rises slowly, peaks at 0.16, drops
+    x_face = 1.0
+    D = np.arange(0.001, 0.6, 0.002)
+    u_true = np.where(D >= 0.16, 3.0 + 0.5 * (0.6 - D), 3.0 + 0.5 * 0.44 - 8 * (0.16 - D))
+    pos = np.column_stack([x_face - D, np.full(D.size, 0.003), np.full(D.size, 0.10)])
+    vel = np.column_stack([u_true, np.zeros(D.size), np.zeros(D.size)])
+    grid = np.round(np.arange(0.02, 0.501, 0.02), 10)
+    s, cnt = basal_velocity_vs_distance(pos, vel, x_face, grid)
+    assert (cnt == 20).all()                                        # 4 cm / 2 mm
+    ub = s / cnt
+    # mean of a linear function over a window = its value at the centre
+    far = grid >= 0.18
+    np.testing.assert_allclose(ub[far], 3.0 + 0.5 * (0.6 - grid[far]), rtol=1e-9)
+    res = influence_length(grid, ub, drop_frac=0.05)
+    # peak 3.21 m/s at 0.18 (the 0.16 window mixes both branches: 3.1775); 5 % below
+    # is 3.0495: u_b(0.14) = 3.06 is still above, u_b(0.12) = 2.90 below -> D_c = 0.12
+    assert res["D_peak_m"] == pytest.approx(0.18)
+    assert res["u_max_m_s"] == pytest.approx(3.21)
+    assert ub[grid == 0.14][0] == pytest.approx(3.06) and ub[grid == 0.12][0] == pytest.approx(2.90)
+    assert res["D_c_m"] == pytest.approx(0.12)
+    assert influence_length(grid, ub, drop_frac=0.04)["D_c_m"] == pytest.approx(0.14)
+    # flow toward -X (cannon frame): same answer with mirrored positions and velocities
+    pos_m = pos.copy()
+    pos_m[:, 0] = -x_face + D
+    s2, c2 = basal_velocity_vs_distance(pos_m, -vel, -x_face, grid, direction=-1)
+    np.testing.assert_allclose(s2 / c2, ub)
+    assert np.isnan(influence_length(grid, np.ones(grid.size))["D_c_m"])
+
+
+def test_dead_zone():
+    r = 0.0025
+    x_face = 0.5
+    pos = np.array([[0.49, 0.01, 0.10],     # slow, in: counts
+                    [0.45, 0.01, 0.09],     # slow, in
+                    [0.49, 0.01, 0.13],     # slow but outside 8-12 cm
+                    [0.51, 0.01, 0.10],     # downstream of the face
+                    [0.30, 0.01, 0.10],     # farther than 15 cm
+                    [0.48, 0.02, 0.11]])    # in but fast
+    vel = np.array([[0.2, 0, 0], [0, 0.5, 0.5], [0, 0, 0], [0, 0, 0], [0, 0, 0], [2.0, 0, 0]])
+    V = dead_zone_volume(pos, vel, np.full(6, r), x_face)
+    assert V == pytest.approx(2 * 4 / 3 * np.pi * r ** 3)
+    assert dead_zone_length(V, 0.5, 0.04, 0.04) == pytest.approx(V / (0.5 * 0.04 * 0.04))
+
+
+def test_pick_instants_non_successive():
+    t = np.arange(0, 1.0, 0.02)                                     # 50 snapshots
+    idx = pick_instants(t, 0.2, 0.7 + 1e-9, 10)
+    assert idx.size == 10 and np.all(np.diff(idx) >= 2)
+    assert t[idx[0]] == pytest.approx(0.2) and t[idx[-1]] == pytest.approx(0.7)
+    with pytest.warns(UserWarning, match="non-successive"):
+        idx = pick_instants(t, 0.2, 0.3, 10)
+    assert np.all(np.diff(idx) == 2)
