@@ -1,0 +1,306 @@
+"""reduce_run on a synthetic run folder written in LIGGGHTS formats, the CLI and the plots.
+
+The run folder mimics a scene deck's output: force.csv (fix print), per-step
+dump custom files dump/particles.<step>.txt[.gz] and dump local contact files
+dump/contacts.<step>.txt, params.yaml. The granular state is a steady lattice
+flow with a known velocity field, so every quantity has a closed-form answer.
+"""
+
+import json
+import shutil
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from postproc.dumpio import find_dump_files, gran_local_column_names, iter_dump, rename_columns
+from postproc.run import reduce_run
+from postproc.synth import PARTICLE_COLUMNS, cubic_lattice, write_dump
+
+R = 0.0025
+X_FACE = 0.5
+U0 = 2.0
+H_TOP = 11 * R          # centre of the 6th layer
+DT = 1e-5
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def f_of_D(D):
+    """Velocity factor vs upstream distance: slow rise toward the obstacle, peak at
+    D = 0.14 m, then a drop within the influence zone."""
+    return 1 + 0.1 * (0.3 - np.maximum(D, 0.14)) / 0.3 - 5.0 * np.maximum(0.0, 0.14 - D)
+
+
+def lattice_state():
+    centre = cubic_lattice((60, 6, 10), R, origin=(0.2, 0.0, 0.075))
+    wall = cubic_lattice((60, 6, 1), R, origin=(0.2, 0.0, 0.0))
+    pos = np.vstack([centre, wall])
+    n = len(pos)
+    D = X_FACE - pos[:, 0]
+    rows = np.zeros((n, len(PARTICLE_COLUMNS)))
+    rows[:, 0] = np.arange(1, n + 1)
+    rows[:, 1] = 1
+    rows[:, 2] = R
+    rows[:, 3:6] = pos
+    rows[:, 6] = U0 * f_of_D(D) * pos[:, 1] / H_TOP
+    rows[:, 12] = 4
+    return rows
+
+
+def force_series(seed=0):
+    t = np.arange(0, 1.0, 1e-3)
+    clean = np.where(t < 0.1, 3.0 * t / 0.1, 0.0)
+    clean = np.where((t >= 0.1) & (t < 0.3), 3.0 - (t - 0.1) / 0.2, clean)
+    clean = np.where((t >= 0.3) & (t <= 0.8), 2.0, clean)
+    clean = np.where(t > 0.8, 2.0 * np.exp(-(t - 0.8) / 0.02), clean)
+    f = clean + np.random.default_rng(seed).normal(0, 0.1, t.size)
+    return pd.DataFrame({"time_s": t, "fx_N": f, "fy_N": 0.0, "fz_N": -0.5 * f})
+
+
+PARAMS = {
+    "gravity": 9.81,
+    "timestep": DT,
+    "grain": {"mean_radius": R, "density": 2500.0},
+    "obstacle": {"width": 0.04, "height": 0.04, "x_face": X_FACE, "z_centre": 0.10},
+    "flume": {"inclination_deg": 43, "width": 0.20},
+    "postproc": {"dt_s": 0.025, "rel_band": 0.05, "dead_zone_instants": 4,
+                 "contact_columns": {"id1": "c_pl[7]", "id2": "c_pl[8]", "state": "c_pl[13]"}},
+}
+
+SNAP_TIMES = [0.10] + [round(0.35 + 0.05 * k, 2) for k in range(9)] + [0.95]
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    d = tmp_path_factory.mktemp("run")
+    (d / "dump").mkdir()
+    force_series().to_csv(d / "force.csv", index=False, float_format="%.9g")
+    (d / "params.yaml").write_text(yaml.safe_dump(PARAMS))
+    rows = lattice_state()
+    box = ((0.0, 2.0), (0.0, 0.15), (0.0, 0.20))
+    cols = list(gran_local_column_names("pl", ("pos", "id", "force"))) + ["c_pl[13]"]
+    for k, t in enumerate(SNAP_TIMES):
+        step = int(round(t / DT))
+        suffix = ".txt.gz" if k % 3 == 0 else ".txt"
+        write_dump(d / "dump" / f"particles.{step}{suffix}",
+                   [dict(timestep=step, columns=PARTICLE_COLUMNS, data=rows, box=box)])
+        # contacts: (1,2) always (censored), (3,4) in snapshots 3-5 (3), (5,6) in 5-6 (2)
+        pairs = [(1, 2, 1)] + ([(3, 4, 2)] if 3 <= k <= 5 else []) + ([(5, 6, 3)] if 5 <= k <= 6 else [])
+        data = np.zeros((len(pairs), len(cols)))
+        for r, (a, b, s) in enumerate(pairs):
+            data[r, 6], data[r, 7], data[r, 12] = a, b, s
+        write_dump(d / "dump" / f"contacts.{step}.txt",
+                   [dict(timestep=step, columns=cols, data=data, box=box, local=True)])
+    return d
+
+
+def expected_phi_mean():
+    y = np.arange(0, 166) * (R / 15)                     # planes 0 .. h inclusive
+    layers = R + 2 * R * np.arange(6)
+    d = y[:, None] - layers[None, :]
+    phi = np.sum(np.pi * np.clip(R * R - d * d, 0, None), axis=1) / (2 * R) ** 2
+    return float(np.mean(phi))
+
+
+@pytest.fixture(scope="module")
+def summary(run_dir):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")          # no truncation or plateau warnings here
+        return reduce_run(run_dir)
+
+
+def test_force_plateau(summary):
+    assert summary["plateau"]["t_start_s"] == pytest.approx(0.30, abs=0.03)
+    assert summary["plateau"]["t_end_s"] == pytest.approx(0.80, abs=0.0125)
+    assert abs(summary["F_palier_N"] - 2.0) < 3 * summary["F_palier_sem_N"] + 1e-3
+    assert summary["F_palier_sem_N"] == pytest.approx(0.1 / np.sqrt(500), rel=0.5)
+    assert summary["force"]["mean_fz_N"] == pytest.approx(-0.5 * summary["F_palier_N"], rel=1e-6)
+
+
+def test_snapshots_in_plateau_only(summary):
+    assert summary["n_particle_snapshots"] == 9
+
+
+def test_influence_length_and_flow_at_D_c(summary):
+    assert summary["influence"]["D_peak_m"] == pytest.approx(0.16)
+    assert summary["D_c_m"] == pytest.approx(0.12)
+    assert summary["h_m"] == pytest.approx(H_TOP, rel=1e-9)
+    # centre volume at D_c: columns D = 0.1025 .. 0.1375 -> mean f = f(0.12); layers y_k/h
+    U = U0 * f_of_D(0.12) * np.mean((R + 2 * R * np.arange(6)) / H_TOP)
+    assert summary["U_m_s"] == pytest.approx(U, rel=1e-6)
+    assert summary["U_wall_m_s"] == pytest.approx(U, rel=1e-6)
+    assert summary["Phi"] == pytest.approx(expected_phi_mean(), rel=1e-9)
+    assert summary["Phi"] == pytest.approx(np.pi / 6, rel=0.01)
+    assert summary["Z"] == pytest.approx(4.0)
+
+
+def test_froude_and_drag(summary):
+    U, h, Phi, F = summary["U_m_s"], summary["h_m"], summary["Phi"], summary["F_palier_N"]
+    assert summary["Fr"] == pytest.approx(U / np.sqrt(9.81 * h), rel=1e-12)
+    area = summary["reference_area"]
+    assert area["choice"] == "min" and area["formula"] == "S_o = l_o * min(h_o, h_e)"
+    assert area["S_o_m2"] == pytest.approx(0.04 * H_TOP)
+    assert summary["Cd"] == pytest.approx(F / (0.5 * 2500 * Phi * U ** 2 * 0.04 * H_TOP), rel=1e-12)
+
+
+def test_dead_zone(summary):
+    rows = lattice_state()
+    D = X_FACE - rows[:, 3]
+    z = rows[:, 5]
+    m = (z > 0.08) & (z < 0.12) & (D >= 0) & (D < 0.15) & (np.abs(rows[:, 6]) < 1.0)
+    V = m.sum() * 4 / 3 * np.pi * R ** 3
+    dz = summary["dead_zone"]
+    assert dz["n_instants"] == 4 and dz["V_zm_m3"] == pytest.approx(V, rel=1e-12)
+    assert dz["l_zm_m"] == pytest.approx(V / (summary["Phi"] * 0.04 * 0.04), rel=1e-12)
+
+
+def test_contacts(summary):
+    c = summary["contacts"]
+    assert c["n_snapshots"] == 9
+    # in-window snapshots are k = 1..9: (3,4) seen 3 times, (5,6) twice; (1,2) censored
+    assert c["duration"]["n_closed"] == 2
+    assert c["duration"]["mean_duration_snapshots"] == pytest.approx(2.5)
+    assert c["duration"]["mean_duration_s"] == pytest.approx(2.5 * 0.05)
+    cnt = c["mean_count_per_state"]
+    assert cnt["1"] == pytest.approx(1.0) and cnt["2"] == pytest.approx(3 / 9)
+    assert cnt["3"] == pytest.approx(2 / 9)
+
+
+def test_summary_is_json(summary):
+    text = json.dumps(summary)
+    assert "F_palier_N" in text and "NaN" not in text
+
+
+def test_wall_and_max_area_choice(run_dir, tmp_path):
+    p = json.loads(json.dumps(PARAMS))
+    p["postproc"].update({"reference_area": "max", "width_correction": True, "D_c": 0.12})
+    s = reduce_run(run_dir, p)
+    assert s["influence"]["source"].startswith("imposed")
+    assert s["reference_area"]["S_o_m2"] == pytest.approx((0.04 + 2 * R) * 0.04)
+    assert s["reference_area"]["formula"] == "S_o = (l_o + 2 R_m) * max(h_o, h_e)"
+
+
+def test_missing_params_key(run_dir):
+    from postproc.errors import ParamsError
+    p = json.loads(json.dumps(PARAMS))
+    del p["obstacle"]["x_face"]
+    with pytest.raises(ParamsError, match="obstacle.x_face"):
+        reduce_run(run_dir, p)
+
+
+def test_truncated_dump_in_run_is_skipped(run_dir, tmp_path):
+    d = tmp_path / "run2"
+    shutil.copytree(run_dir, d)
+    last = find_dump_files(d / "dump", "particles")[-2]          # in the plateau
+    raw = open(last, "rb").read()
+    open(last, "wb").write(raw[: len(raw) // 2])
+    with pytest.warns(UserWarning):
+        s = reduce_run(d)
+    assert s["n_particle_snapshots"] == 8
+    assert s["h_m"] == pytest.approx(H_TOP)
+
+
+def test_cli_summary_and_plots(run_dir, tmp_path):
+    env_py = sys.executable
+    out = subprocess.run([env_py, "-m", "postproc", "summary", str(run_dir), "-o",
+                          str(tmp_path / "s.json")], capture_output=True, text=True, cwd=ROOT,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["D_c_m"] == pytest.approx(0.12)
+    for cmd in ("plot-force", "plot-profiles"):
+        png = tmp_path / f"{cmd}.png"
+        r = subprocess.run([env_py, "-m", "postproc", cmd, str(run_dir), "-o", str(png)],
+                           capture_output=True, text=True, cwd=ROOT, timeout=120)
+        assert r.returncode == 0, r.stderr
+        assert png.stat().st_size > 10_000
+    Fr = np.linspace(1.6, 11.2, 25)
+    pd.DataFrame({"Fr": Fr, "Cd": 2.0 * Fr ** -0.3}).to_csv(tmp_path / "t.csv", index=False)
+    r = subprocess.run([env_py, "-m", "postproc", "fit", str(tmp_path / "t.csv"), "-o",
+                        str(tmp_path / "cd.png")], capture_output=True, text=True, cwd=ROOT,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    fits = json.loads(r.stdout)
+    assert fits[0] is None and fits[1]["b"] == pytest.approx(0.3)
+    assert (tmp_path / "cd.png").stat().st_size > 10_000
+
+
+# ---------------------------------------------------------------- real LIGGGHTS output
+
+DECK = """atom_style granular
+atom_modify map array
+boundary p p f
+newton off
+communicate single vel yes
+units si
+region reg block 0 0.05 0 0.05 0 0.05 units box
+create_box 1 reg
+neighbor 0.002 bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype 5.e6
+fix m2 all property/global poissonsRatio peratomtype 0.45
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.3
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-5
+fix integr all nve/sphere
+fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
+fix zwalls all wall/gran model hertz tangential history primitive type 1 zplane 0.0
+lattice sc 0.0048
+region ins block 0.001 0.049 0.001 0.049 0.003 0.03 units box
+create_atoms 1 region ins
+set group all diameter 0.0049 density 2500
+velocity all set 0 0 -0.5
+variable t equal time
+variable fz equal fcm(all,z)
+compute cpl all pair/gran/local pos id force
+compute ncon all contact/atom
+fix pr all print 200 "${t},${fz}" file force.csv screen no title "time_s,fz_N"
+dump d1 all custom 1000 dump/particles.*.txt id type radius x y z vx vy vz omegax omegay omegaz c_ncon
+dump d2 all local 1000 dump/contacts.*.txt c_cpl[1] c_cpl[2] c_cpl[3] c_cpl[4] c_cpl[5] c_cpl[6] c_cpl[7] c_cpl[8] c_cpl[9] c_cpl[10] c_cpl[11] c_cpl[12]
+run 4000
+"""
+
+
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="LIGGGHTS not installed")
+def test_reads_a_real_liggghts_run(tmp_path):
+    """A 4000-step LIGGGHTS-PUBLIC run (a few hundred grains): its dump custom, dump local and
+    fix print outputs are read, and the two coordination routes agree."""
+    (tmp_path / "dump").mkdir()
+    (tmp_path / "in.deck").write_text(DECK)
+    r = subprocess.run(["liggghts", "-in", "in.deck", "-log", "none", "-screen", "none"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    pfiles = find_dump_files(tmp_path / "dump", "particles")
+    cfiles = find_dump_files(tmp_path / "dump", "contacts")
+    assert len(pfiles) == 5 and len(cfiles) == 5
+    names = gran_local_column_names("cpl", ("pos", "id", "force"))
+    from postproc.granular import coordination_number
+    n_atoms = None
+    for pf, cf in zip(pfiles, cfiles):
+        (p,) = list(iter_dump(pf, required=("id", "radius", "x", "y", "z", "c_ncon")))
+        (c,) = list(iter_dump(cf))
+        c = rename_columns(c, names)
+        n_atoms = n_atoms or p.n
+        assert p.n == n_atoms > 100 and p.timestep == c.timestep
+        assert np.all(p["radius"] == pytest.approx(0.00245))
+        if c.n:
+            # contacts join grains that do overlap
+            pos = dict(zip(p["id"].astype(int), p.cols("x", "y", "z")))
+            # (positions are dumped with 6 significant digits; skip periodic images)
+            own = c["periodic"] == 0
+            d = np.array([np.linalg.norm(pos[int(a)] - pos[int(b)])
+                          for a, b in zip(c["id1"][own], c["id2"][own])])
+            assert np.all(d < 2 * 0.00245 * (1 + 1e-4)), d.max()
+            np.testing.assert_allclose(c.cols("x1", "y1", "z1"),
+                                       np.array([pos[int(a)] for a in c["id1"]]), atol=1e-7)
+            Z = coordination_number(p["id"], c["id1"], c["id2"])
+            assert Z == pytest.approx(np.mean(p["c_ncon"]), rel=1e-9)
+    from postproc.dumpio import read_force_series
+    f = read_force_series(tmp_path / "force.csv", required=("time_s", "fz_N"))
+    assert len(f) == 20 and f["time_s"].iloc[-1] == pytest.approx(0.04)
