@@ -101,3 +101,26 @@ def material_lines(m: Materials, time_step_factor: float | None = None, check: b
         lines.append(f"fix m_dt all property/global criticalTimeStepFactor scalar "
                      f"{time_step_factor:.6g}")
     return "\n".join(lines)
+
+
+def builtin_hooke_lines(n_types: int, youngs_Pa: float = 9.6519e7, poisson: float = 0.25,
+                        e_n: float = 0.5, friction_deg: float = 30.0, char_velocity_m_s: float = 3.0,
+                        hysteresis: bool = False) -> str:
+    """Property lines of LIGGGHTS' built-in hooke (and hooke/hysteresis) model,
+    the baseline of the benchmarks.  With the defaults k_n is about 25 000 N/m
+    for the mean reference pair, the walton k1 of the study."""
+    n = n_types
+    mat = lambda v: " ".join([f"{v:.10g}"] * (n * n))
+    lines = [
+        f"fix m_Y all property/global youngsModulus peratomtype {' '.join([f'{youngs_Pa:.10g}'] * n)}",
+        f"fix m_p all property/global poissonsRatio peratomtype {' '.join([f'{poisson:.10g}'] * n)}",
+        f"fix m_e all property/global coefficientRestitution peratomtypepair {n} {mat(e_n)}",
+        f"fix m_mu all property/global coefficientFriction peratomtypepair {n} "
+        f"{mat(math.tan(math.radians(friction_deg)))}",
+        f"fix m_cv all property/global characteristicVelocity scalar {char_velocity_m_s:.10g}",
+    ]
+    if hysteresis:
+        lines += [f"fix m_k2 all property/global coefficientMaxElasticStiffness peratomtypepair {n} {mat(1.0 / e_n ** 2)}",
+                  f"fix m_kc all property/global coefficientAdhesionStiffness peratomtypepair {n} {mat(0.0)}",
+                  f"fix m_phi all property/global coefficientPlasticityDepth peratomtypepair {n} {mat(0.05)}"]
+    return "\n".join(lines)
