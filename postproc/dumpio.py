@@ -405,13 +405,27 @@ def _read_snapshot(reader: _LineReader, path, index, units_expected) -> Optional
                             boundary=boundary, time=time, units=units, label=label)
 
 
+#: Data lines parsed per chunk: bounds the transient memory of a snapshot to
+#: its float64 array plus about this many lines of text.
+CHUNK_LINES = 16384
+
+
 def _read_block(reader, n, columns, path, index, timestep, first_line) -> np.ndarray:
     ncol = len(columns)
-    if n == 0:
-        return np.empty((0, ncol), dtype=np.float64)
-    lines = reader.readlines(n)
-    if len(lines) < n:
-        raise _Truncated(f"{len(lines)} of {n} data lines present")
+    data = np.empty((n, ncol), dtype=np.float64)
+    done = 0
+    while done < n:
+        m = min(CHUNK_LINES, n - done)
+        lines = reader.readlines(m)
+        if len(lines) < m:
+            raise _Truncated(f"{done + len(lines)} of {n} data lines present")
+        data[done:done + m] = _parse_lines(lines, ncol, columns, path, index, timestep,
+                                           first_line + done)
+        done += m
+    return data
+
+
+def _parse_lines(lines, ncol, columns, path, index, timestep, first_line):
     if not lines[-1].endswith(b"\n"):
         # A line without its newline can only be the file's last: a write cut
         # mid-line (possibly between two digits), so the snapshot is incomplete.
@@ -420,8 +434,9 @@ def _read_block(reader, n, columns, path, index, timestep, first_line) -> np.nda
         # Cheap guard against a new snapshot starting inside the block.
         if ln[:5] == b"ITEM:":
             raise DumpFormatError(
-                f"header declares {n} rows but a new 'ITEM:' section starts after {k}",
+                f"header declares more rows: a new 'ITEM:' section starts at this line",
                 path, index, timestep, first_line + k)
+    n = len(lines)
     buf = io.BytesIO(b"".join(lines))
     try:
         df = pd.read_csv(buf, sep=r"\s+", header=None, names=range(ncol), index_col=False,
@@ -447,7 +462,7 @@ def _read_block(reader, n, columns, path, index, timestep, first_line) -> np.nda
                 raise DumpFormatError(
                     f"data line has {nf} fields, the header declares {ncol} "
                     f"({' '.join(columns)})", path, index, timestep, first_line + int(k))
-    return np.ascontiguousarray(data)
+    return data
 
 
 def _find_bad_line(lines, ncol):

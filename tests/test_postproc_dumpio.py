@@ -180,7 +180,7 @@ def test_item_inside_data_block(tmp_path):
     good = format_dump_snapshot(0, PARTICLE_COLUMNS, rows)
     bad = good.replace("NUMBER OF ATOMS\n12", "NUMBER OF ATOMS\n13")
     (tmp_path / "x.txt").write_text(bad + good)
-    with pytest.raises(DumpFormatError, match="new 'ITEM:' section"):
+    with pytest.raises(DumpFormatError, match="new 'ITEM:' section starts"):
         list(iter_dump(tmp_path / "x.txt"))
 
 
@@ -271,3 +271,19 @@ def test_force_truncated_last_line(tmp_path):
     with pytest.warns(TruncatedSnapshotWarning, match="line 4"):
         out = read_force_series(p)
     assert len(out) == 2
+
+
+def test_chunked_parsing_keeps_rows_and_line_numbers(tmp_path, monkeypatch):
+    import postproc.dumpio as dio
+    monkeypatch.setattr(dio, "CHUNK_LINES", 5)
+    rows = _rows()                                   # 12 rows: chunks of 5, 5, 2
+    p = write_dump(tmp_path / "c.txt", _snaps(2, rows))
+    snaps = list(iter_dump(p))
+    np.testing.assert_allclose(snaps[1].data, rows + 1, rtol=1e-8)
+    lines = open(p).read().splitlines(keepends=True)
+    k = 21 + 9 + 7                                   # 8th data line of snapshot #1 (2nd chunk)
+    lines[k] = "1 2 3\n"
+    open(p, "w").write("".join(lines))
+    with pytest.raises(DumpFormatError) as ei:
+        list(iter_dump(p))
+    assert ei.value.line == k + 1 and ei.value.snapshot == 1
