@@ -1,0 +1,58 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+description: Sweep configuration of the Cd(Fr, alpha_c) pipeline (SI units)
+type: object
+properties:
+  results: {type: string, description: output folder}
+  ranks: {type: integer, minimum: 1, maximum: 1024, description: MPI ranks per run}
+  gravity: {type: number, exclusiveMinimum: 0}
+  sweep:
+    type: object
+    properties:
+      Fr:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0.05, maximum: 20}
+        description: Froude numbers (0.05..20); cannon at and above fr_cannon_min, slow drag below
+      alpha_c:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0, maximum: 5}
+        description: adhesion ratio k3/k1 of the grain-grain contacts
+      obstacles:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+            screen: {type: string, enum: [r33, r44, r38, r48, c4, wide, tall]}
+            shape: {type: string, enum: [flat, disc, wedge, arc]}
+            width: {type: number, exclusiveMinimum: 0, maximum: 0.2}
+            height: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+            apex_deg: {type: number, minimum: 30, maximum: 180}
+            curvature: {type: number, minimum: 0, maximum: 1}
+          required: [name]
+      seeds:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+      fr_cannon_min: {type: number, exclusiveMinimum: 0}
+      cohesive_parameters:
+        oneOf: [{type: boolean}, {type: string, enum: [auto]}]
+      cohesive_E_divisor: {type: number, minimum: 1}
+    required: [Fr, alpha_c, obstacles]
+  samples: {type: object}
+  scene_defaults: {type: object}
+  reduction:
+    type: object
+    properties:
+      fit_ranges:
+        type: array
+        items: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2}
+      postproc:
+        type: object
+        properties:
+          dt_s: {type: number, exclusiveMinimum: 0}
+          reference_area: {type: string, enum: [min, max]}
+          width_correction: {type: boolean}
+required: [sweep]

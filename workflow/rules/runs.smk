@@ -1,0 +1,40 @@
+# One LIGGGHTS scene run per sweep point (cannon or slow drag, chosen by Fr).
+# The run folder keeps the deck, params.yaml, force.csv, dumps, the LIGGGHTS
+# log and provenance.json; a failed run fails here with LIGGGHTS' reason.
+rule scene_run:
+    input:
+        sample=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/sample.data",
+    output:
+        force=f"{RESULTS}/runs/{{run}}/force.csv",
+        provenance=f"{RESULTS}/runs/{{run}}/provenance.json",
+    params:
+        scene=lambda w: RUNS[w.run]["scene"],
+        overrides=lambda w: as_json(RUNS[w.run]["overrides"]),
+        outdir=lambda w: f"{RESULTS}/runs/{w.run}",
+    threads: RANKS
+    resources:
+        mpi="mpirun",
+        tasks=RANKS,
+    log:
+        f"{RESULTS}/logs/run_{{run}}.log",
+    shell:
+        "{PY} workflow/scripts/run_scene.py {params.scene} {params.outdir} --np {threads} "
+        "--sample {input.sample} --overrides {params.overrides} > {log} 2>&1"
+
+
+rule summarize_run:
+    input:
+        force=f"{RESULTS}/runs/{{run}}/force.csv",
+        provenance=f"{RESULTS}/runs/{{run}}/provenance.json",
+    output:
+        summary=f"{RESULTS}/runs/{{run}}/summary.json",
+        plot=f"{RESULTS}/plots/force_{{run}}.png",
+    params:
+        labels=lambda w: as_json(run_labels(w.run)),
+        reduction=as_json(config.get("reduction", {}).get("postproc", {})),
+        run_dir=lambda w: f"{RESULTS}/runs/{w.run}",
+    log:
+        f"{RESULTS}/logs/summary_{{run}}.log",
+    shell:
+        "{PY} workflow/scripts/summarize_run.py {params.run_dir} {output.summary} "
+        "--labels {params.labels} --reduction {params.reduction} --force-plot {output.plot} > {log} 2>&1"

@@ -1,0 +1,21 @@
+# Per-run summaries -> Cd table -> power-law fits -> Cd(Fr) plots.
+rule cd_table:
+    input:
+        expand(f"{RESULTS}/runs/{{run}}/summary.json", run=sorted(RUNS)),
+    output:
+        f"{RESULTS}/cd_table.csv",
+    shell:
+        "{PY} workflow/scripts/make_tables.py table {output} {input}"
+
+
+rule cd_fits:
+    input:
+        f"{RESULTS}/cd_table.csv",
+    output:
+        fits=f"{RESULTS}/cd_fits.csv",
+        plot=f"{RESULTS}/plots/cd_fr.png",
+    params:
+        ranges=as_json(config.get("reduction", {}).get("fit_ranges", [[0.16, 1.6], [1.6, 4.4], [4.8, 7.2], [7.6, 11.2]])),
+    shell:
+        "{PY} workflow/scripts/make_tables.py fits {output.fits} {input} --ranges {params.ranges} "
+        "--plot {output.plot}"

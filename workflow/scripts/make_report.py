@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""A short Markdown report of a sweep: the Cd(Fr) plot with its fits, the
+table, and each run's force history (with provenance).
+
+    make_report.py OUT.md --table cd_table.csv --fits cd_fits.csv --cd-plot cd_fr.png --force-plots ...
+"""
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+import pandas as pd
+
+
+def md_table(df: pd.DataFrame, cols: list[str], floatfmt: str = "{:.4g}") -> str:
+    cols = [c for c in cols if c in df.columns]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, r in df.iterrows():
+        cells = []
+        for c in cols:
+            v = r[c]
+            cells.append(floatfmt.format(v) if isinstance(v, float) and pd.notna(v) else str(v))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out", type=Path)
+    ap.add_argument("--table", type=Path, required=True)
+    ap.add_argument("--fits", type=Path, required=True)
+    ap.add_argument("--cd-plot", type=Path, required=True)
+    ap.add_argument("--force-plots", type=Path, nargs="*", default=[])
+    a = ap.parse_args(argv)
+    rel = lambda p: os.path.relpath(p, a.out.parent)
+    t = pd.read_csv(a.table)
+    f = pd.read_csv(a.fits)
+    ref = ", ".join(sorted(set(t["reference_area"].dropna().astype(str)))) or "n/a"
+    parts = [
+        "# Drag coefficient Cd(Fr, alpha_c)",
+        "",
+        f"{len(t)} runs; Cd = F_palier / (0.5 rho Phi U^2 S_o), reference area: {ref}; "
+        "Fr = U / sqrt(g h) at the influence length D_c upstream of the obstacle.",
+        "",
+        f"![Cd vs Fr]({rel(a.cd_plot)})",
+        "",
+        "## Power-law fits Cd = a Fr^-b",
+        "",
+        md_table(f, ["obstacle", "alpha_c", "Fr_lo", "Fr_hi", "n", "a", "a_lo", "a_hi", "b", "b_lo", "b_hi", "r2"]),
+        "",
+        "## Runs",
+        "",
+        md_table(t, ["run", "scene", "alpha_c", "Fr_target", "Fr", "Cd", "Cd_sem", "F_palier_N",
+                     "F_palier_sem_N", "U_m_s", "h_m", "Phi", "D_c_m", "wall_time_s",
+                     "particle_steps_per_s", "ranks"]),
+        "",
+        f"LIGGGHTS: {', '.join(sorted(set(t['liggghts_version'].dropna().astype(str))))}",
+        "",
+        "## Force histories (raw, smoothed, plateau)",
+        "",
+    ]
+    for p in a.force_plots:
+        parts += [f"### {p.stem.removeprefix('force_')}", "", f"![force]({rel(p)})", ""]
+    a.out.write_text("\n".join(parts))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

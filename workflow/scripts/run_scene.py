@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Render and run one scene (deposit, cannon, slow_drag, full_flume) into a
+run folder, then write ``provenance.json``: parameters, deck hash, LIGGGHTS
+version, ranks, wall time and particle-timesteps per second.
+
+    python workflow/scripts/run_scene.py SCENE OUTDIR --overrides JSON [--sample PATH] [--np N]
+
+A run that fails (LIGGGHTS error, lost atoms, NaN force) exits non-zero with
+the reason on stderr, so its Snakemake rule fails with it.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+
+from decks import LiggghtsError, liggghts_version  # noqa: E402
+from decks.materials import ParameterError  # noqa: E402
+from decks.render import deck_hash  # noqa: E402
+from decks.scenes import default_params, run_scene  # noqa: E402
+from sweep import deep_merge  # noqa: E402
+
+
+def throughput(log: str) -> dict:
+    """Grains, steps and particle-timesteps/s summed over the runs of a log."""
+    loops = re.findall(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", log, re.M)
+    if not loops:
+        return {}
+    t = sum(float(a) for a, *_ in loops)
+    pts = sum(int(s) * int(n) for _, _, s, n in loops)
+    return {"loop_time_s": t, "steps": sum(int(s) for _, _, s, _ in loops),
+            "particle_steps": pts, "particle_steps_per_s": pts / t if t > 0 else math.nan}
+
+
+def check_force_series(path: Path) -> None:
+    if not path.exists():
+        return
+    import numpy as np
+    import pandas as pd
+    f = pd.read_csv(path)
+    if not np.isfinite(f.select_dtypes("number").to_numpy()).all():
+        raise RuntimeError(f"{path}: NaN or infinite force (the run blew up)")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("scene")
+    ap.add_argument("outdir", type=Path)
+    ap.add_argument("--overrides", default="{}", help="JSON deep-merged over the scene defaults")
+    ap.add_argument("--sample", type=Path, help="deposit sample file (cannon, slow_drag)")
+    ap.add_argument("--np", type=int, default=1, help="MPI ranks")
+    args = ap.parse_args(argv)
+    params = deep_merge(default_params(args.scene), json.loads(args.overrides))
+    if args.sample:
+        params["sample"] = str(args.sample.resolve())
+    t0 = time.time()
+    try:
+        res = run_scene(args.scene, params, args.outdir, np=args.np)
+        check_force_series(args.outdir / "force.csv")
+    except (LiggghtsError, ParameterError, RuntimeError, KeyError, ValueError) as exc:
+        print(f"run_scene {args.scene} {args.outdir}: {exc}", file=sys.stderr)
+        return 1
+    deck = (args.outdir / "in.deck").read_text()
+    prov = {"scene": args.scene, "ranks": args.np, "wall_time_s": time.time() - t0,
+            "deck_sha256": deck_hash(deck), "liggghts_version": liggghts_version(),
+            "plugin_version": (ROOT / "contact_models" / "VERSION").read_text().strip(),
+            **throughput(res.log), "overrides": json.loads(args.overrides)}
+    (args.outdir / "provenance.json").write_text(json.dumps(prov, indent=1))
+    print(f"{args.scene} {args.outdir}: {prov.get('steps')} steps in {prov['wall_time_s']:.1f} s, "
+          f"{prov.get('particle_steps_per_s', float('nan')) / 1e6:.2f} M particle-steps/s on {args.np} ranks")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

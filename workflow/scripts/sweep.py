@@ -1,0 +1,104 @@
+"""The sweep as data: config -> deposit samples and scene runs (pure functions).
+
+A run is one LIGGGHTS scene run: the granular cannon for Fr >= fr_cannon_min
+(about 1.6 in the study), slow drag below.  Fr sets the speed through
+V = Fr sqrt(g h), h the injected thickness h_i (cannon) or the bed thickness
+(slow drag).  Runs that can share a deposit sample (same deposit parameters
+and seed) share it.  SI units.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+
+
+def deep_merge(base: dict, override: dict | None) -> dict:
+    """``base`` updated recursively with ``override`` (a new dict)."""
+    out = copy.deepcopy(base)
+    for k, v in (override or {}).items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def method_for_froude(fr: float, fr_cannon_min: float) -> str:
+    """cannon at and above the study's lower bound, slow drag below."""
+    return "cannon" if fr >= fr_cannon_min else "slow_drag"
+
+
+def speed_for_froude(fr: float, thickness_m: float, g_m_s2: float) -> float:
+    """V = Fr sqrt(g h) in m/s."""
+    return fr * math.sqrt(g_m_s2 * thickness_m)
+
+
+def tag(v: float) -> str:
+    """A number as a file-name-safe tag: 0.5 -> 0p5."""
+    return f"{v:g}".replace(".", "p").replace("-", "m")
+
+
+def short_hash(obj) -> str:
+    return hashlib.sha256(json.dumps(obj, sort_keys=True).encode()).hexdigest()[:8]
+
+
+def scene_overrides(config: dict, scene: str) -> dict:
+    """The config's overrides of ``scene`` (common ones first)."""
+    sd = config.get("scene_defaults", {}) or {}
+    return deep_merge(sd.get("common", {}) or {}, sd.get(scene, {}) or {})
+
+
+def deposit_overrides(config: dict, method: str, seed: int) -> dict:
+    """Deposit parameters for the samples of ``method`` (cannon: wall layer
+    trimmed; slow drag: the 45 x 20 cm mould, walls kept)."""
+    ov = scene_overrides(config, "deposit")
+    ov = deep_merge(ov, (config.get("samples", {}) or {}).get(method, {}) or {})
+    ov["seed"] = int(seed)
+    return ov
+
+
+def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
+    """(samples, runs) of the sweep.
+
+    ``samples[sid] = {"overrides": ...}`` (deposit scene);
+    ``runs[rid] = {"scene", "sample", "Fr", "alpha_c", "obstacle", "seed",
+    "speed_m_s", "overrides"}``.  ``thickness_of(scene, overrides)`` gives the
+    thickness h (m) that sets the speed (the deck defaults otherwise).
+    """
+    sw = config["sweep"]
+    g = float(config.get("gravity", 9.81))
+    fr_min = float(sw.get("fr_cannon_min", 1.6))
+    cohesive = sw.get("cohesive_parameters", "auto")
+    if cohesive == "auto":
+        cohesive = any(a > 0 for a in sw["alpha_c"])
+    samples, runs = {}, {}
+    for obstacle in sw["obstacles"]:
+        for alpha in sw["alpha_c"]:
+            for fr in sw["Fr"]:
+                for seed in sw.get("seeds", [1]):
+                    method = method_for_froude(fr, fr_min)
+                    dep = deposit_overrides(config, method, seed)
+                    sid = f"{method}_s{seed}_{short_hash(dep)}"
+                    samples[sid] = {"method": method, "seed": seed, "overrides": dep}
+                    ov = scene_overrides(config, method)
+                    ov = deep_merge(ov, {"obstacle": {k: v for k, v in obstacle.items() if k != "name"}})
+                    h = thickness_of(method, ov) if thickness_of else (
+                        ov.get("cannon", {}).get("h_i", 0.04) if method == "cannon"
+                        else dep.get("sample", {}).get("thickness", 0.05))
+                    speed = speed_for_froude(fr, h, g)
+                    key = "cannon" if method == "cannon" else "drag"
+                    field = "V_i" if method == "cannon" else "speed"
+                    ov = deep_merge(ov, {key: {field: speed}, "seed": int(seed)})
+                    if cohesive:
+                        ov = deep_merge(ov, {"materials": {
+                            "E_n_divided_by": float(sw.get("cohesive_E_divisor", 10.0)),
+                            "pairs": {"grain-grain": {"alpha_c": float(alpha)}}}})
+                    elif alpha:
+                        ov = deep_merge(ov, {"materials": {"pairs": {"grain-grain": {"alpha_c": float(alpha)}}}})
+                    rid = f"{method}_{obstacle['name']}_a{tag(alpha)}_Fr{tag(fr)}_s{seed}"
+                    runs[rid] = {"scene": method, "sample": sid, "Fr": float(fr), "alpha_c": float(alpha),
+                                 "obstacle": obstacle["name"], "seed": int(seed), "speed_m_s": speed,
+                                 "thickness_m": h, "overrides": ov}
+    return samples, runs
