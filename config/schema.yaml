@@ -5,6 +5,7 @@ properties:
   results: {type: string, description: output folder}
   ranks: {type: integer, minimum: 1, maximum: 1024, description: MPI ranks per run}
   gravity: {type: number, exclusiveMinimum: 0}
+  mpi_launcher: {type: string, enum: [mpirun, srun]}
   sweep:
     type: object
     properties:

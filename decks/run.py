@@ -36,11 +36,17 @@ def mpi_env(env: dict | None = None) -> dict:
     return env
 
 
-def command(deck: Path, np: int = 1, mpirun: str = "mpirun") -> list[str]:
+def command(deck: Path, np: int = 1, mpirun: str | None = None) -> list[str]:
+    """The command line of a run: bin/liggghts, under ``mpirun`` (Open MPI,
+    the default; env LIGGGHTS_MPI_LAUNCHER) or ``srun`` when np > 1."""
     base = [str(LAUNCHER), "-in", str(deck), "-echo", "none", "-log", "log.liggghts"]
     if np <= 1:
         return base
-    return [shutil.which(mpirun) or mpirun, "-np", str(np), "--oversubscribe", "--bind-to", "none", *base]
+    mpirun = mpirun or os.environ.get("LIGGGHTS_MPI_LAUNCHER", "mpirun")
+    exe = shutil.which(mpirun) or mpirun
+    if os.path.basename(mpirun) == "srun":
+        return [exe, "-n", str(np), *base]
+    return [exe, "-np", str(np), "--oversubscribe", "--bind-to", "none", *base]
 
 
 _loop_re = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs", re.M)
@@ -48,7 +54,7 @@ _err_re = re.compile(r"^(ERROR.*)$", re.M)
 
 
 def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float | None = None,
-             deck_name: str = "in.deck") -> RunResult:
+             deck_name: str = "in.deck", mpirun: str | None = None) -> RunResult:
     """Write ``deck_text`` to ``workdir/deck_name`` and run it there.
 
     Raises :class:`LiggghtsError` with LIGGGHTS' ERROR line when the run fails.
@@ -57,7 +63,7 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
     workdir.mkdir(parents=True, exist_ok=True)
     deck = workdir / deck_name
     deck.write_text(deck_text)
-    proc = subprocess.run(command(deck, np), cwd=workdir, env=mpi_env(), capture_output=True,
+    proc = subprocess.run(command(deck, np, mpirun), cwd=workdir, env=mpi_env(), capture_output=True,
                           text=True, timeout=timeout_s)
     out = proc.stdout + proc.stderr
     (workdir / "stdout.txt").write_text(out)

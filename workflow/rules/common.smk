@@ -9,6 +9,7 @@ import sweep  # noqa: E402
 
 RESULTS = config.get("results", "results")
 RANKS = int(config.get("ranks", 2))
+MPI_LAUNCHER = config.get("mpi_launcher", "mpirun")   # or srun on SLURM
 SAMPLES, RUNS = sweep.expand(config)
 PY = sys.executable
 

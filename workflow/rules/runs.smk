@@ -18,7 +18,7 @@ rule scene_run:
     log:
         f"{RESULTS}/logs/run_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/run_scene.py {params.scene} {params.outdir} --np {threads} "
+        "LIGGGHTS_MPI_LAUNCHER={MPI_LAUNCHER} {PY} workflow/scripts/run_scene.py {params.scene} {params.outdir} --np {threads} "
         "--sample {input.sample} --overrides {params.overrides} > {log} 2>&1"
 
 

@@ -14,5 +14,5 @@ rule sample:
     log:
         f"{RESULTS}/logs/sample_{{sample}}.log",
     shell:
-        "{PY} workflow/scripts/run_scene.py deposit {params.outdir} --np {threads} "
+        "LIGGGHTS_MPI_LAUNCHER={MPI_LAUNCHER} {PY} workflow/scripts/run_scene.py deposit {params.outdir} --np {threads} "
         "--overrides {params.overrides} > {log} 2>&1"

@@ -129,6 +129,19 @@ def vm_hwm_mb() -> float:
     return float("nan")
 
 
+def read_child(run_dir: str) -> None:
+    """Stream the particle dumps without reducing them (reader cost alone)."""
+    from postproc.dumpio import find_dump_files, iter_dump_series
+    t0 = time.perf_counter()
+    n = 0
+    for snap in iter_dump_series(find_dump_files(os.path.join(run_dir, "dump"), "particles")):
+        n += 1
+    wall = time.perf_counter() - t0
+    print(json.dumps({"n_snapshots": n, "wall_s": wall, "s_per_snapshot": wall / n,
+                      "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                      "vm_hwm_MB": vm_hwm_mb()}))
+
+
 def reduce_child(run_dir: str, max_files: int | None) -> None:
     """Run reduce_run (optionally on the first max_files dumps) and print JSON stats."""
     import glob
@@ -169,7 +182,11 @@ def main(argv=None) -> int:
     ap.add_argument("--reduce", metavar="RUN_DIR", help=argparse.SUPPRESS)
     ap.add_argument("--max-files", type=int, default=None, help=argparse.SUPPRESS)
     ap.add_argument("--generate", metavar="RUN_DIR", help=argparse.SUPPRESS)
+    ap.add_argument("--read", metavar="RUN_DIR", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.read:
+        read_child(args.read)
+        return 0
     if args.reduce:
         reduce_child(args.reduce, args.max_files)
         return 0
@@ -204,6 +221,12 @@ def main(argv=None) -> int:
                   f"peak RSS {r['peak_rss_MB']:.0f} MB by getrusage "
                   f"(VmHWM {r['vm_hwm_MB']:.0f} MB; after imports "
                   f"{r['rss_after_imports_MB']:.0f} MB)", flush=True)
+        out = subprocess.run([sys.executable, os.path.abspath(__file__), "--read", run],
+                             capture_output=True, text=True, check=True)
+        rr = json.loads(out.stdout.strip().splitlines()[-1])
+        print(f"{'read only':12s}: {rr['n_snapshots']:4d} snapshots, {rr['wall_s']:7.1f} s, "
+              f"{rr['s_per_snapshot']:.3f} s/snapshot, peak RSS {rr['peak_rss_MB']:.0f} MB",
+              flush=True)
         r = results["full series"]
         print(f"summary: F_palier = {r['F_palier_N']:.3f} N, D_c = {r['D_c_m']}, "
               f"h = {r['h_m']}, U = {r['U_m_s']}, Phi = {r['Phi']}, Fr = {r['Fr']}, Cd = {r['Cd']}")

@@ -1,0 +1,83 @@
+"""The Snakemake pipeline's DAG and the sweep expansion (no LIGGGHTS runs)."""
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+
+import sweep  # noqa: E402
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def dry_run(*args, cwd=ROOT):
+    p = subprocess.run([*SNAKEMAKE, "-n", "--cores", "2", *args], cwd=cwd, capture_output=True, text=True)
+    return p.returncode, p.stdout + p.stderr
+
+
+def job_counts(text: str) -> dict:
+    block = text.split("Job stats:")[1]
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
+
+
+def test_full_config_dag_has_every_run():
+    rc, out = dry_run("--configfile", "config/full.yaml")
+    assert rc == 0, out
+    cfg = yaml.safe_load((ROOT / "config" / "full.yaml").read_text())
+    sw = cfg["sweep"]
+    n_runs = len(sw["Fr"]) * len(sw["alpha_c"]) * len(sw["obstacles"]) * len(sw["seeds"])
+    counts = job_counts(out)
+    assert counts["scene_run"] == n_runs == 208
+    assert counts["summarize_run"] == n_runs
+    # samples shared: one per method (cannon, slow drag) and seed
+    assert counts["sample"] == 2 * len(sw["seeds"])
+    assert counts["cd_table"] == counts["cd_fits"] == counts["report"] == 1
+
+
+def test_default_config_is_a_real_sweep():
+    rc, out = dry_run()
+    assert rc == 0, out
+    counts = job_counts(out)
+    assert counts["scene_run"] >= 6          # >= 3 Fr x alpha_c {0, 1}
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    assert {0.0, 1.0} <= set(cfg["sweep"]["alpha_c"]) and len(cfg["sweep"]["Fr"]) >= 3
+
+
+@pytest.mark.parametrize("bad,message", [
+    ({"sweep": {"Fr": [-1.0], "alpha_c": [0], "obstacles": [{"name": "r44"}]}}, "-1.0 is less than the minimum"),
+    ({"sweep": {"Fr": [2.0], "alpha_c": [-0.5], "obstacles": [{"name": "r44"}]}}, "-0.5 is less than the minimum"),
+    ({"sweep": {"Fr": [2.0], "alpha_c": [0], "obstacles": [{"name": "r44", "screen": "r99"}]}}, "'r99' is not one of"),
+    ({"ranks": 0}, "0 is less than the minimum of 1"),
+    ({"reduction": {"postproc": {"reference_area": "mean"}}}, "'mean' is not one of ['min', 'max']"),
+])
+def test_bad_config_is_rejected_before_anything_runs(tmp_path, bad, message):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(yaml.safe_dump(bad))
+    rc, out = dry_run("--configfile", str(cfg))
+    assert rc != 0
+    assert message in out
+
+
+def test_sweep_speed_and_method_from_froude():
+    cfg = {"gravity": 9.81, "sweep": {"Fr": [1.0, 4.8], "alpha_c": [0.0, 0.5],
+                                      "obstacles": [{"name": "r44", "screen": "r44"}], "seeds": [1]},
+           "samples": {"slow_drag": {"sample": {"thickness": 0.05}}}}
+    samples, runs = sweep.expand(cfg)
+    assert len(runs) == 4 and len(samples) == 2
+    cannon = runs["cannon_r44_a0p5_Fr4p8_s1"]
+    assert cannon["scene"] == "cannon"
+    assert cannon["overrides"]["cannon"]["V_i"] == pytest.approx(4.8 * math.sqrt(9.81 * 0.04))
+    # both alpha values get the cohesive-run stiffness, only the adhesion differs
+    assert cannon["overrides"]["materials"]["E_n_divided_by"] == 10.0
+    assert runs["cannon_r44_a0_Fr4p8_s1"]["overrides"]["materials"]["E_n_divided_by"] == 10.0
+    drag = runs["slow_drag_r44_a0_Fr1_s1"]
+    assert drag["scene"] == "slow_drag"
+    assert drag["overrides"]["drag"]["speed"] == pytest.approx(1.0 * math.sqrt(9.81 * 0.05))
+    # runs of one method and seed share the sample
+    assert {r["sample"] for r in runs.values() if r["scene"] == "cannon"} == {cannon["sample"]}
