@@ -211,11 +211,9 @@ class _LineReader:
         try:
             lines = list(islice(self.fh, n))
         except EOFError as exc:
+            # A gzip member cut inside a data block: the snapshot is incomplete.
             self.eof_error = str(exc)
-            lines = []
-            # islice lost the lines read before the error; nothing sensible can be
-            # recovered from a gzip member cut mid-block, so report it as truncated.
-            raise _Truncated(f"compressed stream ends early ({exc})")
+            raise _Truncated(f"compressed stream ends early ({exc})") from None
         self.lineno += len(lines)
         return lines
 

@@ -42,7 +42,9 @@ Optional:
   residence time are the grains within this distance upstream of the face);
   ``contact_columns``: a mapping of the contact dump columns to ``id1``,
   ``id2`` and optionally ``state`` (e.g. ``{id1: "c_pl[7]", id2: "c_pl[8]",
-  state: "c_pl[13]"}``); without it, contact files are not reduced.
+  state: "c_pl[13]"}``); without it, contact files are not reduced;
+  ``ncontact_column`` ["c_ncontact"]: the per-grain contact count column of
+  the particle dumps (``compute contact/atom``), for the coordination number.
 
 Measurement choices (scenes.md section 6 and docstrings of the functions used):
 the centre volume (dx = dz = 4 cm at z = obstacle.z_centre, full wall height)
@@ -148,6 +150,7 @@ class RunConfig:
         self.n_instants = int(pp.get("dead_zone_instants", 10))
         self.dead_zone_extent = float(pp.get("dead_zone_extent", 0.15))
         self.contact_columns = pp.get("contact_columns")
+        self.ncontact_column = pp.get("ncontact_column", "c_ncontact")
 
     def as_dict(self) -> dict:
         d = {k: v for k, v in self.__dict__.items()}
@@ -172,7 +175,8 @@ def _snapshots_in_window(files, t0, t1, timestep, required, margin_s):
                 continue
         for snap in iter_dump(f, required=required):
             t = snap.time_s(timestep)
-            if t0 <= t <= t1:
+            # 1 ns guard: step * timestep round-off must not drop a snapshot at an edge
+            if t0 - 1e-9 <= t <= t1 + 1e-9:
                 yield t, snap
 
 
@@ -261,7 +265,8 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         near = (pos[:, 0] >= xmin - margin) & (pos[:, 0] < xmax + margin)
         cstrip = near & (pos[:, 2] >= zlo_c - margin) & (pos[:, 2] < zhi_c + margin)
         cpos, cvel, crad = pos[cstrip], vel[cstrip], rad[cstrip]
-        ncont = snap["c_ncontact"][cstrip] if "c_ncontact" in snap else None
+        ncont = (snap[cfg.ncontact_column][cstrip] if cfg.ncontact_column in snap
+                 else None)
         for k, v in enumerate(vols):
             h = flow_thickness(cpos, crad, v, base_y=cfg.base_y, surface=cfg.surface)
             if np.isfinite(h):

@@ -174,7 +174,7 @@ def reduce_child(run_dir: str, max_files: int | None) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--size-gb", type=float, default=1.0, help="dump series size (GB, 1e9 B)")
+    ap.add_argument("--size-gb", type=float, default=1.0, help="dump series size as text (GB, 1e9 B; with --gzip the files on disk are smaller)")
     ap.add_argument("--grains", type=int, default=140_000, help="grains per snapshot")
     ap.add_argument("--gzip", action="store_true", help="write .txt.gz dumps")
     ap.add_argument("--tmp", default="/tmp", help="parent folder of the run folder")
