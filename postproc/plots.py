@@ -54,9 +54,9 @@ def plot_profiles(profiles: dict, out_path, h_m: Optional[float] = None,
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 4), sharey=True)
     y = np.asarray(profiles["y_m"], dtype=float) * 100
     uc = np.asarray(profiles["u_centre_m_s"], dtype=float)
-    a1.plot(uc, y, ".-", label="centre")
+    a1.plot(uc, y, "o", mfc="none", label="centre")
     if "u_wall_m_s" in profiles:
-        a1.plot(np.asarray(profiles["u_wall_m_s"], dtype=float), y, ".-", label="wall")
+        a1.plot(np.asarray(profiles["u_wall_m_s"], dtype=float), y, "x", label="wall")
     a1.set_xlabel("u_x (m/s)")
     a1.set_ylabel("y (cm)")
     a1.legend(fontsize=8)
