@@ -1,0 +1,126 @@
+# Defaults of the study's scenes (../shared/reference/parameters.yaml), SI units.
+# decks.scenes.default_params(scene) = deep merge of `common` and `<scene>`.
+# Keys marked "derived" are computed at render time and written to params.yaml.
+
+common:
+  seed: 20090101
+  gravity: 9.81
+  grain:
+    mean_radius: 2.466e-3     # bead type B
+    radius_spread: 0.02       # uniform within +-2 %
+    density: 2500.0
+  # element parameters: k_n = E_n R, k_s = nu k_n; pair parameters (walton laws)
+  materials:
+    grain:    {E_n: 1.0e7,    nu: 0.21}
+    wall:     {E_n: 3.5714e5, nu: 0.31}   # PVC base / side walls, mould walls, gate
+    obstacle: {E_n: 1.0e7,    nu: 0.34}
+    pairs:
+      grain-grain:    {e_n: 0.5, friction_deg: 30.0, alpha_c: 0.0}
+      grain-wall:     {e_n: 0.5, friction_deg: 19.0}   # README: wall 19 deg
+      grain-obstacle: {e_n: 0.5, friction_deg: 18.0}   # README: obstacle 18 deg
+    E_n_divided_by: 1.0            # 10 for the cohesive runs (parameters.yaml cohesive_runs)
+    critical_time_step_factor: 0.5 # the plugin stops LIGGGHTS above this x dt_crit
+  time_step_fraction: 0.25         # dt = fraction x dt_crit (about 1e-5 s for the reference grains)
+  time_step: null                  # or an explicit step (s), checked against the safe step
+  neighbor_skin: 1.0e-3            # m (about 0.2 grain diameter)
+  output:
+    force_every: 10                # steps between force.csv lines
+    dump_every_s: 0.01             # per-grain dumps, s (0: none)
+    contacts_every_s: 0.0          # contact dumps, s (0: none)
+    thermo_every: 1000             # steps
+
+deposit:
+  scene: deposit
+  # the sample wanted after the wall layer is removed; the mould is derived:
+  # mould = sample + 2 (trim - R_max) on every trimmed wall
+  sample: {length: 0.50, width: 0.20, thickness: 0.045}
+  trim: 0.0074                     # grains whose centre is closer than this to a mould side wall are removed (1.5 d)
+  trim_walls: [x_lo, x_hi, z_lo, z_hi]   # [] keeps the wall layer (slow-drag bed)
+  fill:
+    solid_fraction_expected: 0.60  # sizes the grain count: N = Phi L W h / V_grain
+    lattice_gap: 0.10              # initial cubic lattice spacing = 2 R_max (1 + gap)
+    initial_speed: 1.0             # m/s downward (the study's help to the deposit)
+  rest:
+    ke_per_mass: 1.0e-5            # J/kg: stop when the kinetic energy per unit mass is below
+    min_time: 0.05                 # s, not checked before
+    check_every_s: 0.005           # s
+    max_time: 2.0                  # s: error if not at rest by then
+  output:
+    dump_every_s: 0.0
+
+cannon:
+  scene: cannon
+  sample: null                     # path to a deposit's sample.data (required)
+  flume: {inclination_deg: 43.0, width: 0.20}
+  obstacle:
+    screen: r44                    # r33 r44 r38 r48 c4 wide tall, or null and give shape/width/height
+    shape: flat                    # flat | disc | wedge | arc
+    width: 0.04
+    height: 0.04
+    depth: 0.01                    # length of the block behind the face (m)
+    elevation: 0.0
+    apex_deg: 90.0                 # wedge
+    curvature: 0.5                 # arc: (width/2)/R_c in [0, 1]
+    n_facets: 8                    # arc
+    z_centre: null                 # derived: flume.width / 2
+  cannon:
+    V_i: 3.0
+    h_i: 0.04
+    Phi_i: 0.5
+    D_tir: 0.15
+    feed_length: 1.0               # m of sample fed (tiled from the deposit sample)
+    duration: null                 # s; derived: feed_length / V_i + tail
+    tail: 0.05                     # s after the last grain leaves the feeding zone
+    pass_margin: 0.03              # m behind the obstacle's rear: grains beyond are deleted
+    roi_height: 0.25               # m: grains above are deleted
+    upstream_margin: 0.02          # m behind the sample's back
+  output:
+    dump_every_s: 0.01
+
+slow_drag:
+  scene: slow_drag
+  sample: null                     # path to a deposit's sample.data (required; deposit with trim_walls [])
+  mould: {length: 0.45, width: 0.20}
+  obstacle:
+    screen: r44
+    shape: flat
+    width: 0.04
+    height: 0.04
+    depth: 0.01
+    elevation: 0.0
+    z_centre: null
+  drag:
+    speed: 0.5                     # m/s, constant, toward -X (grains flow toward +X in the obstacle frame)
+    start_gap: 0.05                # m between the far wall (x = L) and the obstacle's rear at t = 0
+    end_gap: 0.05                  # m between the obstacle face and the wall x = 0 at the end
+  output:
+    dump_every_s: 0.02
+
+full_flume:
+  scene: full_flume
+  flume: {inclination_deg: 43.0, length: 2.0, width: 0.20, wall_height: 0.15, flow_zone_length: 1.0}
+  reservoir: {length: 1.0, height_upper: 0.10, height_at_gate: 0.05}
+  fill:
+    mass_target: 22.0              # kg (information: the fill is the reservoir volume after excess removal)
+    fill_factor: 1.35              # lattice column height / reservoir height
+    lattice_gap: 0.10
+    initial_speed: 1.0             # m/s toward the base
+  rest:
+    ke_per_mass: 1.0e-4
+    min_time: 0.05
+    check_every_s: 0.005
+    max_time: 2.0
+  obstacle:
+    screen: r44
+    shape: flat
+    width: 0.04
+    height: 0.04
+    depth: 0.01
+    elevation: 0.0
+    z_centre: null
+    end_gap: 0.0                   # m between the obstacle's rear and the flume's lower end
+  flow:
+    duration: 2.0                  # s after the gate is removed
+    roi_height: 0.25
+  output:
+    dump_every_s: 0.05
