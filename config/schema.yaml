@@ -56,4 +56,5 @@ properties:
           dt_s: {type: number, exclusiveMinimum: 0}
           reference_area: {type: string, enum: [min, max]}
           width_correction: {type: boolean}
+          flow_values: {type: string, enum: [imposed, measured], description: 'Fr, Cd of the imposed flow (cannon injection, slow-drag speed) or of the flow measured at D_c'}
 required: [sweep]

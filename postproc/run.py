@@ -120,7 +120,7 @@ class RunConfig:
         self.z_centre = float(_get(p, "obstacle.z_centre"))
         g = _get(p, "gravity")
         self.g = float(np.linalg.norm(np.atleast_1d(np.asarray(g, dtype=float))))
-        self.timestep = _get(p, "timestep", None)
+        self.timestep = _get(p, "timestep", None) or _get(p, "time_step", None)  # decks write time_step
         self.timestep = None if self.timestep is None else float(self.timestep)
         self.width = float(_get(p, "flume.width", 0.20))
         self.wall_height = float(_get(p, "flume.wall_height", 0.15))

@@ -16,10 +16,45 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
+from postproc.dimensionless import drag_coefficient, froude, reference_area  # noqa: E402
 from postproc.dumpio import read_force_series  # noqa: E402
 from postproc.forces import moving_average_centered  # noqa: E402
 from postproc.plots import plot_force_history  # noqa: E402
 from postproc.run import load_params, reduce_run  # noqa: E402
+
+
+def imposed_flow(params: dict) -> dict | None:
+    """U (m/s), h (m), Phi of the flow the scene imposes: the cannon's
+    injection (V_i, h_i, Phi_i: the study sets Fr through V_i) or the slow
+    drag's obstacle speed through the bed (thickness and solid fraction of
+    the bed)."""
+    scene = params.get("scene")
+    if scene == "cannon":
+        c = params["cannon"]
+        return {"U_m_s": float(c["V_i"]), "h_m": float(c["h_i"]), "Phi": float(c["Phi_i"]),
+                "source": "cannon injection (V_i, h_i, Phi_i)"}
+    if scene == "slow_drag":
+        bed = params.get("derived", {}).get("bed", {})
+        if not bed:
+            return None
+        return {"U_m_s": float(params["drag"]["speed"]), "h_m": float(bed["thickness"]),
+                "Phi": float(bed["solid_fraction"]), "source": "slow drag (obstacle speed, bed)"}
+    return None
+
+
+def imposed_values(summary: dict, params: dict, flow: dict) -> dict:
+    """Fr and Cd from the imposed flow, with the same reference-area rule."""
+    pp = params.get("postproc", {})
+    o = params["obstacle"]
+    area = reference_area(float(o["width"]), float(o["height"]), flow["h_m"],
+                          pp.get("reference_area", "min"), bool(pp.get("width_correction", False)),
+                          float(params["grain"]["mean_radius"]))
+    g = float(params.get("gravity", 9.81))
+    F = summary.get("F_palier_N")
+    return {**flow, "Fr": froude(flow["U_m_s"], flow["h_m"], g),
+            "Cd": drag_coefficient(F, float(params["grain"]["density"]), flow["Phi"], flow["U_m_s"],
+                                   area["S_o_m2"]) if F else None,
+            "reference_area": area}
 
 
 def main(argv=None) -> int:
@@ -32,7 +67,21 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     params = load_params(args.run_dir)
     params.setdefault("postproc", {}).update(json.loads(args.reduction))
+    if params.get("scene") == "cannon":
+        # the cannon injects the flow at D_tir: measure there (the study's D_c)
+        params["postproc"].setdefault("D_c", float(params["cannon"]["D_tir"]))
     summary = reduce_run(args.run_dir, params)
+    # Fr and Cd of the table: of the imposed flow (cannon injection, slow-drag
+    # speed; the study's convention) or of the flow measured at D_c
+    flow = imposed_flow(params)
+    if flow is not None:
+        summary["imposed"] = imposed_values(summary, params, flow)
+    basis = params["postproc"].get("flow_values", "imposed")
+    summary["measured"] = {k: summary.get(k) for k in ("Fr", "Cd", "U_m_s", "h_m", "Phi", "reference_area")}
+    if basis == "imposed" and flow is not None:
+        for k in ("Fr", "Cd", "U_m_s", "h_m", "Phi", "reference_area"):
+            summary[k] = summary["imposed"][k]
+    summary["flow_values"] = basis if flow is not None else "measured"
     prov_path = args.run_dir / "provenance.json"
     prov = json.loads(prov_path.read_text()) if prov_path.exists() else {}
     out = {**json.loads(args.labels), **summary, "provenance": prov}
