@@ -11,9 +11,9 @@ common:
     density: 2500.0
   # element parameters: k_n = E_n R, k_s = nu k_n; pair parameters (walton laws)
   materials:
-    grain:    {E_n: 1.0e7,    nu: 0.21}
-    wall:     {E_n: 3.5714e5, nu: 0.31}   # PVC base / side walls, mould walls, gate
-    obstacle: {E_n: 1.0e7,    nu: 0.34}
+    grain:    {E_n: 1.0e+7,    nu: 0.21}
+    wall:     {E_n: 3.5714e+5, nu: 0.31}   # PVC base / side walls, mould walls, gate
+    obstacle: {E_n: 1.0e+7,    nu: 0.34}
     pairs:
       grain-grain:    {e_n: 0.5, friction_deg: 30.0, alpha_c: 0.0}
       grain-wall:     {e_n: 0.5, friction_deg: 19.0}   # README: wall 19 deg
@@ -102,8 +102,8 @@ full_flume:
   reservoir: {length: 1.0, height_upper: 0.10, height_at_gate: 0.05}
   fill:
     mass_target: 22.0              # kg (information: the fill is the reservoir volume after excess removal)
-    fill_factor: 1.35              # lattice column height / reservoir height
-    lattice_gap: 0.10
+    fill_factor: 1.8               # lattice column height / reservoir height (lattice Phi ~0.42)
+    lattice_gap: 0.05
     initial_speed: 1.0             # m/s toward the base
   rest:
     ke_per_mass: 1.0e-4

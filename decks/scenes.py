@@ -946,10 +946,15 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     if scene == "deposit":
         _after_deposit(p, outdir)
     if scene == "full_flume":
-        s = read_sample(outdir / "fill.data")
-        desc = {"n_grains": int(len(s["radius"])),
-                "mass": float((4.0 / 3.0 * np.pi * s["radius"] ** 3 * s["density"]).sum()),
-                "reservoir_volume": float(p["reservoir"]["volume"])}
-        desc["solid_fraction"] = desc["mass"] / (float(p["grain"]["density"]) * desc["reservoir_volume"])
-        (outdir / "fill.yaml").write_text(yaml.safe_dump(desc, sort_keys=False))
+        _after_fill(p, outdir)
     return res
+
+
+def _after_fill(p: dict, outdir: Path) -> dict:
+    s = read_sample(outdir / "fill.data")
+    desc = {"n_grains": int(len(s["radius"])),
+            "mass": float((4.0 / 3.0 * np.pi * s["radius"] ** 3 * s["density"]).sum()),
+            "reservoir_volume": float(p["reservoir"]["volume"])}
+    desc["solid_fraction"] = desc["mass"] / (float(p["grain"]["density"]) * desc["reservoir_volume"])
+    (outdir / "fill.yaml").write_text(yaml.safe_dump(desc, sort_keys=False))
+    return desc

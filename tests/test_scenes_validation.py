@@ -1,0 +1,155 @@
+"""Parameter validation and rendering of the scene decks (no LIGGGHTS run)."""
+import numpy as np
+import pytest
+import yaml
+
+from decks import scenes
+from decks.materials import ParameterError
+
+
+def _lattice_sample(path, L=0.12, W=0.10, h=0.045, r=2.466e-3):
+    a = 2.0 * r          # simple cubic, touching: Phi = pi/6
+    xs = np.arange(r, L - r + 1e-9, a)
+    ys = np.arange(r, h - r + 1e-9, a)
+    zs = np.arange(r, W - r + 1e-9, a)
+    X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
+    pos = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
+    n = len(pos)
+    scenes.write_atoms_data(path, np.full(n, r), 2500.0, pos, [[0, L], [0, h], [0, W]])
+    return path
+
+
+@pytest.fixture(scope="module")
+def sample(tmp_path_factory):
+    return str(_lattice_sample(tmp_path_factory.mktemp("s") / "sample.data"))
+
+
+def _cannon(sample, **over):
+    p = {"sample": sample, "flume": {"width": 0.10}, "cannon": {"feed_length": 0.2, "h_i": 0.03}}
+    return scenes.merge(p, over)
+
+
+def test_defaults_are_the_study_values():
+    p = scenes.default_params("cannon")
+    assert p["grain"]["mean_radius"] == 2.466e-3 and p["grain"]["radius_spread"] == 0.02
+    assert p["materials"]["pairs"]["grain-wall"]["friction_deg"] == 19
+    assert p["materials"]["pairs"]["grain-obstacle"]["friction_deg"] == 18
+    assert p["materials"]["wall"]["E_n"] == 3.5714e5
+    c = p["cannon"]
+    assert (c["V_i"], c["h_i"], c["Phi_i"], c["D_tir"]) == (3.0, 0.04, 0.5, 0.15)
+    ts = scenes.scene_time_step(p)
+    assert 0.8e-5 < ts["time_step"] < 1.2e-5          # about the study's 1e-5 s
+    assert ts["time_step"] == pytest.approx(0.25 * ts["dt_crit"])
+
+
+@pytest.mark.parametrize("over,name", [
+    ({"cannon": {"V_i": 0.0}}, "cannon.V_i"),
+    ({"cannon": {"V_i": -3.0}}, "cannon.V_i"),
+    ({"cannon": {"h_i": None}}, "cannon.h_i"),
+    ({"obstacle": {"screen": None, "width": -0.04}}, "obstacle.width"),
+    ({"obstacle": {"screen": None, "width": 0.12}}, "obstacle.width"),
+    ({"obstacle": {"screen": "r99"}}, "obstacle.screen"),
+    ({"obstacle": {"screen": None, "shape": "wedge", "apex_deg": 190}}, "obstacle.apex_deg"),
+    ({"obstacle": {"screen": None, "shape": "arc", "curvature": 1.5}}, "obstacle.curvature"),
+    ({"grain": {"mean_radius": -1e-3}}, "grain.mean_radius"),
+    ({"time_step": 3e-5}, "time_step"),
+    ({"time_step_fraction": 0.6}, "time_step_fraction"),
+    ({"cannon": {"h_i": 0.06}}, "cannon.h_i"),            # sample only 4.5 cm thick
+    ({"cannon": {"Phi_i": 0.6}}, "cannon.Phi_i"),         # sample is at pi/6 = 0.52
+    ({"flume": {"width": 0.05}, "obstacle": {"screen": "r38"}}, "obstacle.width"),
+    ({"materials": {"pairs": {"grain-wall": {"alpha_c": 0.5}}}}, "grain-wall.alpha_c"),
+    ({"materials": {"pairs": {"grain-grain": {"e_n": 1.5}}}}, "grain-grain.e_n"),
+])
+def test_cannon_errors_name_the_value(sample, tmp_path, over, name):
+    with pytest.raises(ParameterError, match=name.replace(".", r"\.")):
+        scenes.render_cannon(_cannon(sample, **over), tmp_path)
+    assert not (tmp_path / "in.deck").exists()
+
+
+def test_sample_wider_than_flume(sample, tmp_path):
+    p = _cannon(sample, flume={"width": 0.08}, obstacle={"screen": "r33"})
+    with pytest.raises(ParameterError, match="does not fit the flume width"):
+        scenes.render_cannon(p, tmp_path)
+
+
+def test_missing_sample(tmp_path):
+    with pytest.raises(ParameterError, match="sample"):
+        scenes.render_cannon({"flume": {"width": 0.1}}, tmp_path)
+    with pytest.raises(ParameterError, match="no such file"):
+        scenes.render_cannon({"sample": str(tmp_path / "nope.data")}, tmp_path)
+
+
+def test_time_step_above_safe_step_is_refused_everywhere(tmp_path, sample):
+    for scene, extra in (("deposit", {}), ("full_flume", {}),
+                         ("slow_drag", {"sample": sample, "mould": {"length": 0.12, "width": 0.10}})):
+        with pytest.raises(ParameterError, match="above the safe step"):
+            scenes.render_scene(scene, scenes.merge(extra, {"time_step": 1e-4}), tmp_path / scene)
+
+
+def test_slow_drag_sample_must_fit_mould(sample, tmp_path):
+    with pytest.raises(ParameterError, match="does not fit the mould"):
+        scenes.render_slow_drag({"sample": sample, "mould": {"length": 0.10, "width": 0.10},
+                                 "drag": {"start_gap": 0.01, "end_gap": 0.01}}, tmp_path)
+    with pytest.raises(ParameterError, match="no travel left"):
+        scenes.render_slow_drag({"sample": sample, "mould": {"length": 0.12, "width": 0.10},
+                                 "drag": {"start_gap": 0.06, "end_gap": 0.06}}, tmp_path)
+
+
+def test_full_flume_and_deposit_ranges(tmp_path):
+    with pytest.raises(ParameterError, match="reservoir.length"):
+        scenes.validate_full_flume({"reservoir": {"length": 1.5}})
+    with pytest.raises(ParameterError, match="reservoir.height_upper"):
+        scenes.validate_full_flume({"reservoir": {"height_upper": 0.2}})
+    with pytest.raises(ParameterError, match="sample.thickness"):
+        scenes.validate_deposit({"sample": {"thickness": -0.01}})
+    with pytest.raises(ParameterError, match="trim"):
+        scenes.validate_deposit({"trim": 0.001})
+    with pytest.raises(ParameterError, match="scene"):
+        scenes.default_params("avalanche")
+
+
+@pytest.mark.parametrize("shape,kw,split", [("flat", {"screen": "r44"}, False),
+                                           ("disc", {"screen": "c4"}, False),
+                                           ("wedge", {"screen": None, "shape": "wedge", "apex_deg": 60}, True),
+                                           ("arc", {"screen": None, "shape": "arc", "curvature": 0.5}, True)])
+def test_cannon_render_writes_deck_params_meshes(sample, tmp_path, shape, kw, split):
+    deck = scenes.render_cannon(_cannon(sample, obstacle=kw), tmp_path)
+    text = deck.read_text()
+    p = yaml.safe_load((tmp_path / "params.yaml").read_text())
+    # keys that postproc's reduce_run relies on
+    for k in ("mean_radius", "density"):
+        assert k in p["grain"]
+    for k in ("width", "height", "x_face", "z_centre", "shape"):
+        assert k in p["obstacle"]
+    assert p["obstacle"]["shape"] == shape and p["obstacle"]["z_centre"] == pytest.approx(0.05)
+    assert p["flume"]["inclination_deg"] == 43 and p["gravity"] == 9.81
+    assert p["time_step"] == pytest.approx(scenes.scene_time_step(p)["time_step"])
+    assert "processors      1 1 *" in text
+    assert "pair_style      gran model walton tangential walton_coulomb" in text
+    assert f"region feed block INF {p['derived']['x_feed']:.10g}" in text
+    assert ("fn_N,ft_N" in text) == split
+    stl = sorted((tmp_path / "meshes").glob("*.stl"))
+    assert stl and all(s.read_text().startswith("solid") for s in stl)
+    assert len(stl) > 1 if split else len(stl) == 1
+    assert p["derived"]["obstacle_projected_area"] == pytest.approx(
+        0.0016 if shape != "disc" else np.pi * 0.02 ** 2, rel=1e-9)
+    # the placed sample: all in the feeding zone, at V_i, Phi_i over h_i, front at D_tir
+    s = scenes.read_sample(tmp_path / "sample_placed.data")
+    x = s["pos"][:, 0]
+    assert (x + s["radius"]).max() <= p["derived"]["x_feed"] + 1e-12
+    assert p["obstacle"]["x_face"] - p["derived"]["x_feed"] == pytest.approx(p["cannon"]["D_tir"])
+    vol = (4 / 3 * np.pi * s["radius"] ** 3).sum()
+    span = p["cannon"]["feed_length"]
+    assert vol / (span * 0.10 * 0.03) == pytest.approx(0.5, rel=0.03)
+    assert "Velocities" in (tmp_path / "sample_placed.data").read_text()
+
+
+def test_cohesive_variant():
+    p = scenes.cohesive_variant(scenes.default_params("cannon"), 0.5)
+    m = scenes.scene_materials(p)
+    assert m.per_type["grain"]["E_n"] == pytest.approx(1e6)
+    assert m.pair("grain", "grain")["alpha_c"] == 0.5
+    assert m.pair("grain", "wall").get("alpha_c", 0) == 0
+    # softer contacts: a longer critical step
+    assert scenes.scene_time_step(p)["dt_crit"] == pytest.approx(
+        np.sqrt(10) * scenes.scene_time_step(scenes.default_params("cannon"))["dt_crit"])
