@@ -55,6 +55,10 @@ Choices where the reference is silent (also in each template's header):
   on an edge is counted with the face that holds the triangle); flat and disc
   obstacles are one mesh.  Columns of force.csv: ``time_s,fx_N,fy_N,fz_N`` and
   ``fn_N,ft_N`` for non-flat shapes; the slow drag adds ``x_face_m``.
+- Samples read back (cannon, slow drag) have their resting overlaps removed
+  by :func:`remove_overlaps` (moves of ~1e-5 m): the data file does not carry
+  the walton contact history, and a plastic overlap read back as a fresh
+  contact would release a spurious k1 delta^2 / 2 per contact.
 - Slow drag: the obstacle moves toward -X (so that, in its frame, grains come
   from -X as in the cannon, and the drag force is +X).  Grains overlapping its
   start position are removed.  Gravity (0, -g, 0).
@@ -101,7 +105,7 @@ __all__ = [
     "validate_deposit", "validate_cannon", "validate_slow_drag", "validate_full_flume",
     "render_deposit", "render_cannon", "render_slow_drag", "render_full_flume",
     "render_scene", "run_scene", "read_sample", "write_atoms_data", "describe_sample",
-    "place_cannon_sample", "scene_materials", "scene_time_step",
+    "place_cannon_sample", "remove_overlaps", "scene_materials", "scene_time_step",
 ]
 
 
@@ -350,6 +354,40 @@ def describe_sample(sample: dict, cell: float | None = None) -> dict:
             "mass": float((4.0 / 3.0 * np.pi * r ** 3 * sample["density"]).sum()),
             "x_range": [float(x.min()), float(x.max())], "z_range": [float(z.min()), float(z.max())],
             "y_max": float((y + r).max()), "r_min": float(r.min()), "r_max": rmax}
+
+
+def remove_overlaps(pos, radius, lo, hi, iterations: int = 5000, tol: float = 1e-9) -> np.ndarray:
+    """Positions moved apart so that no two grains overlap and every grain is
+    inside the box lo..hi (surfaces).  A data file does not carry the walton
+    contact history: a resting overlap (the plastic overlap delta_c, of order
+    v sqrt(m/k1) ~ 1e-4 m after the deposit) read back would start a new contact
+    loading on k1 from zero and release ~ k1 delta^2 / 2 per contact.  The moves
+    are of the order of the overlaps (typically 1e-5 m, at most a few 1e-4 m
+    where a column of contacts is pushed up), below a tenth of a diameter."""
+    from scipy.spatial import cKDTree
+    pos = np.array(pos, dtype=float)
+    r = np.asarray(radius, dtype=float)
+    lo = np.asarray(lo, dtype=float)
+    hi = np.asarray(hi, dtype=float)
+    for _ in range(iterations):
+        pos = np.clip(pos, lo + r[:, None] + tol, hi - r[:, None] - tol)
+        pairs = cKDTree(pos).query_pairs(2 * r.max(), output_type="ndarray")
+        if len(pairs) == 0:
+            break
+        dvec = pos[pairs[:, 1]] - pos[pairs[:, 0]]
+        dist = np.linalg.norm(dvec, axis=1)
+        gap = dist - r[pairs].sum(axis=1)
+        bad = gap < tol
+        if not bad.any():
+            break
+        pairs, dvec, dist, gap = pairs[bad], dvec[bad], dist[bad], gap[bad]
+        u = dvec / dist[:, None]
+        push = (0.6 * (-gap) + tol)[:, None] * u
+        np.add.at(pos, pairs[:, 0], -push)
+        np.add.at(pos, pairs[:, 1], push)
+    else:
+        raise RuntimeError("remove_overlaps: overlaps left after the iterations")
+    return pos
 
 
 def _lattice(lo, hi, a, rng, jitter) -> np.ndarray:
@@ -680,6 +718,7 @@ def place_cannon_sample(sample: dict, h_i: float, phi_i: float, feed_length: flo
     keep = P[:, 0] + R <= feed_length
     P, R, D = P[keep], R[keep], D[keep]
     P[:, 2] += width / 2 - 0.5 * (sample["pos"][:, 2].min() + sample["pos"][:, 2].max())
+    P = remove_overlaps(P, R, [-np.inf, 0.0, 0.0], [np.inf, np.inf, width])
     return {"radius": R, "density": D, "pos": P, "stretch": s, "solid_fraction_cut": phi_cut,
             "period": period, "cut_height": float(lo)}
 
@@ -807,7 +846,8 @@ def render_slow_drag(params: dict, outdir) -> Path:
     o["x_face_end"] = x_front0 - float(p["drag"]["travel"])
     top = max(float((s["pos"][:, 1] + s["radius"]).max()), o["elevation"] + o["height"])
     box = [[-0.01, L + 0.01], [-0.01, top + 0.03], [-0.01, W + 0.01]]
-    write_atoms_data(outdir / "bed.data", s["radius"], s["density"], s["pos"], box,
+    bed = remove_overlaps(s["pos"], s["radius"], [0.0, 0.0, 0.0], [L, np.inf, W])
+    write_atoms_data(outdir / "bed.data", s["radius"], s["density"], bed, box,
                      vel=[0.0, 0.0, 0.0], title="slow-drag bed")
     rm = d["r_max"]
     d.update({"box": box, "obst": ob, "mould": p["mould"], "width": W,

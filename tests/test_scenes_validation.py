@@ -142,6 +142,11 @@ def test_cannon_render_writes_deck_params_meshes(sample, tmp_path, shape, kw, sp
     span = p["cannon"]["feed_length"]
     assert vol / (span * 0.10 * 0.03) == pytest.approx(0.5, rel=0.03)
     assert "Velocities" in (tmp_path / "sample_placed.data").read_text()
+    from scipy.spatial import cKDTree
+    pairs = cKDTree(s["pos"]).query_pairs(2.1 * s["radius"].max(), output_type="ndarray")
+    gap = np.linalg.norm(s["pos"][pairs[:, 0]] - s["pos"][pairs[:, 1]], axis=1) - s["radius"][pairs].sum(axis=1)
+    assert gap.min() >= 0                                  # no overlap read back without history
+    assert (s["pos"][:, 2] - s["radius"]).min() >= 0 and (s["pos"][:, 2] + s["radius"]).max() <= 0.10
 
 
 def test_cohesive_variant():

@@ -1,0 +1,206 @@
+"""Short variants of the scenes, run with LIGGGHTS (np = 2), checking physics.
+
+One small deposit (about 4 000 grains) serves the cannon and slow-drag runs,
+as in the study (one sample, many runs).  Whole module: about 2 minutes.
+"""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from decks import scenes
+
+NP = 2
+G = 9.81
+A43 = math.radians(43.0)
+
+
+def read_dump(path):
+    """{column: array} of a one-snapshot dump custom file."""
+    lines = Path(path).read_text().splitlines()
+    i = lines.index(next(l for l in lines if l.startswith("ITEM: ATOMS")))
+    cols = lines[i].split()[2:]
+    data = np.loadtxt(lines[i + 1:], ndmin=2) if len(lines) > i + 1 else np.zeros((0, len(cols)))
+    return {c: data[:, k] for k, c in enumerate(cols)}, int(lines[1])
+
+
+def dumps(run):
+    files = sorted((run / "dump").glob("particles.*.txt"), key=lambda p: int(p.name.split(".")[1]))
+    return [read_dump(f) for f in files]
+
+
+def force(run):
+    with open(run / "force.csv") as fh:
+        header = fh.readline().strip().split(",")
+    a = np.loadtxt(run / "force.csv", delimiter=",", skiprows=1, ndmin=2)
+    return {h: a[:, k] for k, h in enumerate(header)}
+
+
+@pytest.fixture(scope="module")
+def deposit(tmp_path_factory):
+    out = tmp_path_factory.mktemp("deposit")
+    p = {"sample": {"length": 0.12, "width": 0.10, "thickness": 0.034}}
+    scenes.run_scene("deposit", p, out, np=NP)
+    return out
+
+
+def test_deposit_reaches_rest_and_random_packing(deposit):
+    desc = yaml.safe_load((deposit / "sample.yaml").read_text())
+    par = yaml.safe_load((deposit / "params.yaml").read_text())
+    ke = np.loadtxt(deposit / "ke.csv", delimiter=",", skiprows=1)
+    assert desc["at_rest"] and ke[-1, 1] < par["rest"]["ke_per_mass"]
+    assert ke[:, 1].max() > 100 * par["rest"]["ke_per_mass"]       # it did fall
+    assert desc["rest_time"] < par["rest"]["max_time"]
+    # target solid fraction of a poured random packing of frictional spheres
+    assert desc["solid_fraction_core"] == pytest.approx(par["fill"]["solid_fraction_expected"], abs=0.04)
+    assert 0.56 < desc["solid_fraction_core"] < 0.64
+    # thickness: the grain count was sized for the wanted thickness at Phi = 0.6
+    assert desc["thickness"] == pytest.approx(par["sample"]["thickness"], rel=0.15)
+    # wall layer removed: no centre closer than trim to the mould walls
+    s = scenes.read_sample(deposit / "sample.data")
+    x, z = s["pos"][:, 0], s["pos"][:, 2]
+    L, W, trim = par["mould"]["length"], par["mould"]["width"], par["trim"]
+    assert x.min() >= trim and x.max() <= L - trim and z.min() >= trim and z.max() <= W - trim
+    assert len(x) < par["derived"]["n_grains_initial"]
+    assert desc["width"] == pytest.approx(par["sample"]["width"], abs=2 * 2.466e-3)
+    # polydisperse within +-2 %
+    r = s["radius"]
+    assert r.min() >= 2.466e-3 * 0.98 - 1e-12 and r.max() <= 2.466e-3 * 1.02 + 1e-12
+    assert r.min() < 2.466e-3 * 0.985 and r.max() > 2.466e-3 * 1.015
+    # resting overlaps are kept (16 digits): walton plastic overlaps, below 5 % of R
+    from scipy.spatial import cKDTree
+    pairs = cKDTree(s["pos"]).query_pairs(2 * r.max(), output_type="ndarray")
+    gap = np.linalg.norm(s["pos"][pairs[:, 0]] - s["pos"][pairs[:, 1]], axis=1) - r[pairs].sum(axis=1)
+    assert gap.min() > -0.05 * 2.466e-3 and (gap < 0).sum() > len(r)   # in contact, small overlaps
+
+
+CANNON = {"flume": {"width": 0.10},
+          "cannon": {"feed_length": 0.25, "h_i": 0.03, "V_i": 3.0, "D_tir": 0.15, "Phi_i": 0.5},
+          "output": {"dump_every_s": 0.005}}
+
+
+@pytest.fixture(scope="module")
+def cannon(deposit, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cannon")
+    res = scenes.run_scene("cannon", scenes.merge(CANNON, {"sample": str(deposit / "sample.data")}),
+                           out, np=NP)
+    return out, res
+
+
+def test_cannon_feeding_zone_keeps_V_i_exactly_and_the_rest_falls(cannon):
+    out, res = cannon
+    par = yaml.safe_load((out / "params.yaml").read_text())
+    V, x_feed = par["cannon"]["V_i"], par["derived"]["x_feed"]
+    n_feed_checked = n_gravity_checked = 0
+    for d, step in dumps(out)[1:]:
+        t = step * par["time_step"]
+        feed = d["x"] < x_feed
+        n_feed_checked += feed.sum()
+        assert np.array_equal(d["vx"][feed], np.full(feed.sum(), V))
+        assert not d["vy"][feed].any() and not d["vz"][feed].any()
+        # free grains well upstream of the obstacle, above the base layer: gravity
+        tau = (d["x"] - x_feed) / V
+        free = (d["x"] > x_feed + 0.01) & (d["x"] < x_feed + 0.05) & (d["y"] > 0.012)
+        # before the dead zone grows back into this slab (the front reaches the obstacle at D/V)
+        if free.sum() > 30 and 0.02 < t < par["cannon"]["D_tir"] / V:
+            gain = (d["vx"][free] - V).mean() / (G * math.sin(A43) * tau[free].mean())
+            assert 0.6 < gain < 1.3, (t, gain)
+            n_gravity_checked += 1
+    assert n_feed_checked > 1000 and n_gravity_checked >= 3
+    assert "1 by 1 by 2 MPI processor grid" in res.log
+
+
+def test_cannon_force_rises_from_zero_to_the_dynamic_pressure_scale(cannon):
+    out, _ = cannon
+    par = yaml.safe_load((out / "params.yaml").read_text())
+    f = force(out)
+    t, fx = f["time_s"], f["fx_N"]
+    assert t[0] > 0 and np.all(np.diff(t) > 0)
+    D, V = par["cannon"]["D_tir"], par["cannon"]["V_i"]
+    # nothing reaches the obstacle before the front travels D_tir (gravity helps a bit)
+    assert not fx[t < 0.8 * D / V].any()
+    assert fx[t < 1.2 * D / V].max() > 0
+    scale = par["derived"]["force_scale_N"]          # 0.5 rho Phi V^2 l_o min(h_o, h_i)
+    assert scale == pytest.approx(0.5 * 2500 * 0.5 * 9 * 0.04 * 0.03)
+    plateau = (t > D / V + 0.02) & (t < par["cannon"]["feed_length"] / V + 0.02)
+    cd = fx[plateau].mean() / scale
+    assert 1.0 < cd < 4.0, cd                         # the study: Cd about 1.9 - 2.7
+
+
+def test_cannon_mass_conserved_until_the_deletion_region(cannon):
+    out, _ = cannon
+    par = yaml.safe_load((out / "params.yaml").read_text())
+    (xlo, xhi), (ylo, yhi), _ = par["derived"]["box"]
+    snaps = dumps(out)
+    assert len(snaps[0][0]["id"]) == par["derived"]["n_grains"]
+    dt_dump = par["output"]["dump_every_s"]
+    lost_total = 0
+    for (a, _), (b, _) in zip(snaps[:-1], snaps[1:]):
+        gone = ~np.isin(a["id"], b["id"])
+        lost_total += gone.sum()
+        assert np.isin(b["id"], a["id"]).all()       # nobody appears
+        reach = np.sqrt(a["vx"] ** 2 + a["vy"] ** 2) * dt_dump + 0.5 * G * dt_dump ** 2 + 0.005
+        near_exit = (a["x"] > xhi - reach) | (a["y"] > yhi - reach) | (a["x"] < xlo + reach)
+        assert near_exit[gone].all()
+    assert lost_total > 0.3 * par["derived"]["n_grains"]   # passed grains were deleted
+
+
+def test_cannon_wedge_force_split(deposit, tmp_path):
+    p = scenes.merge(CANNON, {"sample": str(deposit / "sample.data"),
+                              "obstacle": {"screen": None, "shape": "wedge", "apex_deg": 90},
+                              "cannon": {"feed_length": 0.15, "duration": 0.085},
+                              "output": {"dump_every_s": 0.0}})
+    scenes.run_scene("cannon", p, tmp_path, np=NP)
+    f = force(tmp_path)
+    assert {"fn_N", "ft_N"} <= set(f)
+    assert np.allclose(f["fn_N"] + f["ft_N"], f["fx_N"], atol=1e-9 * max(1, abs(f["fx_N"]).max()))
+    on = f["time_s"] > 0.065
+    assert f["fn_N"][on].mean() > 0 and f["ft_N"][on].mean() > 0
+    assert f["ft_N"][on].mean() < f["fn_N"][on].mean()
+
+
+def test_slow_drag_obstacle_keeps_its_speed(deposit, tmp_path):
+    par_d = yaml.safe_load((deposit / "params.yaml").read_text())
+    p = {"sample": str(deposit / "sample.data"), "mould": par_d["mould"],
+         "drag": {"speed": 0.5, "start_gap": 0.01, "end_gap": 0.03}, "output": {"dump_every_s": 0.05}}
+    res = scenes.run_scene("slow_drag", p, tmp_path, np=NP)
+    par = yaml.safe_load((tmp_path / "params.yaml").read_text())
+    f = force(tmp_path)
+    t, xf = f["time_s"], f["x_face_m"]
+    x0, V = par["obstacle"]["x_face"], par["drag"]["speed"]
+    assert np.allclose(xf, x0 - V * t, atol=1e-9)
+    assert xf[-1] == pytest.approx(par["obstacle"]["x_face_end"], abs=V * 10 * par["time_step"] + 1e-9)
+    fx = f["fx_N"]
+    assert (fx[t > 0.02] > 0).mean() > 0.9           # the bed resists the motion (+X on the obstacle)
+    # order of magnitude: passive earth pressure 0.5 K_p rho Phi g h^2 l_o, K_p = 3 (30 deg)
+    h = yaml.safe_load((deposit / "sample.yaml").read_text())["thickness"]
+    fp = 0.5 * 3 * 2500 * 0.6 * G * h ** 2 * 0.04
+    assert 1.0 < fx[t > 0.05].mean() / fp < 30
+    # walls kept: no grain lost
+    snaps = dumps(tmp_path)
+    assert all(len(d["id"]) == len(snaps[0][0]["id"]) for d, _ in snaps)
+
+
+def test_full_flume_reduced(tmp_path):
+    p = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05},
+         "flow": {"duration": 0.12}, "output": {"dump_every_s": 0.04}}
+    res = scenes.run_scene("full_flume", p, tmp_path, np=NP)
+    par = yaml.safe_load((tmp_path / "params.yaml").read_text())
+    fill = yaml.safe_load((tmp_path / "fill.yaml").read_text())
+    assert 0.50 < fill["solid_fraction"] < 0.64       # the reservoir is full (study: about 0.59)
+    snaps = dumps(tmp_path)
+    d0, s0 = snaps[0]
+    assert s0 == 0 and len(d0["id"]) == fill["n_grains"]
+    xg = par["reservoir"]["x_gate"]
+    assert d0["x"].max() < xg and (d0["y"] + 0 <= 0.06).all()
+    # the gate is gone: the front moves down the flume under gravity, mass conserved
+    d1, s1 = snaps[-1]
+    t1 = s1 * par["time_step"]
+    assert len(d1["id"]) == fill["n_grains"]
+    run = d1["x"].max() - d0["x"].max()
+    slide = 0.5 * G * (math.sin(A43) - math.tan(math.radians(19)) * math.cos(A43)) * t1 ** 2
+    assert 0.5 * slide < run < 0.5 * G * t1 ** 2 + 0.05
+    assert d1["vx"].mean() > 0.3 * G * (math.sin(A43) - math.tan(math.radians(30)) * math.cos(A43)) * t1
+    assert "1 by 1 by 2 MPI processor grid" in res.log
