@@ -19,6 +19,7 @@ include: "workflow/rules/report.smk"
 
 
 rule all:
+    default_target: True
     input:
         f"{RESULTS}/cd_table.csv",
         f"{RESULTS}/cd_fits.csv",

@@ -29,6 +29,7 @@ rule summarize_run:
     output:
         summary=f"{RESULTS}/runs/{{run}}/summary.json",
         plot=f"{RESULTS}/plots/force_{{run}}.png",
+        side=f"{RESULTS}/plots/side_{{run}}.png",
     params:
         labels=lambda w: as_json(run_labels(w.run)),
         reduction=as_json(config.get("reduction", {}).get("postproc", {})),
@@ -37,4 +38,22 @@ rule summarize_run:
         f"{RESULTS}/logs/summary_{{run}}.log",
     shell:
         "{PY} workflow/scripts/summarize_run.py {params.run_dir} {output.summary} "
-        "--labels {params.labels} --reduction {params.reduction} --force-plot {output.plot} > {log} 2>&1"
+        "--labels {params.labels} --reduction {params.reduction} --force-plot {output.plot} --side-view {output.side} > {log} 2>&1"
+
+
+# ParaView files on request: snakemake vtk
+rule vtk_run:
+    input:
+        summary=f"{RESULTS}/runs/{{run}}/summary.json",
+    output:
+        f"{RESULTS}/vtk/{{run}}.vtk",
+    params:
+        run_dir=lambda w: f"{RESULTS}/runs/{w.run}",
+        tmp=lambda w: f"{RESULTS}/vtk/{w.run}.summary.json",
+    shell:
+        "{PY} workflow/scripts/summarize_run.py {params.run_dir} {params.tmp} --vtk {output} && rm {params.tmp}"
+
+
+rule vtk:
+    input:
+        expand(f"{RESULTS}/vtk/{{run}}.vtk", run=sorted(RUNS)),

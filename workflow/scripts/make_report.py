@@ -32,6 +32,7 @@ def main(argv=None) -> int:
     ap.add_argument("--fits", type=Path, required=True)
     ap.add_argument("--cd-plot", type=Path, required=True)
     ap.add_argument("--force-plots", type=Path, nargs="*", default=[])
+    ap.add_argument("--side-views", type=Path, nargs="*", default=[])
     a = ap.parse_args(argv)
     rel = lambda p: os.path.relpath(p, a.out.parent)
     t = pd.read_csv(a.table)
@@ -57,11 +58,18 @@ def main(argv=None) -> int:
         "",
         f"LIGGGHTS: {', '.join(sorted(set(t['liggghts_version'].dropna().astype(str))))}",
         "",
-        "## Force histories (raw, smoothed, plateau)",
+        "## Runs: force history (raw, smoothed, plateau) and side view at the plateau",
+        "",
+        "Side views: grains of the obstacle's z range seen from the side wall, coloured by",
+        "speed; the dead zone is the slow wedge upstream of the obstacle face.",
         "",
     ]
+    sides = {p.stem.removeprefix("side_"): p for p in a.side_views}
     for p in a.force_plots:
-        parts += [f"### {p.stem.removeprefix('force_')}", "", f"![force]({rel(p)})", ""]
+        name = p.stem.removeprefix("force_")
+        parts += [f"### {name}", "", f"![force]({rel(p)})", ""]
+        if name in sides:
+            parts += [f"![side view]({rel(sides[name])})", ""]
     a.out.write_text("\n".join(parts))
     return 0
 

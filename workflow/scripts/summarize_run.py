@@ -21,6 +21,7 @@ from postproc.dumpio import read_force_series  # noqa: E402
 from postproc.forces import moving_average_centered  # noqa: E402
 from postproc.plots import plot_force_history  # noqa: E402
 from postproc.run import load_params, reduce_run  # noqa: E402
+from postproc.views import side_view, snapshot_near, write_vtk_points  # noqa: E402
 
 
 def imposed_flow(params: dict) -> dict | None:
@@ -64,6 +65,8 @@ def main(argv=None) -> int:
     ap.add_argument("--labels", default="{}")
     ap.add_argument("--reduction", default="{}", help="postproc options (JSON)")
     ap.add_argument("--force-plot", type=Path)
+    ap.add_argument("--side-view", type=Path, help="PNG: side view at the plateau middle, by speed")
+    ap.add_argument("--vtk", type=Path, help="VTK points of the same snapshot (ParaView)")
     args = ap.parse_args(argv)
     params = load_params(args.run_dir)
     params.setdefault("postproc", {}).update(json.loads(args.reduction))
@@ -94,6 +97,16 @@ def main(argv=None) -> int:
         win = (pl.get("t_start_s"), pl.get("t_end_s"))
         plot_force_history(t, fx, sm, args.force_plot, plateau=win if None not in win else None,
                            F_palier_N=summary.get("F_palier_N"), title=args.run_dir.name)
+    if args.side_view or args.vtk:
+        pl = summary.get("plateau") or {}
+        t_mid = 0.5 * (pl["t_start_s"] + pl["t_end_s"]) if pl.get("t_end_s") else 0.0
+        snap = snapshot_near(args.run_dir, t_mid, float(params["time_step"]))
+        if args.side_view:
+            side_view(snap, args.side_view, obstacle=params.get("obstacle"),
+                      title=f"{args.run_dir.name}: t = {snap.time_s(float(params['time_step'])):.3f} s "
+                            f"(plateau middle), grains of the obstacle's z range")
+        if args.vtk:
+            write_vtk_points(snap, args.vtk)
     return 0
 
 

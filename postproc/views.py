@@ -1,0 +1,92 @@
+"""Pictures and ParaView files of one snapshot.
+
+* :func:`side_view`: the flow seen from the side wall (X along the flume, Y
+  up), grains of a Z slab around the obstacle, coloured by speed (m/s); the
+  dead zone upstream of the obstacle is the slow (dark) wedge.
+* :func:`write_vtk_points`: a legacy-VTK polydata file (ASCII) of the grains
+  with radius, velocity and speed, for ParaView (Point Gaussian glyphs).
+  Written by hand: the format is ten lines and a VTK dependency for it is not
+  worth its weight.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .dumpio import Snapshot, find_dump_files, iter_dump_series
+
+
+def snapshot_near(run_dir, t_s: float, timestep_s: float, stem: str = "particles") -> Snapshot:
+    """The particle snapshot of ``run_dir/dump`` closest to time ``t_s`` (streams the series)."""
+    files = find_dump_files(Path(run_dir) / "dump", stem)
+    if not files:
+        raise FileNotFoundError(f"{run_dir}/dump: no {stem} dumps")
+    best, best_dt = None, np.inf
+    for snap in iter_dump_series(files, required=("x", "y", "z", "vx", "vy", "vz", "radius")):
+        dt = abs(snap.time_s(timestep_s) - t_s)
+        if dt < best_dt:
+            best, best_dt = snap, dt
+    return best
+
+
+def side_view(snap: Snapshot, out_path, obstacle: dict | None = None, z_slab_m: tuple | None = None,
+              title: str = "", vmax_m_s: float | None = None) -> str:
+    """Side view (x, y) of the grains with z in ``z_slab_m``, coloured by speed."""
+    import matplotlib
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.patches import Rectangle
+
+    x, y, z, r = snap["x"], snap["y"], snap["z"], snap["radius"]
+    speed = np.sqrt(snap["vx"] ** 2 + snap["vy"] ** 2 + snap["vz"] ** 2)
+    if z_slab_m is None and obstacle is not None:
+        zc, w = float(obstacle["z_centre"]), float(obstacle["width"])
+        z_slab_m = (zc - w / 2, zc + w / 2)
+    m = np.ones_like(x, dtype=bool) if z_slab_m is None else (z >= z_slab_m[0]) & (z <= z_slab_m[1])
+    order = np.argsort(z[m])            # far grains first, near ones drawn on top
+    xs, ys, rs, vs = x[m][order], y[m][order], r[m][order], speed[m][order]
+    width = max(xs.max() - xs.min(), 1e-3) if len(xs) else 0.1
+    fig, ax = plt.subplots(figsize=(10, 3.2))
+    coll = EllipseCollection(2 * rs, 2 * rs, np.zeros_like(rs), units="x", offsets=np.column_stack([xs, ys]),
+                             offset_transform=ax.transData, cmap="viridis", edgecolors="none")
+    coll.set_array(vs)
+    coll.set_clim(0, vmax_m_s or (np.percentile(vs, 99) if len(vs) else 1.0))
+    ax.add_collection(coll)
+    if obstacle is not None and "x_face" in obstacle:
+        ax.add_patch(Rectangle((obstacle["x_face"], obstacle.get("elevation", 0.0)),
+                               obstacle.get("depth", 0.01), obstacle["height"], color="0.3"))
+    ax.set_xlim(xs.min() - 0.01 if len(xs) else 0, xs.max() + 0.02 if len(xs) else 1)
+    ax.set_ylim(0, max(ys.max() + 0.01, 0.05) if len(ys) else 0.1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x along the flume (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title, fontsize=9)
+    fig.colorbar(coll, ax=ax, label="speed (m/s)", fraction=0.03, pad=0.01)
+    fig.tight_layout()
+    fig.savefig(out_path, dpi=130)
+    plt.close(fig)
+    return os.fspath(out_path)
+
+
+def write_vtk_points(snap: Snapshot, out_path) -> str:
+    """Legacy VTK polydata of the grains: radius, velocity vector, speed (SI)."""
+    pos = snap.cols("x", "y", "z")
+    vel = snap.cols("vx", "vy", "vz")
+    n = len(pos)
+    with open(out_path, "w") as f:
+        f.write("# vtk DataFile Version 3.0\n")
+        f.write(f"grains timestep {snap.timestep}\nASCII\nDATASET POLYDATA\n")
+        f.write(f"POINTS {n} double\n")
+        np.savetxt(f, pos, fmt="%.9g")
+        f.write(f"VERTICES {n} {2 * n}\n")
+        np.savetxt(f, np.column_stack([np.ones(n, int), np.arange(n)]), fmt="%d")
+        f.write(f"POINT_DATA {n}\nSCALARS radius double 1\nLOOKUP_TABLE default\n")
+        np.savetxt(f, snap["radius"], fmt="%.9g")
+        f.write("SCALARS speed double 1\nLOOKUP_TABLE default\n")
+        np.savetxt(f, np.linalg.norm(vel, axis=1), fmt="%.9g")
+        f.write("VECTORS velocity double\n")
+        np.savetxt(f, vel, fmt="%.9g")
+    return os.fspath(out_path)
