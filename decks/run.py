@@ -59,7 +59,7 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
 
     Raises :class:`LiggghtsError` with LIGGGHTS' ERROR line when the run fails.
     """
-    workdir = Path(workdir)
+    workdir = Path(workdir).resolve()      # LIGGGHTS runs inside workdir
     workdir.mkdir(parents=True, exist_ok=True)
     deck = workdir / deck_name
     deck.write_text(deck_text)

@@ -135,7 +135,7 @@ def _longest_window_within(y: np.ndarray, width: float, valid: np.ndarray):
 
 
 def detect_plateau(t_s, smoothed, rel_band: float = 0.10, abs_band_N: float = 0.0,
-                   edge_s: float = 0.0, max_iter: int = 10) -> Plateau:
+                   edge_s: float = 0.0, max_iter: int = 10, min_level_frac: float = 0.2) -> Plateau:
     """Steady plateau of a smoothed force history.
 
     Criterion (documented choice; scenes.md only says "steady phase"): the
@@ -150,7 +150,10 @@ def detect_plateau(t_s, smoothed, rel_band: float = 0.10, abs_band_N: float = 0.
     (so a transient ramp enters the window by at most ``band / slope`` in time).
 
     Points closer than ``edge_s`` (s) to either end of the series are not
-    eligible (use ``dt_s / 2`` there: the moving average is one-sided).
+    eligible (use ``dt_s / 2`` there: the moving average is one-sided), nor
+    are points where the smoothed force is below ``min_level_frac`` times its
+    maximum: before the flow reaches the obstacle and after it has gone the
+    force is (near) zero and perfectly "steady", but it is not the plateau.
 
     Parameters
     ----------
@@ -171,6 +174,11 @@ def detect_plateau(t_s, smoothed, rel_band: float = 0.10, abs_band_N: float = 0.
     valid = np.isfinite(y) & (t >= t[0] + edge_s) & (t <= t[-1] - edge_s)
     if not valid.any():
         raise ValueError("no point left after excluding the edges")
+    if min_level_frac > 0:
+        peak = float(np.max(np.abs(y[valid])))
+        valid &= np.abs(y) >= min_level_frac * peak
+        if not valid.any() or peak == 0:
+            raise ValueError("no force above min_level_frac of the peak (the flow never arrived?)")
     level = float(np.max(np.abs(y[valid])))
     window = None
     for _ in range(max_iter):

@@ -15,6 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
+import yaml  # noqa: E402
 
 from postproc.dimensionless import drag_coefficient, froude, reference_area  # noqa: E402
 from postproc.dumpio import read_force_series  # noqa: E402
@@ -35,11 +36,13 @@ def imposed_flow(params: dict) -> dict | None:
         return {"U_m_s": float(c["V_i"]), "h_m": float(c["h_i"]), "Phi": float(c["Phi_i"]),
                 "source": "cannon injection (V_i, h_i, Phi_i)"}
     if scene == "slow_drag":
-        bed = params.get("derived", {}).get("bed", {})
-        if not bed:
+        # the bed is the deposit sample: its description sits next to it
+        desc = Path(params["sample"]).with_name("sample.yaml")
+        if not desc.exists():
             return None
+        bed = yaml.safe_load(desc.read_text())
         return {"U_m_s": float(params["drag"]["speed"]), "h_m": float(bed["thickness"]),
-                "Phi": float(bed["solid_fraction"]), "source": "slow drag (obstacle speed, bed)"}
+                "Phi": float(bed["solid_fraction"]), "source": f"slow drag (obstacle speed, bed {desc})"}
     return None
 
 
