@@ -48,8 +48,12 @@ def side_view(snap: Snapshot, out_path, obstacle: dict | None = None, z_slab_m: 
     m = np.ones_like(x, dtype=bool) if z_slab_m is None else (z >= z_slab_m[0]) & (z <= z_slab_m[1])
     order = np.argsort(z[m])            # far grains first, near ones drawn on top
     xs, ys, rs, vs = x[m][order], y[m][order], r[m][order], speed[m][order]
-    width = max(xs.max() - xs.min(), 1e-3) if len(xs) else 0.1
-    fig, ax = plt.subplots(figsize=(10, 3.2))
+    # frame: the flow up to the obstacle's top plus the bulk of the jet
+    x0 = xs.min() - 0.01 if len(xs) else 0.0
+    x1 = xs.max() + 0.02 if len(xs) else 1.0
+    ytop = float(np.percentile(ys + rs, 99.5)) + 0.01 if len(ys) else 0.1
+    aspect = (x1 - x0) / max(ytop, 1e-3)
+    fig, ax = plt.subplots(figsize=(min(12.0, 1.5 + 3.0 * aspect), 3.4))
     coll = EllipseCollection(2 * rs, 2 * rs, np.zeros_like(rs), units="x", offsets=np.column_stack([xs, ys]),
                              offset_transform=ax.transData, cmap="viridis", edgecolors="none")
     coll.set_array(vs)
@@ -58,8 +62,8 @@ def side_view(snap: Snapshot, out_path, obstacle: dict | None = None, z_slab_m: 
     if obstacle is not None and "x_face" in obstacle:
         ax.add_patch(Rectangle((obstacle["x_face"], obstacle.get("elevation", 0.0)),
                                obstacle.get("depth", 0.01), obstacle["height"], color="0.3"))
-    ax.set_xlim(xs.min() - 0.01 if len(xs) else 0, xs.max() + 0.02 if len(xs) else 1)
-    ax.set_ylim(0, max(ys.max() + 0.01, 0.05) if len(ys) else 0.1)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(0, ytop)
     ax.set_aspect("equal")
     ax.set_xlabel("x along the flume (m)")
     ax.set_ylabel("y (m)")

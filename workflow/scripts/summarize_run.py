@@ -107,7 +107,7 @@ def main(argv=None) -> int:
         if args.side_view:
             side_view(snap, args.side_view, obstacle=params.get("obstacle"),
                       title=f"{args.run_dir.name}: t = {snap.time_s(float(params['time_step'])):.3f} s "
-                            f"(plateau middle), grains of the obstacle's z range")
+                            f"(plateau), obstacle's z range")
         if args.vtk:
             write_vtk_points(snap, args.vtk)
     return 0
