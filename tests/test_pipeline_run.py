@@ -1,0 +1,71 @@
+"""The pipeline end to end on config/tiny.yaml (three short cannon runs):
+a table with finite Cd for every run, fits, plots and the report; and the
+same rules through Snakemake's generic cluster executor with a local submit
+script (the path a SLURM profile takes)."""
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def snakemake(*args, timeout=900):
+    p = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=ROOT, capture_output=True,
+                       text=True, timeout=timeout)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    return p.stdout + p.stderr
+
+
+@pytest.fixture(scope="module")
+def tiny_results(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny") / "results"
+    cfg = yaml.safe_load((ROOT / "config" / "tiny.yaml").read_text())
+    cfg["results"] = str(out)
+    path = out.parent / "tiny.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    snakemake("--cores", "2", "--configfile", str(path))
+    return out, path
+
+
+def test_tiny_sweep_gives_finite_cd(tiny_results):
+    out, _ = tiny_results
+    table = pd.read_csv(out / "cd_table.csv")
+    assert len(table) == 3
+    assert table["Cd"].notna().all() and (table["Cd"] > 0).all()
+    # the dense granular drag coefficient of the study is of order 1-4 at these Fr
+    assert table["Cd"].between(0.5, 6.0).all(), table[["run", "Cd"]]
+    assert (table["F_palier_N"] > 0).all()
+    # provenance travels with every run
+    assert table["liggghts_version"].str.contains("3.8.0").all()
+    assert table["deck_sha256"].str.len().eq(64).all()
+    fits = pd.read_csv(out / "cd_fits.csv")
+    assert len(fits) == 1 and math.isfinite(fits["a"][0]) and math.isfinite(fits["b"][0])
+    for png in ["cd_fr.png"] + [f"force_{r}.png" for r in table["run"]] + [f"side_{r}.png" for r in table["run"]]:
+        assert (out / "plots" / png).read_bytes()[:4] == b"\x89PNG"
+    report = (out / "report.md").read_text()
+    assert "Cd = a Fr^-b" in report and all(r in report for r in table["run"])
+
+
+def test_finished_runs_are_not_recomputed(tiny_results):
+    out, cfg = tiny_results
+    text = snakemake("--cores", "2", "--configfile", str(cfg), "-n")
+    assert "Nothing to be done" in text
+
+
+def test_generic_cluster_executor_runs_the_same_rules(tiny_results, tmp_path):
+    """Reduce the finished runs again through the cluster-generic executor."""
+    out, cfg = tiny_results
+    for f in (out / "runs").glob("*/summary.json"):
+        f.unlink()
+    (out / "cd_table.csv").unlink()
+    text = snakemake("--profile", "workflow/profiles/local-cluster", "--configfile", str(cfg),
+                     "--config", f"results={out}", "ranks=2")
+    assert "summarize_run" in text
+    assert len(pd.read_csv(out / "cd_table.csv")) == 3
