@@ -30,8 +30,15 @@ $(VENV)/.installed: requirements.txt
 plugin: apt
 	$(MAKE) -s -C contact_models BUILD=$(ROOT)/build
 
-# main job: for now the contact-law verification table (binary collisions)
+# main job: the Cd(Fr, alpha_c) sweep of config/config.yaml (Snakemake, NP ranks per run)
+CONFIG ?= config/config.yaml
 run: setup
+	$(PY) -m snakemake --cores $(NP) --configfile $(CONFIG) --config ranks=$(NP) --rerun-incomplete
+	@echo; echo "Cd table:  $$(pwd)/results/cd_table.csv"; echo "fits:      $$(pwd)/results/cd_fits.csv"; \
+	 echo "plots:     $$(pwd)/results/plots/"; echo "report:    $$(pwd)/results/report.md"
+
+# contact-law verification table (binary collisions, 1 vs NP ranks)
+verify: setup
 	$(PY) workflow/scripts/verify_contact.py --np $(NP)
 
 test: setup

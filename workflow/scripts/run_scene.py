@@ -50,6 +50,23 @@ def check_force_series(path: Path) -> None:
         raise RuntimeError(f"{path}: NaN or infinite force (the run blew up)")
 
 
+def check_last_snapshot(outdir: Path, max_speed_m_s: float) -> None:
+    """A blow-up (an unstable contact, a too-large step) shows as grains far
+    faster than any physical speed of these scenes (< 10 m/s); LIGGGHTS would
+    then drop them at the box faces (thermo_modify lost ignore) without error."""
+    import numpy as np
+    from postproc.dumpio import find_dump_files, iter_dump
+    files = find_dump_files(outdir / "dump", "particles")
+    if not files:
+        return
+    for snap in iter_dump(files[-1], required=("vx", "vy", "vz")):
+        v = np.sqrt(snap["vx"] ** 2 + snap["vy"] ** 2 + snap["vz"] ** 2)
+        if not np.isfinite(v).all() or (len(v) and v.max() > max_speed_m_s):
+            i = int(np.nanargmax(np.where(np.isfinite(v), v, np.inf)))
+            raise RuntimeError(f"{files[-1]}: grain id {int(snap['id'][i])} at {v[i]:.3g} m/s "
+                               f"> max_speed {max_speed_m_s:g} m/s (energy blow-up)")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene")
@@ -57,6 +74,8 @@ def main(argv=None) -> int:
     ap.add_argument("--overrides", default="{}", help="JSON deep-merged over the scene defaults")
     ap.add_argument("--sample", type=Path, help="deposit sample file (cannon, slow_drag)")
     ap.add_argument("--np", type=int, default=1, help="MPI ranks")
+    ap.add_argument("--max-speed", type=float, default=30.0,
+                    help="m/s: a grain faster than this in the last dump fails the run (blow-up)")
     args = ap.parse_args(argv)
     params = deep_merge(default_params(args.scene), json.loads(args.overrides))
     if args.sample:
@@ -65,6 +84,7 @@ def main(argv=None) -> int:
     try:
         res = run_scene(args.scene, params, args.outdir, np=args.np)
         check_force_series(args.outdir / "force.csv")
+        check_last_snapshot(args.outdir, args.max_speed)
     except (LiggghtsError, ParameterError, RuntimeError, KeyError, ValueError) as exc:
         print(f"run_scene {args.scene} {args.outdir}: {exc}", file=sys.stderr)
         return 1

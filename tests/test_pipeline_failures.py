@@ -1,0 +1,42 @@
+"""A failing run fails its rule with the reason: bad parameters (before
+LIGGGHTS starts), NaN forces, blown-up grains."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+
+import run_scene  # noqa: E402
+from postproc.synth import write_dump  # noqa: E402
+
+
+def test_bad_parameter_fails_before_liggghts(tmp_path):
+    p = subprocess.run([sys.executable, "workflow/scripts/run_scene.py", "cannon", str(tmp_path / "r"),
+                        "--overrides", '{"cannon": {"V_i": -1.0}}', "--sample", str(tmp_path / "none.data")],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 1
+    assert "V_i" in p.stderr
+    assert not (tmp_path / "r" / "log.liggghts").exists()
+
+
+def test_blow_up_is_detected(tmp_path):
+    cols = ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"]
+    d = np.zeros((3, len(cols)))
+    d[:, 0] = [1, 2, 3]
+    d[:, 6] = [1.0, 2.0, 450.0]
+    (tmp_path / "dump").mkdir()
+    write_dump(tmp_path / "dump" / "particles.100.txt", [dict(timestep=100, columns=cols, data=d)])
+    with pytest.raises(RuntimeError, match=r"grain id 3 at 450 m/s > max_speed 30 m/s"):
+        run_scene.check_last_snapshot(tmp_path, 30.0)
+    run_scene.check_last_snapshot(tmp_path, 500.0)
+
+
+def test_nan_force_is_detected(tmp_path):
+    f = tmp_path / "force.csv"
+    f.write_text("time_s,fx_N,fy_N,fz_N\n0.0,1.0,0,0\n0.1,nan,0,0\n")
+    with pytest.raises(RuntimeError, match="NaN"):
+        run_scene.check_force_series(f)
