@@ -139,12 +139,8 @@ namespace ContactModels {
       const double radi = sidata.radi;
       const double radj = sidata.is_wall ? sidata.radi : sidata.radj; // mirror grain
 
-      const double kni = stiffnessModulus_[itype] * radi;
-      const double knj = stiffnessModulus_[jtype] * radj;
-      const double k1 = 2.0 * kni * knj / (kni + knj);
-      const double ksi = stiffnessRatio_[itype] * kni;
-      const double ksj = stiffnessRatio_[jtype] * knj;
-      const double ks = (ksi + ksj > 0.0) ? 2.0 * ksi * ksj / (ksi + ksj) : 0.0;
+      double k1, ks;
+      stiffnesses(itype, jtype, radi, radj, k1, ks);
       const double r21 = k2_over_k1_[itype][jtype];
       const double k2 = k1 * r21;
       const double k3 = k1 * alpha_[itype][jtype];
@@ -223,6 +219,17 @@ namespace ContactModels {
     inline void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
   private:
+    // section 1: k_n^X = E_n^X R^X, k_s^X = nu^X k_n^X, springs in series
+    inline void stiffnesses(int itype, int jtype, double radi, double radj, double & k1, double & ks) const
+    {
+      const double kni = stiffnessModulus_[itype] * radi;
+      const double knj = stiffnessModulus_[jtype] * radj;
+      k1 = 2.0 * kni * knj / (kni + knj);
+      const double ksi = stiffnessRatio_[itype] * kni;
+      const double ksj = stiffnessRatio_[jtype] * knj;
+      ks = (ksi + ksj > 0.0) ? 2.0 * ksi * ksj / (ksi + ksj) : 0.0;
+    }
+
     void check_time_step()
     {
       const int ntypes = max_type_;
@@ -247,12 +254,8 @@ namespace ContactModels {
         const double mi = rmass[i];
         for (int jt = 1; jt <= ntypes; jt++) {
           const double rj = rmax[jt] > 0.0 ? rmax[jt] : ri;  // no atoms: wall type
-          const double kni = stiffnessModulus_[it] * ri;
-          const double knj = stiffnessModulus_[jt] * rj;
-          const double k1 = 2.0 * kni * knj / (kni + knj);
-          const double ksi = stiffnessRatio_[it] * kni;
-          const double ksj = stiffnessRatio_[jt] * knj;
-          const double ks = (ksi + ksj > 0.0) ? 2.0 * ksi * ksj / (ksi + ksj) : 0.0;
+          double k1, ks;
+          stiffnesses(it, jt, ri, rj, k1, ks);
           const double k2 = k1 * k2_over_k1_[it][jt];
           const double k3 = k1 * alpha_[it][jt];
           const double kmax = k2 > k3 ? k2 : k3;
