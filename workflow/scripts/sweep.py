@@ -8,21 +8,20 @@ and seed) share it.  SI units.
 """
 from __future__ import annotations
 
-import copy
 import hashlib
+import sys
+from pathlib import Path
 import json
 import math
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+from decks.scenes import merge as _scene_merge  # noqa: E402
+
 
 def deep_merge(base: dict, override: dict | None) -> dict:
-    """``base`` updated recursively with ``override`` (a new dict)."""
-    out = copy.deepcopy(base)
-    for k, v in (override or {}).items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict):
-            out[k] = deep_merge(out[k], v)
-        else:
-            out[k] = copy.deepcopy(v)
-    return out
+    """``base`` updated recursively with ``override`` (a new dict): the
+    scenes' own merge, so overrides behave as in decks.scenes."""
+    return _scene_merge(base, override)
 
 
 def method_for_froude(fr: float, fr_cannon_min: float) -> str:
