@@ -1,0 +1,117 @@
+# Validation, speed against error, and stability (workflow/rules/validation.smk).
+# Its own config, read by the rules file (not merged into the sweep config):
+#   snakemake --cores 2 validation          # cannon + reduced full flume vs the reference
+#   snakemake --cores 2 speed_vs_error      # fidelity knobs: error against wall time
+#   snakemake --cores 2 stability           # hard cases: energy, overlap, lost atoms, guard
+#   snakemake --cores 1 full_flume_validation   # the full-size flume (hours)
+# Another file: snakemake ... --config validation_config=path.yaml
+# Values are the study's (../shared/reference/parameters.yaml) unless marked;
+# nothing here is tuned to a target.
+results: results                  # tables, plots and validation.md go here
+workdir: results/validation       # samples and runs
+ranks: 2
+reference: ../shared/reference     # numerical_results.yaml, experiments_*.csv
+cpu_lock: /tmp/cpu.lock           # every LIGGGHTS run holds it (shared machine); null: no lock
+postproc: {dt_s: 0.025, reference_area: min}
+
+# Deposit samples (decks/defaults.yaml deposit, deep-merged); cannon samples
+# must be as wide as their flume (the cannon does not stretch them across).
+samples:
+  w20:  {sample: {length: 0.30, width: 0.20, thickness: 0.045}, seed: 1}
+  w10:  {sample: {length: 0.12, width: 0.10, thickness: 0.045}, seed: 1}
+  w07:  {sample: {length: 0.12, width: 0.07, thickness: 0.045}, seed: 1}
+  R30:  {sample: {length: 0.12, width: 0.10, thickness: 0.045}, seed: 1, grain: {mean_radius: 3.0e-3}}
+  R35:  {sample: {length: 0.12, width: 0.10, thickness: 0.045}, seed: 1, grain: {mean_radius: 3.5e-3}}
+
+# 1. Cannon with the validation inputs (parameters.yaml cannon_validation_inputs),
+# full 20 cm channel, one run per obstacle.
+cannon_validation:
+  sample: w20
+  overrides:
+    flume: {width: 0.20}
+    cannon: {V_i: 3.2, h_i: 0.0305, Phi_i: 0.5, D_tir: 0.15, feed_length: 0.80}
+    output: {dump_every_s: 0.01}
+  obstacles: [r44, tall, wide]
+
+# 1b. Full flume, r44.  "reduced": shorter, lower reservoir (same gate height,
+# same flow zone and channel) and a shorter flow; "full": the study's flume.
+full_flume:
+  postproc: {dt_s: 0.1, reference_area: min}
+  D_o_experiments: [0.10, 0.15, 0.20, 0.40, 0.50]   # the experiments' D_o and the study's D_c
+  reduced:
+    reservoir: {length: 0.30, height_upper: 0.065, height_at_gate: 0.05}
+    flow: {duration: 0.9}
+    output: {dump_every_s: 0.02}
+  full:
+    output: {dump_every_s: 0.02}
+  full_ranks: 1                   # long background run: 1 rank, no CPU lock (shared machine rule)
+
+# 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
+# Phi 0.5, D_tir 15 cm, r44) in a 10 cm channel; each knob varied alone.
+# The error of a value is measured against the knob's most faithful value
+# ("reference" below: stiffest, smallest step, widest, longest, ...).
+speed_vs_error:
+  sample: w10
+  base:
+    flume: {width: 0.10}
+    cannon: {V_i: 3.0, h_i: 0.04, Phi_i: 0.5, D_tir: 0.15, feed_length: 0.30, pass_margin: 0.03}
+    time_step_fraction: 0.25
+    output: {dump_every_s: 0.01, force_every: 10}
+  knobs:
+    E_n_divided_by:
+      key: materials.E_n_divided_by
+      values: [1.0, 10.0, 100.0, 1000.0]
+      reference: 1.0
+    time_step_fraction:
+      key: time_step_fraction
+      values: [0.05, 0.1, 0.25, 0.5]
+      reference: 0.05
+    width:
+      key: flume.width
+      values: [0.20, 0.10, 0.07]
+      reference: 0.20
+      samples: {0.20: w20, 0.10: w10, 0.07: w07}
+    feed_length:
+      key: cannon.feed_length
+      values: [0.60, 0.30, 0.20]
+      reference: 0.60
+    D_tir:
+      key: cannon.D_tir
+      values: [0.25, 0.15, 0.08]
+      reference: 0.25
+    R_m:
+      key: grain.mean_radius
+      values: [2.466e-3, 3.0e-3, 3.5e-3]
+      reference: 2.466e-3
+      samples: {0.002466: w10, 0.003: R30, 0.0035: R35}
+    dump_every_s:
+      key: output.dump_every_s
+      values: [0.002, 0.01, 0.0]
+      reference: 0.002
+    pass_margin:                  # deletion of passed grains: how far behind the obstacle
+      key: cannon.pass_margin
+      values: [0.30, 0.10, 0.03]
+      reference: 0.30
+  tolerances: [0.02, 0.05]
+
+# 3. Stability on hard cases: short reduced cannons (10 cm channel), with an
+# energy ledger and overlap/lost-atom checks (validate_run.py --instrument).
+stability:
+  sample: w10
+  base:
+    flume: {width: 0.10}
+    cannon: {V_i: 3.0, h_i: 0.04, Phi_i: 0.5, D_tir: 0.15, feed_length: 0.20, pass_margin: 0.30,
+             tail: 0.0, duration: 0.12}
+    output: {dump_every_s: 0.002}
+  cases:
+    reference:      {overrides: {}}
+    impact_7ms:     {overrides: {cannon: {V_i: 7.0, duration: 0.07, feed_length: 0.35}}}
+    stiff_kn2p5e6:  {overrides: {materials: {E_n_divided_by: 0.01}, cannon: {duration: 0.08}}}   # k_n = E_n R = 2.5e6 N/m
+    alpha1:         {overrides: {materials: {E_n_divided_by: 10.0, pairs: {grain-grain: {alpha_c: 1.0}}}}}
+    alpha0p5_en0p5: {overrides: {materials: {E_n_divided_by: 10.0, pairs: {grain-grain: {alpha_c: 0.5, e_n: 0.5}}}}}
+    dt_at_safe:     {overrides: {time_step_fraction: 0.5}}          # = criticalTimeStepFactor 0.5
+    dt_1p05_python: {overrides: {time_step_fraction: 0.525}, expect: python_guard}
+    dt_1p05_liggghts: {overrides: {time_step_fraction: 0.5}, timestep_factor: 1.05, expect: liggghts_guard}
+  limits:
+    max_overlap_over_R: 0.10      # a case whose largest overlap exceeds this is flagged
+    energy_creation_frac: 0.01    # residual (dissipated) below -1 % of the input: energy created

@@ -1,0 +1,175 @@
+# Validation against the reference study and the experiments, speed against
+# error of the fidelity knobs, and stability on hard cases.
+# Its own config: config/validation.yaml (or --config validation_config=FILE).
+#   snakemake --cores 2 validation              results/validation.csv, validation.md
+#   snakemake --cores 2 speed_vs_error          results/speed_vs_error.csv + plot
+#   snakemake --cores 2 stability               results/stability.csv
+#   snakemake --cores 1 full_flume_validation   the full-size flume (hours, 1 rank, no CPU lock)
+# Every LIGGGHTS run holds the CPU lock (cpu_lock, fcntl) while it runs.
+import yaml as _vyaml
+
+VCONFIG_FILE = config.get("validation_config", "config/validation.yaml")
+VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
+import validate_specs  # noqa: E402  (workflow/scripts is on sys.path: common.smk)
+
+VSAMPLES, VRUNS = validate_specs.expand(VCONF)
+VRES = VCONF.get("results", "results")
+VWORK = VCONF.get("workdir", f"{VRES}/validation")
+VRANKS = int(VCONF.get("ranks", 2))
+VLOCK = VCONF.get("cpu_lock") or ""
+VREF = VCONF.get("reference", "../shared/reference")
+VFLOCK = f"flock {VLOCK} " if VLOCK else ""
+
+
+def _vrun_json(name):
+    return as_json(VRUNS[name])
+
+
+def _vrun_sample(w):
+    s = VRUNS[w.run].get("sample")
+    return [f"{VWORK}/samples/{s}/sample.data"] if s else []
+
+
+def _vpostproc(w):
+    r = VRUNS[w.run]
+    pp = dict(VCONF.get("postproc", {}))
+    if r["group"] == "flume":
+        pp.update((VCONF.get("full_flume") or {}).get("postproc", {}))
+    return as_json(pp)
+
+
+rule vsample:
+    output:
+        sample=f"{VWORK}/samples/{{sample}}/sample.data",
+        desc=f"{VWORK}/samples/{{sample}}/sample.yaml",
+    params:
+        overrides=lambda w: as_json(VSAMPLES[w.sample]["overrides"]),
+        outdir=lambda w: f"{VWORK}/samples/{w.sample}",
+    threads: VRANKS
+    log:
+        f"{VWORK}/logs/sample_{{sample}}.log",
+    shell:
+        "{VFLOCK}{PY} workflow/scripts/run_scene.py deposit {params.outdir} --np {threads} "
+        "--overrides {params.overrides} > {log} 2>&1"
+
+
+rule vrun:
+    input:
+        _vrun_sample,
+    output:
+        f"{VWORK}/runs/{{run}}/result.json",
+    wildcard_constraints:
+        run="(cannon|sve|stab)_[A-Za-z0-9_]+|flume_reduced",
+    params:
+        spec=lambda w: _vrun_json(w.run),
+        sample=lambda w: ("--sample " + _vrun_sample(w)[0]) if _vrun_sample(w) else "",
+        outdir=lambda w: f"{VWORK}/runs/{w.run}",
+        postproc=_vpostproc,
+        instrument=lambda w: "--instrument" if VRUNS[w.run]["group"] == "stability" else "",
+    threads: VRANKS
+    log:
+        f"{VWORK}/logs/run_{{run}}.log",
+    shell:
+        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} {params.sample} "
+        "--np {threads} --lock '{VLOCK}' --postproc {params.postproc} {params.instrument} > {log} 2>&1"
+
+
+# The full-size flume: 1 rank and no CPU lock (a run of hours must not hold
+# the shared lock), started only on request.
+rule vrun_flume_full:
+    output:
+        f"{VWORK}/runs/flume_full/result.json",
+    params:
+        spec=lambda w: _vrun_json("flume_full"),
+        outdir=f"{VWORK}/runs/flume_full",
+        postproc=lambda w: as_json({**VCONF.get("postproc", {}),
+                                    **(VCONF.get("full_flume") or {}).get("postproc", {})}),
+        ranks=int((VCONF.get("full_flume") or {}).get("full_ranks", 1)),
+    threads: 1
+    log:
+        f"{VWORK}/logs/run_flume_full.log",
+    shell:
+        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} --np {params.ranks} "
+        "--lock '' --postproc {params.postproc} > {log} 2>&1"
+
+
+def _vresults(group):
+    return [f"{VWORK}/runs/{r}/result.json" for r in validate_specs.runs_of(VRUNS, group)]
+
+
+rule validation_table:
+    input:
+        cannon=_vresults("cannon"),
+        flume=f"{VWORK}/runs/flume_reduced/result.json",
+    output:
+        table=f"{VRES}/validation.csv",
+        md=f"{VRES}/validation_table.md",
+        plot=f"{VRES}/plots/validation_profiles.png",
+    params:
+        full=f"{VWORK}/runs/flume_full/result.json",
+    shell:
+        "{PY} workflow/scripts/validate_table.py {output.table} --md {output.md} --plot {output.plot} "
+        "--reference {VREF} --cannon {input.cannon} --flume {input.flume} --flume-full {params.full}"
+
+
+rule speed_vs_error_table:
+    input:
+        _vresults("sve"),
+    output:
+        table=f"{VRES}/speed_vs_error.csv",
+        md=f"{VRES}/speed_vs_error.md",
+        plot=f"{VRES}/plots/speed_vs_error.png",
+    shell:
+        "{PY} workflow/scripts/validate_speed.py {output.table} --md {output.md} --plot {output.plot} "
+        "--config {VCONFIG_FILE} --runs-dir {VWORK}/runs"
+
+
+rule stability_table:
+    input:
+        _vresults("stability"),
+    output:
+        table=f"{VRES}/stability.csv",
+        md=f"{VRES}/stability.md",
+    shell:
+        "{PY} workflow/scripts/validate_stability.py {output.table} --md {output.md} "
+        "--config {VCONFIG_FILE} {input}"
+
+
+rule validation:
+    input:
+        f"{VRES}/validation.csv",
+        f"{VRES}/validation_table.md",
+    shell:
+        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
+        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+
+
+rule speed_vs_error:
+    input:
+        f"{VRES}/speed_vs_error.csv",
+        f"{VRES}/speed_vs_error.md",
+    shell:
+        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
+        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+
+
+rule stability:
+    input:
+        f"{VRES}/stability.csv",
+        f"{VRES}/stability.md",
+    shell:
+        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
+        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+
+
+rule full_flume_validation:
+    input:
+        full=f"{VWORK}/runs/flume_full/result.json",
+        flume=f"{VWORK}/runs/flume_reduced/result.json",
+        cannon=_vresults("cannon"),
+    shell:
+        "{PY} workflow/scripts/validate_table.py {VRES}/validation.csv --md {VRES}/validation_table.md "
+        "--plot {VRES}/plots/validation_profiles.png --reference {VREF} "
+        "--cannon {input.cannon} --flume {input.flume} --flume-full {input.full} && "
+        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
+        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"

@@ -1,0 +1,264 @@
+#!/usr/bin/env python3
+"""One validation run (a run of workflow/scripts/validate_specs.py) into a
+run folder, and its result.json.
+
+    validate_run.py RUN_JSON OUTDIR [--sample PATH] [--np N] [--lock /tmp/cpu.lock]
+                    [--postproc JSON] [--instrument] [--ledger-every 50]
+
+- ``expect: ok``: render the scene (decks.scenes), optionally add the
+  validation ledger to the deck (--instrument; cannon only: energy terms and
+  the largest grain-grain overlap every --ledger-every steps, ledger.csv),
+  run LIGGGHTS holding the CPU lock (the wall time counts from when it is
+  held), reduce with postproc.reduce_run (+ the imposed Fr, Cd of the cannon)
+  and, when instrumented, the stability checks (postproc.compare).
+- ``expect: python_guard``: the scene's Python validation must refuse the
+  time step; result.json records its message.
+- ``expect: liggghts_guard``: the deck is rendered at an accepted step, then
+  its ``timestep`` line is multiplied by ``timestep_factor`` (bypassing the
+  Python check); the plugin must stop LIGGGHTS with its time-step error.
+
+result.json always has ``status`` (ok / guard_stopped / failed) and
+``message``; the exit code is 0 when the outcome is the expected one.
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import fcntl
+import json
+import math
+import re
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+from decks import scenes  # noqa: E402
+from decks.materials import ParameterError  # noqa: E402
+from decks.run import LiggghtsError, run_deck  # noqa: E402
+from postproc import compare  # noqa: E402
+from postproc.dumpio import find_dump_files, iter_dump  # noqa: E402
+from postproc.run import reduce_run  # noqa: E402
+
+LEDGER_COLUMNS = "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"
+
+
+@contextlib.contextmanager
+def cpu_lock(path):
+    """Hold an exclusive flock on ``path`` (None: no lock)."""
+    if not path:
+        yield
+        return
+    with open(path, "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def ledger_lines(params: dict, every: int) -> str:
+    """Deck lines of the energy ledger and overlap monitor (cannon decks:
+    needs the ``feed`` setforce fix and ``variable t``)."""
+    a = math.radians(float(params["flume"]["inclination_deg"]))
+    g = float(params["gravity"])
+    V = float(params["cannon"]["V_i"])
+    return "\n".join([
+        "# --- validation ledger (workflow/scripts/validate_run.py) ---",
+        "compute vl_erot all erotate/sphere",
+        f"variable vl_pe equal -mass(all)*{g:.10g}*({math.sin(a):.12g}*xcm(all,x)-({math.cos(a):.12g})*xcm(all,y))",
+        "variable vl_ke equal ke",
+        "variable vl_er equal c_vl_erot",
+        "variable vl_n equal atoms",
+        # the feeding zone's constraint: power -V_i x (X force it cancels)
+        f"variable vl_pc equal -{V:.10g}*f_feed[1]",
+        "fix vl_wc all ave/time 1 1 1 v_vl_pc ave running",
+        "variable vl_w equal f_vl_wc*step*dt",
+        "compute vl_pgl all pair/gran/local id delta",
+        "compute vl_dmax all reduce max c_vl_pgl[4]",
+        "variable vl_d equal c_vl_dmax",
+        f'fix vl_print all print {int(every)} "${{t}},${{vl_n}},${{vl_ke}},${{vl_er}},${{vl_pe}},${{vl_w}},${{vl_d}}" '
+        f'file ledger.csv screen no title "{LEDGER_COLUMNS}"',
+        "",
+    ])
+
+
+def insert_before_last_run(deck: str, lines: str) -> str:
+    idx = [m.start() for m in re.finditer(r"^run \d+", deck, re.M)]
+    if not idx:
+        raise ValueError("deck: no run command")
+    return deck[:idx[-1]] + lines + deck[idx[-1]:]
+
+
+def scale_timestep(deck: str, factor: float) -> tuple[str, float, float]:
+    """The deck with its ``timestep`` line multiplied by ``factor``."""
+    m = re.search(r"^timestep\s+(\S+)", deck, re.M)
+    if not m:
+        raise ValueError("deck: no timestep line")
+    old = float(m.group(1))
+    new = old * factor
+    return deck[:m.start()] + f"timestep        {new:.10g}" + deck[m.end():], old, new
+
+
+def read_csv_columns(path: Path) -> dict:
+    with open(path) as fh:
+        header = fh.readline().strip().lstrip("#").split(",")
+    a = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {h.strip(): a[:, k] for k, h in enumerate(header)}
+
+
+def stability_checks(run_dir: Path, p: dict) -> dict:
+    """Energy ledger, largest overlaps, lost atoms, largest speed."""
+    out: dict = {}
+    led = read_csv_columns(run_dir / "ledger.csv")
+    n0 = int(p["derived"]["n_grains"])
+    out["energy"] = compare.energy_ledger(led["time_s"], led["ke_J"], led["erot_J"], led["pe_J"],
+                                          led["w_feed_J"], led["atoms"], n0=n0)
+    R = float(p["grain"]["mean_radius"])
+    out["max_overlap_grain_grain_over_R"] = float(np.nanmax(led["max_overlap_m"]) / R)
+    dt = float(p["time_step"])
+    snaps = []
+    wall = {"base": 0.0, "side_walls": 0.0, "obstacle": 0.0}
+    vmax = 0.0
+    for f in find_dump_files(run_dir / "dump", "particles"):
+        for s in iter_dump(f, required=("id", "radius", "x", "y", "z", "vx", "vy", "vz")):
+            d = {k: np.asarray(s[k]) for k in ("id", "radius", "x", "y", "z", "vx", "vy", "vz")}
+            snaps.append(d)
+            w = compare.wall_overlaps(d["x"], d["y"], d["z"], d["radius"], float(p["flume"]["width"]),
+                                      p["obstacle"])
+            wall = {k: max(wall[k], w[k]) for k in wall}
+            if len(d["vx"]):
+                vmax = max(vmax, float(np.sqrt(d["vx"] ** 2 + d["vy"] ** 2 + d["vz"] ** 2).max()))
+    out["max_overlap_walls_over_R"] = wall
+    out["max_overlap_over_R"] = max(out["max_overlap_grain_grain_over_R"], *wall.values())
+    dd = float(p["output"]["dump_every_s"])
+    out["atoms"] = compare.unexplained_losses(snaps, p["derived"]["box"], dd, g=float(p["gravity"]))
+    out["n_grains_initial"] = n0
+    out["n_grains_final"] = int(led["atoms"][-1])
+    out["max_speed_m_s"] = vmax
+    # free fall bound on a grain's speed: V_i^2 + 2 g (path to the box end)
+    box = p["derived"]["box"]
+    out["speed_bound_m_s"] = math.sqrt(float(p["cannon"]["V_i"]) ** 2
+                                       + 2 * float(p["gravity"]) * (box[0][1] - box[0][0]))
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run_json")
+    ap.add_argument("outdir", type=Path)
+    ap.add_argument("--sample", type=Path)
+    ap.add_argument("--np", type=int, default=2)
+    ap.add_argument("--lock", default="/tmp/cpu.lock")
+    ap.add_argument("--postproc", default="{}")
+    ap.add_argument("--instrument", action="store_true")
+    ap.add_argument("--ledger-every", type=int, default=50)
+    ap.add_argument("--timeout-s", type=float)
+    a = ap.parse_args(argv)
+    spec = json.loads(a.run_json)
+    scene = spec["scene"]
+    params = scenes.merge(scenes.default_params(scene), spec.get("overrides", {}))
+    if a.sample:
+        params["sample"] = str(a.sample.resolve())
+    a.outdir.mkdir(parents=True, exist_ok=True)
+    res = {"run": a.outdir.name, "spec": spec, "ranks": a.np, "status": "failed", "message": ""}
+    expect = spec.get("expect", "ok")
+
+    def finish(code: int) -> int:
+        (a.outdir / "result.json").write_text(json.dumps(res, indent=1, default=float))
+        print(f"{a.outdir.name}: {res['status']}: {res['message'][:300]}")
+        return code
+
+    if expect == "python_guard":
+        try:
+            scenes._VALIDATE[scene](params)
+        except ParameterError as exc:
+            res.update(status="guard_stopped", message=str(exc), stopped_by="python")
+            return finish(0)
+        res["message"] = "the Python check accepted the step (expected a refusal)"
+        return finish(1)
+
+    try:
+        deck = scenes.render_scene(scene, params, a.outdir)
+    except ParameterError as exc:
+        res["message"] = f"parameters refused: {exc}"
+        return finish(1)
+    text = deck.read_text()
+    p = yaml.safe_load((a.outdir / "params.yaml").read_text())
+    if a.instrument:
+        text = insert_before_last_run(text, ledger_lines(p, a.ledger_every))
+    factor = float(spec.get("timestep_factor", 1.0))
+    if expect == "liggghts_guard":
+        text, old, new = scale_timestep(text, factor)
+        res["timestep"] = {"accepted_s": old, "run_s": new, "factor": factor,
+                           "safe_step_s": p["time_step_info"]["safe_step"]}
+    t_wait = time.time()
+    with cpu_lock(a.lock):
+        t0 = time.time()
+        try:
+            run = run_deck(text, a.outdir, np=a.np, timeout_s=a.timeout_s)
+            err = None
+        except LiggghtsError as exc:
+            err = str(exc)
+        res["wall_time_s"] = time.time() - t0
+    res["lock_wait_s"] = t0 - t_wait
+    if expect == "liggghts_guard":
+        if err and "exceeds the safe step" in err:
+            res.update(status="guard_stopped", message=err.split(": ", 1)[-1], stopped_by="liggghts")
+            return finish(0)
+        res["message"] = err or "LIGGGHTS ran the unsafe step (expected the plugin to stop it)"
+        return finish(1)
+    if err:
+        res["message"] = err
+        return finish(1)
+    loops = re.findall(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", run.log, re.M)
+    res["loop_time_s"] = sum(float(x[0]) for x in loops)
+    res["steps"] = sum(int(x[2]) for x in loops)
+    res["time_step_s"] = p["time_step"]
+    pp = scenes.merge(p.get("postproc") or {}, json.loads(a.postproc))
+    if scene == "cannon":
+        pp.setdefault("D_c", float(p["cannon"]["D_tir"]))
+    p["postproc"] = pp
+    try:
+        summ = reduce_run(a.outdir, p)
+    except Exception as exc:          # a run whose force never plateaus: say so
+        res.update(status="failed", message=f"reduction failed: {type(exc).__name__}: {exc}")
+        return finish(1)
+    if scene == "cannon":
+        from summarize_run import imposed_flow, imposed_values
+        summ["imposed"] = imposed_values(summ, p, imposed_flow(p))
+    keep = ("F_palier_N", "F_palier_sem_N", "sigma_mg_N", "plateau", "D_c_m", "h_m", "U_m_s", "Phi",
+            "U_wall_m_s", "Fr", "Fr_wall", "Cd", "Cd_wall", "reference_area", "imposed",
+            "thickness_vs_D_o", "basal_velocity", "profiles_at_D_c", "n_particle_snapshots", "influence")
+    res["summary"] = {k: summ.get(k) for k in keep}
+    if spec.get("D_o_list"):
+        # the study's measurements at the experiments' distances (centre and wall volumes)
+        at = {}
+        for D in spec["D_o_list"]:
+            q = scenes.merge(p, {"postproc": {"D_c": float(D)}})
+            try:
+                s2 = reduce_run(a.outdir, q)
+            except Exception as exc:
+                at[f"{float(D):g}"] = {"error": f"{type(exc).__name__}: {exc}"}
+                continue
+            at[f"{float(D):g}"] = {k: s2.get(k) for k in ("h_m", "U_m_s", "U_wall_m_s", "Phi", "Fr",
+                                                            "Fr_wall")}
+        res["at_D_o"] = at
+    if a.instrument:
+        try:
+            res["stability"] = stability_checks(a.outdir, p)
+        except Exception as exc:
+            res.update(status="failed", message=f"stability checks failed: {type(exc).__name__}: {exc}")
+            return finish(1)
+    res.update(status="ok", message="ran to the end")
+    return finish(0)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,114 @@
+"""The validation runs as data: config/validation.yaml -> samples and runs
+(pure functions, imported by workflow/rules/validation.smk and the tests).
+
+Every run is ``{"group", "scene", "sample", "overrides", ...}``:
+
+- group ``cannon``: the cannon with the validation inputs, one per obstacle;
+- group ``flume``: the full flume, ``reduced`` and ``full``;
+- group ``sve``: speed against error, ``knob`` and ``value`` (one knob varied
+  around ``speed_vs_error.base``), ``is_reference`` for the knob's most
+  faithful value;
+- group ``stability``: the hard cases, ``expect`` one of ``ok``,
+  ``python_guard`` (the Python check must refuse the step), ``liggghts_guard``
+  (the deck's step is multiplied by ``timestep_factor`` after the Python
+  check: the plugin must stop LIGGGHTS).
+"""
+from __future__ import annotations
+
+import copy
+
+
+def deep_merge(base: dict, override: dict | None) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in (override or {}).items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def set_key(d: dict, dotted: str, value) -> dict:
+    """A copy of ``d`` with ``d[a][b][c] = value`` for ``dotted = "a.b.c"``."""
+    out = copy.deepcopy(d)
+    cur = out
+    parts = dotted.split(".")
+    for p in parts[:-1]:
+        cur = cur.setdefault(p, {})
+    cur[parts[-1]] = value
+    return out
+
+
+def value_tag(v) -> str:
+    """File-name-safe tag of a knob value: 0.25 -> 0p25, 2.466e-3 -> 0p002466."""
+    s = f"{float(v):.6g}" if abs(float(v)) >= 1e-4 or float(v) == 0 else f"{float(v):.3e}"
+    return s.replace(".", "p").replace("-", "m").replace("+", "")
+
+
+def _sample_for(knob: dict, value, default: str) -> str:
+    samples = knob.get("samples") or {}
+    for k, s in samples.items():
+        if abs(float(k) - float(value)) <= 1e-9 * max(1.0, abs(float(value))):
+            return s
+    return default
+
+
+def expand(vc: dict) -> tuple[dict, dict]:
+    """(samples, runs) of a validation config (dicts keyed by name)."""
+    samples = {name: {"overrides": dict(ov)} for name, ov in (vc.get("samples") or {}).items()}
+    runs: dict = {}
+    cv = vc.get("cannon_validation")
+    if cv:
+        for ob in cv["obstacles"]:
+            ov = deep_merge(cv.get("overrides", {}), {"obstacle": {"screen": ob}})
+            runs[f"cannon_{ob}"] = {"group": "cannon", "scene": "cannon", "sample": cv["sample"],
+                                    "obstacle": ob, "overrides": ov, "expect": "ok"}
+    ff = vc.get("full_flume")
+    if ff:
+        for variant in ("reduced", "full"):
+            if variant in ff:
+                runs[f"flume_{variant}"] = {"group": "flume", "scene": "full_flume", "sample": None,
+                                            "variant": variant, "overrides": dict(ff[variant] or {}),
+                                            "D_o_list": list(ff.get("D_o_experiments", [])),
+                                            "expect": "ok"}
+    sv = vc.get("speed_vs_error")
+    if sv:
+        base = sv.get("base", {})
+        for kname, knob in sv["knobs"].items():
+            for v in knob["values"]:
+                ov = set_key(base, knob["key"], v)
+                rid = f"sve_{kname}_{value_tag(v)}"
+                runs[rid] = {"group": "sve", "scene": "cannon",
+                             "sample": _sample_for(knob, v, sv["sample"]), "knob": kname,
+                             "key": knob["key"], "value": v,
+                             "is_reference": abs(float(v) - float(knob["reference"])) < 1e-12,
+                             "overrides": ov, "expect": "ok"}
+        # identical parameter sets (the base appears in several knobs) run once
+        seen: dict = {}
+        for rid, r in runs.items():
+            if r["group"] != "sve":
+                continue
+            key = (r["sample"], _canon(r["overrides"]))
+            r["same_as"] = seen.setdefault(key, rid)
+    st = vc.get("stability")
+    if st:
+        for cname, case in st["cases"].items():
+            ov = deep_merge(st.get("base", {}), case.get("overrides", {}))
+            runs[f"stab_{cname}"] = {"group": "stability", "scene": "cannon", "sample": st["sample"],
+                                     "case": cname, "overrides": ov,
+                                     "expect": case.get("expect", "ok"),
+                                     "timestep_factor": float(case.get("timestep_factor", 1.0))}
+    for r in runs.values():
+        if r.get("sample") and r["sample"] not in samples:
+            raise KeyError(f"run uses sample {r['sample']!r}, not in samples: {sorted(samples)}")
+    return samples, runs
+
+
+def _canon(d) -> str:
+    import json
+    return json.dumps(d, sort_keys=True, default=float)
+
+
+def runs_of(runs: dict, group: str) -> list[str]:
+    """Names of the runs of ``group`` that must be computed (duplicates skipped)."""
+    return sorted(r for r, v in runs.items() if v["group"] == group and v.get("same_as", r) == r)

@@ -1,0 +1,244 @@
+#!/usr/bin/env python3
+"""The validation table: our cannon and full-flume runs against the study
+(numerical_results.yaml) and the laboratory (experiments_*.csv).
+
+    validate_table.py OUT.csv --md OUT.md --plot PROFILES.png --reference DIR
+        --cannon RESULT.json... --flume REDUCED.json [--flume-full FULL.json]
+
+Columns: quantity, unit, reference, ours, rel_diff = (ours - ref)/|ref|,
+tolerance (the issue's target, or the study's own agreement), pass,
+reference_source, note.  A missing full-size run is reported as such.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+from postproc.compare import compare_row, profile_vs_experiment  # noqa: E402
+
+
+def load(path):
+    p = Path(path)
+    return json.loads(p.read_text()) if p and p.exists() else None
+
+
+def fmt(v, nd=4):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "**no**"
+    if isinstance(v, float):
+        return f"{v:.{nd}g}"
+    return str(v)
+
+
+def cannon_rows(results: list[dict], ref: dict) -> list[dict]:
+    cv = ref["cannon_validation"]
+    ff = ref["full_flume_simulation"]["force_plateau"]["value"]
+    by = {r["spec"]["obstacle"]: r for r in results if r and r.get("status") == "ok"}
+    rows = []
+    r44 = by.get("r44", {}).get("summary", {})
+    F44 = r44.get("F_palier_N")
+    rows.append(compare_row("cannon r44: F_palier", cv["force_plateau_r44"]["value"], F44, 0.10,
+                            "numerical_results cannon_validation.force_plateau_r44",
+                            "target: within 10 % of the study's cannon", "N"))
+    rows.append(compare_row("cannon r44: F_palier vs the study's full flume", ff, F44, None,
+                            "numerical_results full_flume_simulation.force_plateau",
+                            f"study's cannon: {cv['force_plateau_r44']['vs_full_flume']:+.3f}", "N"))
+    tall = by.get("tall", {}).get("summary", {})
+    rows.append(compare_row("cannon tall 4w x 12h: F_palier", ff * (1 + cv["tall_obstacle_4w_12h"]["vs_full_flume"]),
+                            tall.get("F_palier_N"), 0.10,
+                            "full_flume force_plateau x (1 + tall vs_full_flume)",
+                            "reference assumes the study's full-flume force on the tall obstacle equals "
+                            "its r44 value (the digest gives only the +6.1 % excess)", "N"))
+    wide = by.get("wide", {}).get("summary", {})
+    Fw = wide.get("F_palier_N")
+    rows.append(compare_row("cannon wide 10w x 4h: F_palier", None, Fw, None, "",
+                            "no absolute reference (the study: +10 % over its full flume with the same "
+                            "obstacle, not in the digest)", "N"))
+    if Fw and F44:
+        rows.append(compare_row("cannon wide / r44 force ratio", None, Fw / F44, None, "",
+                                "width ratio 2.5; a ratio below 2.5 = less force per unit width", "-"))
+    for name, s in (("r44", r44), ("tall", tall), ("wide", wide)):
+        if s.get("F_palier_N"):
+            rows.append(compare_row(f"cannon {name}: F_palier SEM / F_palier", None,
+                                    s["F_palier_sem_N"] / s["F_palier_N"], None, "",
+                                    "block-average standard error of the plateau mean", "-"))
+        imp = s.get("imposed") or {}
+        if imp.get("Cd"):
+            rows.append(compare_row(f"cannon {name}: Cd (injection U, Phi, h; S_o = l_o min(h_o, h))",
+                                    None, imp["Cd"], None, "", f"Fr = {imp['Fr']:.3g}", "-"))
+    return rows
+
+
+def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataFrame, label: str) -> list[dict]:
+    rows = []
+    if not res or res.get("status") != "ok":
+        msg = "not run" if not res else f"{res.get('status')}: {res.get('message', '')[:200]}"
+        rows.append(compare_row(f"full flume ({label})", None, None, None, "", msg))
+        return rows
+    s = res["summary"]
+    ffs = ref["full_flume_simulation"]
+    lab = exp_force[(exp_force.bead_type == "B") & (exp_force.screen == "r44")].iloc[0]
+    lab_F = ref["experiments"]["force_plateau_r44_B"]["value"]
+    F = s.get("F_palier_N")
+    rows.append(compare_row(f"full flume ({label}): F_palier vs laboratory", lab_F, F, 0.05,
+                            "numerical_results experiments.force_plateau_r44_B",
+                            f"experiments_force.csv r44: {lab['F_palier_N']} N", "N"))
+    rows.append(compare_row(f"full flume ({label}): F_palier vs the study", ffs["force_plateau"]["value"], F, None,
+                            "numerical_results full_flume_simulation.force_plateau", "", "N"))
+    at = ffs["at_D_c"]
+    rows.append(compare_row(f"full flume ({label}): D_c", ffs["influence_length_D_c"]["value"], s.get("D_c_m"),
+                            0.10, "full_flume_simulation.influence_length_D_c",
+                            "ours: first 5 % drop of the centre basal velocity", "m"))
+    # values at the study's D_c = 15 cm (so that they compare like for like)
+    a15 = (res.get("at_D_o") or {}).get("0.15") or {}
+    src = a15 if a15 else s
+    where = "at D_o = 15 cm" if a15 else "at our D_c"
+    for q, key, unit in (("h", "h_c", "m"), ("U", "U_c", "m/s"), ("Phi", "Phi_c", "-")):
+        k = {"h": "h_m", "U": "U_m_s", "Phi": "Phi"}[q]
+        rows.append(compare_row(f"full flume ({label}): {q} {where}", at[key], src.get(k), 0.10,
+                                f"full_flume_simulation.at_D_c.{key}", "", unit))
+    cw = ffs["Fr_and_Cd"]
+    rows.append(compare_row(f"full flume ({label}): Fr centre", cw["centre_numerical"]["Fr"], s.get("Fr"), None,
+                            "Fr_and_Cd.centre_numerical", "at our D_c", "-"))
+    rows.append(compare_row(f"full flume ({label}): Cd centre", cw["centre_numerical"]["Cd"], s.get("Cd"), None,
+                            "Fr_and_Cd.centre_numerical", "at our D_c, S_o = l_o min(h_o, h)", "-"))
+    rows.append(compare_row(f"full flume ({label}): Fr wall", cw["wall_numerical_and_experimental"]["Fr"],
+                            s.get("Fr_wall"), None, "Fr_and_Cd.wall_numerical_and_experimental", "", "-"))
+    rows.append(compare_row(f"full flume ({label}): Cd wall", cw["wall_numerical_and_experimental"]["Cd"],
+                            s.get("Cd_wall"), None, "Fr_and_Cd.wall_numerical_and_experimental", "", "-"))
+    eB = exp_flow[exp_flow.bead_type == "B"].sort_values("D_o_cm")
+    tv = s.get("thickness_vs_D_o") or {}
+    h_ours = profile_vs_experiment(tv.get("D_o_m", []), tv.get("h_m", []), eB.D_o_cm / 100) \
+        if tv else np.full(len(eB), np.nan)
+    for (_, e), h in zip(eB.iterrows(), h_ours):
+        tol = 0.05 if e.D_o_cm <= 20 else 0.15
+        rows.append(compare_row(f"full flume ({label}): thickness at D_o = {e.D_o_cm:g} cm", e.h_palier_cm / 100,
+                                h, tol, "experiments_flow.csv B",
+                                "tolerance: the study's agreement (5 % near, 15 % upstream)", "m"))
+    for _, e in eB.iterrows():
+        tol = 0.05 if e.D_o_cm <= 20 else 0.15
+        v = ((res.get("at_D_o") or {}).get(f"{e.D_o_cm / 100:g}") or {}).get("U_wall_m_s")
+        rows.append(compare_row(f"full flume ({label}): wall velocity (depth mean) at D_o = {e.D_o_cm:g} cm",
+                                e.wall_velocity_depth_mean_m_s, v, tol, "experiments_flow.csv B",
+                                "tolerance: the study's agreement (5 % near, 15 % upstream)", "m/s"))
+    return rows
+
+
+def deviation_rows(red: dict, full: dict) -> list[dict]:
+    if not (red and full and red.get("status") == "ok" and full.get("status") == "ok"):
+        return [compare_row("reduced vs full-size flume", None, None, None, "",
+                            "full-size run not available (snakemake full_flume_validation)")]
+    rows = []
+    for k, unit in (("F_palier_N", "N"), ("D_c_m", "m"), ("h_m", "m"), ("U_m_s", "m/s"), ("Phi", "-"),
+                    ("Fr", "-"), ("Cd", "-")):
+        rows.append(compare_row(f"reduced vs full-size flume: {k}", full["summary"].get(k),
+                                red["summary"].get(k), None, "our full-size run", "", unit))
+    return rows
+
+
+def plot_profiles(flumes: dict, exp_flow: pd.DataFrame, out: Path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    eB = exp_flow[exp_flow.bead_type == "B"]
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    ax[0].plot(eB.D_o_cm, eB.h_palier_cm, "ks", label="experiment (B)")
+    ax[1].plot(eB.D_o_cm, eB.wall_velocity_depth_mean_m_s, "ks", label="experiment (B)")
+    for label, res in flumes.items():
+        if not res or res.get("status") != "ok":
+            continue
+        tv = res["summary"].get("thickness_vs_D_o") or {}
+        if tv:
+            ax[0].plot(np.asarray(tv["D_o_m"]) * 100, np.asarray(tv["h_m"], float) * 100, "o-", ms=3,
+                       label=f"ours ({label})")
+        at = res.get("at_D_o") or {}
+        D = sorted(float(k) for k in at)
+        ax[1].plot([d * 100 for d in D], [at[f"{d:g}"].get("U_wall_m_s") or np.nan for d in D], "o-",
+                   label=f"ours ({label})")
+    ax[0].set(xlabel="D_o (cm)", ylabel="thickness h (cm)", title="thickness at the centre")
+    ax[1].set(xlabel="D_o (cm)", ylabel="depth-mean wall velocity (m/s)", title="side-wall velocity")
+    for a in ax:
+        a.legend()
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def md(df: pd.DataFrame, runs: dict) -> str:
+    lines = ["## Validation against the reference study and the experiments", "",
+             "Untuned: the study's parameters (parameters.yaml), nothing adjusted to a target. "
+             "rel. diff = (ours - reference) / reference; tolerance = the issue's target or the "
+             "study's own experiment-vs-simulation agreement; '–' = none given.", "",
+             "| quantity | reference | ours | rel. diff | tolerance | pass | note |",
+             "|---|---|---|---|---|---|---|"]
+    for _, r in df.iterrows():
+        rd = r.rel_diff
+        lines.append(f"| {r.quantity} [{r.unit}] | {fmt(r.reference)} | {fmt(r.ours)} | "
+                     f"{'–' if pd.isna(rd) else f'{rd:+.1%}'} | "
+                     f"{'–' if pd.isna(r.tolerance) else f'{r.tolerance:.0%}'} | "
+                     f"{'–' if r['pass'] is None or pd.isna(r['pass']) else ('yes' if r['pass'] else '**no**')} | "
+                     f"{r.note} |")
+    lines += ["", "Runs (wall time on this machine, 2 cores shared):", ""]
+    for name, res in runs.items():
+        if res:
+            lines.append(f"- `{name}`: {res.get('status')}, {fmt(res.get('wall_time_s'), 3)} s wall, "
+                         f"{res.get('ranks')} ranks, {res.get('steps')} steps")
+        else:
+            lines.append(f"- `{name}`: not run")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out", type=Path)
+    ap.add_argument("--md", type=Path, required=True)
+    ap.add_argument("--plot", type=Path)
+    ap.add_argument("--reference", type=Path, required=True)
+    ap.add_argument("--cannon", nargs="*", default=[])
+    ap.add_argument("--flume")
+    ap.add_argument("--flume-full")
+    a = ap.parse_args(argv)
+    ref = yaml.safe_load((a.reference / "numerical_results.yaml").read_text())
+    exp_flow = pd.read_csv(a.reference / "experiments_flow.csv")
+    exp_force = pd.read_csv(a.reference / "experiments_force.csv")
+    cannons = [load(p) for p in a.cannon]
+    red = load(a.flume) if a.flume else None
+    full = load(a.flume_full) if a.flume_full else None
+    rows = cannon_rows(cannons, ref)
+    if full:
+        rows += flume_rows(full, ref, exp_flow, exp_force, "full size")
+    rows += flume_rows(red, ref, exp_flow, exp_force, "reduced")
+    rows += deviation_rows(red, full)
+    F_ours_flume = (full or red or {}).get("summary", {}).get("F_palier_N") if (full or red) else None
+    by = {r["spec"]["obstacle"]: r for r in cannons if r and r.get("status") == "ok"}
+    if F_ours_flume and "r44" in by:
+        rows.append(compare_row("cannon r44 vs our own full flume", F_ours_flume,
+                                by["r44"]["summary"]["F_palier_N"], None, "our flume run",
+                                f"study: {ref['cannon_validation']['force_plateau_r44']['vs_full_flume']:+.3f}", "N"))
+    df = pd.DataFrame(rows)
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    df.to_csv(a.out, index=False)
+    runs = {**{f"cannon_{k}": v for k, v in by.items()}, "flume_reduced": red, "flume_full": full}
+    a.md.write_text(md(df, runs) + ("\n![profiles](plots/validation_profiles.png)\n" if a.plot else ""))
+    if a.plot:
+        plot_profiles({"full size": full, "reduced": red}, exp_flow, a.plot)
+    print(df[["quantity", "reference", "ours", "rel_diff", "tolerance", "pass"]].to_string())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
