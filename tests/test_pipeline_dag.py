@@ -26,8 +26,8 @@ def job_counts(text: str) -> dict:
     return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
 
 
-def test_full_config_dag_has_every_run():
-    rc, out = dry_run("--configfile", "config/full.yaml")
+def test_full_config_dag_has_every_run(tmp_path):
+    rc, out = dry_run("--configfile", "config/full.yaml", "--config", f"results={tmp_path}")
     assert rc == 0, out
     cfg = yaml.safe_load((ROOT / "config" / "full.yaml").read_text())
     sw = cfg["sweep"]
@@ -40,8 +40,8 @@ def test_full_config_dag_has_every_run():
     assert counts["cd_table"] == counts["cd_fits"] == counts["report"] == 1
 
 
-def test_default_config_is_a_real_sweep():
-    rc, out = dry_run()
+def test_default_config_is_a_real_sweep(tmp_path):
+    rc, out = dry_run("--config", f"results={tmp_path}")
     assert rc == 0, out
     counts = job_counts(out)
     assert counts["scene_run"] >= 6          # >= 3 Fr x alpha_c {0, 1}
