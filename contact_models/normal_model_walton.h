@@ -41,7 +41,7 @@
    0 (state 3 of the non-adhesive law).  No viscous damping.
 
    Time-step guard (section 5): at the first force computation, and again
-   whenever the atom count or the time step changes, every grain i and
+   whenever grains are inserted or the time step changes, every grain i and
    every type j (a type without atoms is a wall: mirror grain of radius
    R_i) give dt_crit = min( sqrt(m_i / max(k2, k3)), sqrt(J_i / (k_s2 R_i^2)) ),
    J = 2/5 m R^2, k_s2 = k_s k2/k1.  The run stops if
@@ -210,10 +210,13 @@ namespace ContactModels {
     inline void beginPass(SurfacesIntersectData &, ForceData &, ForceData &)
     {
       if (cmb_->is_wall()) return;
-      if (atom->natoms != checked_natoms_ || update->dt != checked_dt_) {
+      // deleted grains cannot lower dt_crit: re-check on insertion or a new step only
+      if (atom->natoms > checked_natoms_ || update->dt != checked_dt_) {
         check_time_step();
         checked_natoms_ = atom->natoms;
         checked_dt_ = update->dt;
+      } else if (atom->natoms < checked_natoms_) {
+        checked_natoms_ = atom->natoms;
       }
     }
     inline void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
@@ -279,10 +282,12 @@ namespace ContactModels {
                "walton: timestep %.6g s, dt_crit %.6g s (sqrt(m/k2), types %d-%d), "
                "safe step %.6g s = %.3g x dt_crit, timestep/dt_crit = %.4g",
                dt, global_min.dt, ti, tj, safe, safety_factor_, dt / global_min.dt);
-      if (comm->me == 0) {
+      if (comm->me == 0 && (global_min.dt != reported_dt_crit_ || dt != reported_dt_)) {
         if (screen) fprintf(screen, "%s\n", msg);
         if (logfile) fprintf(logfile, "%s\n", msg);
       }
+      reported_dt_crit_ = global_min.dt;
+      reported_dt_ = dt;
       if (dt > safe) {
         char err[640];
         snprintf(err, sizeof(err),
@@ -307,6 +312,7 @@ namespace ContactModels {
     int max_type_;
     bigint checked_natoms_;
     double checked_dt_;
+    double reported_dt_crit_ = -1.0, reported_dt_ = -1.0;
   };
 
 }
