@@ -40,3 +40,16 @@ def test_nan_force_is_detected(tmp_path):
     f.write_text("time_s,fx_N,fy_N,fz_N\n0.0,1.0,0,0\n0.1,nan,0,0\n")
     with pytest.raises(RuntimeError, match="NaN"):
         run_scene.check_force_series(f)
+
+
+def test_throughput_counts_deleted_grains():
+    log = """Step Atoms KinEng
+       0     1000 1.0
+     100     1000 1.0
+     200      500 1.0
+Loop time of 2.0 on 2 procs for 200 steps with 500 atoms
+"""
+    t = run_scene.throughput(log)
+    # 100 steps at 1000 grains + 100 steps averaging 750 grains
+    assert t["particle_steps"] == 175000
+    assert t["particle_steps_per_s"] == 87500

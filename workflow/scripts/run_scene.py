@@ -30,14 +30,30 @@ from sweep import deep_merge  # noqa: E402
 
 
 def throughput(log: str) -> dict:
-    """Grains, steps and particle-timesteps/s summed over the runs of a log."""
+    """Grains, steps and particle-timesteps/s over the runs of a LIGGGHTS log.
+
+    Particle-steps are summed from the thermo rows (atoms x steps between
+    rows), since the grain count falls as passed grains are deleted; the
+    time is LIGGGHTS' own loop time.
+    """
     loops = re.findall(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", log, re.M)
     if not loops:
         return {}
     t = sum(float(a) for a, *_ in loops)
-    pts = sum(int(s) * int(n) for _, _, s, n in loops)
+    pts, prev = 0, None
+    for block in re.findall(r"^\s*Step\s+Atoms.*?\n(.*?)^Loop time", log, re.M | re.S):
+        prev = None
+        for line in block.splitlines():
+            tok = line.split()
+            if len(tok) >= 2 and tok[0].isdigit() and tok[1].isdigit():
+                step, atoms = int(tok[0]), int(tok[1])
+                if prev is not None:
+                    pts += (step - prev[0]) * 0.5 * (atoms + prev[1])
+                prev = (step, atoms)
+    if pts == 0:  # no thermo rows: the final count
+        pts = sum(int(s) * int(n) for _, _, s, n in loops)
     return {"loop_time_s": t, "steps": sum(int(s) for _, _, s, _ in loops),
-            "particle_steps": pts, "particle_steps_per_s": pts / t if t > 0 else math.nan}
+            "particle_steps": int(pts), "particle_steps_per_s": pts / t if t > 0 else math.nan}
 
 
 def check_force_series(path: Path) -> None:
