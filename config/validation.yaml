@@ -54,7 +54,7 @@ speed_vs_error:
   sample: w10
   base:
     flume: {width: 0.10}
-    cannon: {V_i: 3.0, h_i: 0.04, Phi_i: 0.5, D_tir: 0.15, feed_length: 0.30, pass_margin: 0.03}
+    cannon: {V_i: 3.0, h_i: 0.04, Phi_i: 0.5, D_tir: 0.15, feed_length: 0.45, pass_margin: 0.03}
     time_step_fraction: 0.25
     output: {dump_every_s: 0.01, force_every: 10}
   knobs:
@@ -73,8 +73,8 @@ speed_vs_error:
       samples: {0.20: w20, 0.10: w10, 0.07: w07}
     feed_length:
       key: cannon.feed_length
-      values: [0.60, 0.30, 0.20]
-      reference: 0.60
+      values: [0.90, 0.45, 0.30]
+      reference: 0.90
     D_tir:
       key: cannon.D_tir
       values: [0.25, 0.15, 0.08]
@@ -113,5 +113,6 @@ stability:
     dt_1p05_python: {overrides: {time_step_fraction: 0.525}, expect: python_guard}
     dt_1p05_liggghts: {overrides: {time_step_fraction: 0.5}, timestep_factor: 1.05, expect: liggghts_guard}
   limits:
-    max_overlap_over_R: 0.10      # a case whose largest overlap exceeds this is flagged
+    max_overlap_over_R: 0.50      # flagged above (the study's soft contacts give 0.1-0.3 R in dense impacts)
     energy_creation_frac: 0.01    # residual (dissipated) below -1 % of the input: energy created
+    speed_blowup_factor: 10       # a grain faster than this x sqrt(V_i^2 + 2 g L_box): blow-up

@@ -121,7 +121,8 @@ def stability_checks(run_dir: Path, p: dict) -> dict:
     out["energy"] = compare.energy_ledger(led["time_s"], led["ke_J"], led["erot_J"], led["pe_J"],
                                           led["w_feed_J"], led["atoms"], n0=n0)
     R = float(p["grain"]["mean_radius"])
-    out["max_overlap_grain_grain_over_R"] = float(np.nanmax(led["max_overlap_m"]) / R)
+    # reduce max over no contact gives -1e20: no overlap
+    out["max_overlap_grain_grain_over_R"] = float(np.nanmax(np.clip(led["max_overlap_m"], 0, None)) / R)
     dt = float(p["time_step"])
     snaps = []
     wall = {"base": 0.0, "side_walls": 0.0, "obstacle": 0.0}
@@ -228,9 +229,12 @@ def main(argv=None) -> int:
     try:
         summ = reduce_run(a.outdir, p)
     except Exception as exc:          # a run whose force never plateaus: say so
-        res.update(status="failed", message=f"reduction failed: {type(exc).__name__}: {exc}")
-        return finish(1)
-    if scene == "cannon":
+        res["summary_error"] = f"reduction failed: {type(exc).__name__}: {exc}"
+        if not a.instrument:          # stability runs are judged on their checks
+            res.update(status="failed", message=res["summary_error"])
+            return finish(1)
+        summ = {}
+    if scene == "cannon" and summ:
         from summarize_run import imposed_flow, imposed_values
         summ["imposed"] = imposed_values(summ, p, imposed_flow(p))
     keep = ("F_palier_N", "F_palier_sem_N", "sigma_mg_N", "plateau", "D_c_m", "h_m", "U_m_s", "Phi",

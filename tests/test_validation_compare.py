@@ -1,0 +1,146 @@
+"""postproc.compare and the validation specs: pure functions on small data."""
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+
+import validate_specs  # noqa: E402
+from postproc import compare  # noqa: E402
+
+
+def test_rel_diff_and_rows():
+    assert compare.rel_diff(11.0, 10.0) == pytest.approx(0.1)
+    assert compare.rel_diff(-9.0, -10.0) == pytest.approx(0.1)
+    assert math.isnan(compare.rel_diff(None, 1.0)) and math.isnan(compare.rel_diff(1.0, 0.0))
+    r = compare.compare_row("F", 15.1, 14.5, 0.05)
+    assert r["rel_diff"] == pytest.approx(-0.6 / 15.1) and r["pass"] is True
+    assert compare.compare_row("F", 15.1, 13.0, 0.05)["pass"] is False
+    assert compare.compare_row("F", 15.1, 13.0, None)["pass"] is None
+    assert compare.compare_row("F", None, 13.0, 0.05)["pass"] is None
+
+
+def test_profile_vs_experiment_interpolates_and_masks():
+    D = [0.02, 0.04, 0.10, 0.20, np.nan]
+    h = [0.05, 0.04, np.nan, 0.02, 0.9]
+    out = compare.profile_vs_experiment(D, h, [0.03, 0.15, 0.30])
+    assert out[0] == pytest.approx(0.045)
+    assert out[1] == pytest.approx(0.04 + (0.02 - 0.04) * (0.11 / 0.16))   # NaN point skipped
+    assert math.isnan(out[2])
+
+
+def test_knob_errors_and_cheapest():
+    rows = [{"knob": "dt", "value": 0.05, "is_reference": True, "F_palier_N": 10.0, "F_palier_sem_N": 0.1,
+             "wall_time_s": 100.0},
+            {"knob": "dt", "value": 0.25, "is_reference": False, "F_palier_N": 10.15, "F_palier_sem_N": 0.1,
+             "wall_time_s": 20.0},
+            {"knob": "dt", "value": 0.5, "is_reference": False, "F_palier_N": 10.4, "F_palier_sem_N": 0.1,
+             "wall_time_s": 10.0}]
+    e = compare.knob_errors(rows)
+    assert [round(r["rel_error"], 4) for r in e] == [0.0, 0.015, 0.04]
+    assert e[1]["cost_rel"] == pytest.approx(0.2)
+    assert e[1]["noise_rel"] == pytest.approx(math.hypot(0.1, 0.1) / 10)
+    assert compare.cheapest_within(e, 0.02)["dt"]["value"] == 0.25
+    assert compare.cheapest_within(e, 0.05)["dt"]["value"] == 0.5
+    with pytest.raises(ValueError):
+        compare.knob_errors([dict(rows[1], knob="other")])
+
+
+def test_energy_ledger_free_fall_and_creation():
+    # a block sliding down without friction: ke grows by exactly the gravity work
+    t = np.linspace(0, 0.1, 11)
+    m, g = 2.0, 9.81
+    v = g * t
+    ke = 0.5 * m * v ** 2
+    pe = -m * g * 0.5 * g * t ** 2
+    z = np.zeros_like(t)
+    atoms = np.full_like(t, 100)
+    e = compare.energy_ledger(t, ke, z, pe, z, atoms)
+    assert abs(e["dissipated_frac"]) < 1e-12 and e["all_atoms_window"] and e["n_lines"] == 11
+    # half the gain dissipated
+    e = compare.energy_ledger(t, ke / 2 + 1.0, z, pe, z, atoms)
+    assert e["dissipated_frac"] == pytest.approx((ke[-1] / 2) / (ke[-1] + 1.0))
+    # energy created after a deletion is ignored (window ends at the deletion)
+    ke2 = ke.copy()
+    ke2[6:] *= 3
+    atoms2 = atoms.copy()
+    atoms2[6:] = 99
+    e = compare.energy_ledger(t, ke2, z, pe, z, atoms2)
+    assert e["n_lines"] == 6 and not e["all_atoms_window"] and abs(e["min_dissipated_frac"]) < 1e-12
+    e = compare.energy_ledger(t, ke2, z, pe, z, atoms)
+    assert e["min_dissipated_frac"] < -0.5
+    # the constraint's work counts as an input
+    e = compare.energy_ledger(t, z + 1.0, z, z, -0.5 * t / 0.1, atoms)
+    assert e["input_J"] == pytest.approx(0.5) and e["dissipated_frac"] == pytest.approx(-1.0)
+
+
+def _snap(ids, x, v=0.0):
+    n = len(ids)
+    return {"id": np.array(ids), "x": np.array(x, float), "y": np.full(n, 0.01), "z": np.full(n, 0.05),
+            "vx": np.full(n, v), "vy": np.zeros(n), "vz": np.zeros(n)}
+
+
+def test_unexplained_losses():
+    box = [[0.0, 1.0], [0.0, 0.25], [0.0, 0.1]]
+    a = _snap([1, 2, 3], [0.5, 0.999, 0.3], v=1.0)
+    b = _snap([1], [0.51], v=1.0)           # 2 left at the exit, 3 vanished from the interior
+    r = compare.unexplained_losses([a, b], box, 0.002)
+    assert r == {"deleted": 2, "unexplained": 1, "appeared": 0, "non_finite_snapshots": 0}
+    c = _snap([1, 4], [np.nan, 0.2])
+    r = compare.unexplained_losses([b, c], box, 0.002)
+    assert r["appeared"] == 1 and r["non_finite_snapshots"] == 1
+
+
+def test_wall_overlaps():
+    R = 0.0025
+    x = np.array([0.1, 0.2, 0.2985, 0.5])
+    y = np.array([0.0024, 0.02, 0.02, 0.02])
+    z = np.array([0.05, 0.0023, 0.05, 0.05])
+    w = compare.wall_overlaps(x, y, z, np.full(4, R), 0.1,
+                              {"x_face": 0.3, "z_centre": 0.05, "width": 0.04, "height": 0.04})
+    assert w["base"] == pytest.approx(0.04) and w["side_walls"] == pytest.approx(0.08)
+    assert w["obstacle"] == pytest.approx(0.4)
+
+
+def test_validation_config_expands():
+    vc = yaml.safe_load((ROOT / "config" / "validation.yaml").read_text())
+    samples, runs = validate_specs.expand(vc)
+    assert {"cannon_r44", "cannon_tall", "cannon_wide", "flume_reduced", "flume_full"} <= set(runs)
+    c = runs["cannon_r44"]["overrides"]["cannon"]
+    assert (c["V_i"], c["h_i"], c["Phi_i"], c["D_tir"]) == (3.2, 0.0305, 0.5, 0.15)
+    assert runs["cannon_tall"]["overrides"]["obstacle"]["screen"] == "tall"
+    sve = {k: v for k, v in runs.items() if v["group"] == "sve"}
+    knobs = vc["speed_vs_error"]["knobs"]
+    for name, kn in knobs.items():
+        refs = [v for v in sve.values() if v["knob"] == name and v["is_reference"]]
+        assert len(refs) == 1, name
+    # the base set appears in several knobs: run once
+    base_like = [v for v in sve.values() if v["same_as"] != [k for k, x in sve.items() if x is v][0]]
+    assert base_like
+    assert runs["sve_width_0p07"]["sample"] == "w07" and runs["sve_R_m_0p003"]["sample"] == "R30"
+    assert runs["sve_E_n_divided_by_100"]["overrides"]["materials"]["E_n_divided_by"] == 100.0
+    st = {v["case"]: v for v in runs.values() if v["group"] == "stability"}
+    assert st["dt_1p05_python"]["expect"] == "python_guard"
+    assert st["dt_1p05_liggghts"]["timestep_factor"] == pytest.approx(1.05)
+    assert st["impact_7ms"]["overrides"]["cannon"]["V_i"] == 7.0
+    # every stability case keeps the base's channel
+    assert all(v["overrides"]["flume"]["width"] == 0.10 for v in st.values())
+    # the stiff case is k_n = 2.5e6 N/m at R_m
+    E = 1.0e7 / st["stiff_kn2p5e6"]["overrides"]["materials"]["E_n_divided_by"]
+    assert E * 2.466e-3 == pytest.approx(2.5e6, rel=0.02)
+    # runs_of skips the duplicates
+    names = validate_specs.runs_of(runs, "sve")
+    assert len(names) < len(sve) and all(runs[n]["same_as"] == n for n in names)
+
+
+def test_value_tag_and_set_key():
+    assert validate_specs.value_tag(0.25) == "0p25"
+    assert validate_specs.value_tag(2.466e-3) == "0p002466"
+    assert validate_specs.value_tag(0.0) == "0"
+    d = validate_specs.set_key({"a": {"b": 1}}, "a.c.d", 2)
+    assert d == {"a": {"b": 1, "c": {"d": 2}}}

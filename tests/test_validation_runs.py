@@ -1,0 +1,82 @@
+"""validate_run.py on one short real cannon (a lattice sample, no deposit):
+the energy ledger closes, nothing is lost, and both time-step guards stop
+an unsafe step with their messages.  About 20 s."""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+
+import validate_run  # noqa: E402
+from decks import scenes  # noqa: E402
+
+R = 2.466e-3
+W = 0.06
+
+
+@pytest.fixture(scope="module")
+def lattice_sample(tmp_path_factory):
+    """A cubic-lattice sample 6 cm x 6 cm x 3 cm (solid fraction about 0.5)."""
+    out = tmp_path_factory.mktemp("lattice")
+    rng = np.random.default_rng(3)
+    a = 2 * R * 1.02 * 1.01
+    xs = np.arange(a / 2, 0.06, a)
+    ys = np.arange(a / 2, 0.035, a)
+    zs = np.arange(a / 2 + 0.0005, W - a / 2, a)
+    X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
+    pos = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
+    r = rng.uniform(0.98 * R, 1.02 * R, len(pos))
+    box = [[0, 0.07], [0, 0.05], [0, W]]
+    return scenes.write_atoms_data(out / "sample.data", r, 2500.0, pos, box)
+
+
+def _run(spec, outdir, sample, *extra):
+    code = validate_run.main([json.dumps(spec), str(outdir), "--sample", str(sample), "--np", "1",
+                              "--lock", "", "--ledger-every", "20", *extra])
+    return code, json.loads((outdir / "result.json").read_text())
+
+
+BASE = {"flume": {"width": W}, "obstacle": {"screen": "r44"},
+        "cannon": {"V_i": 3.0, "h_i": 0.025, "Phi_i": 0.33, "D_tir": 0.05, "feed_length": 0.10,
+                   "duration": 0.045, "pass_margin": 0.2},
+        "output": {"dump_every_s": 0.002}}
+
+
+def test_instrumented_run_energy_overlap_losses(lattice_sample, tmp_path):
+    spec = {"group": "stability", "scene": "cannon", "case": "t", "overrides": BASE, "expect": "ok"}
+    code, res = _run(spec, tmp_path, lattice_sample, "--instrument")
+    assert code == 0 and res["status"] == "ok", res["message"]
+    s = res["stability"]
+    e = s["energy"]
+    assert e["finite"] and e["all_atoms_window"]
+    assert e["input_J"] > 0
+    # grains hit the obstacle: energy dissipated, none created
+    assert 0.01 < e["dissipated_frac"] < 1.0
+    assert e["min_dissipated_frac"] > -1e-3
+    assert s["atoms"]["unexplained"] == 0 and s["atoms"]["appeared"] == 0
+    assert 0.01 < s["max_overlap_grain_grain_over_R"] < 0.5
+    assert s["max_speed_m_s"] < 3 * s["speed_bound_m_s"]      # ejecta at the edge: faster than V_i
+    assert res["wall_time_s"] > 0 and res["steps"] > 1000
+
+
+def test_guards_stop_the_unsafe_step(lattice_sample, tmp_path):
+    spec = {"group": "stability", "scene": "cannon", "case": "p", "expect": "python_guard",
+            "overrides": scenes.merge(BASE, {"time_step_fraction": 0.525})}
+    code, res = _run(spec, tmp_path / "p", lattice_sample)
+    assert code == 0 and res["status"] == "guard_stopped"
+    assert "above the safe step" in res["message"]
+    spec = {"group": "stability", "scene": "cannon", "case": "l", "expect": "liggghts_guard",
+            "timestep_factor": 1.05, "overrides": scenes.merge(BASE, {"time_step_fraction": 0.5})}
+    code, res = _run(spec, tmp_path / "l", lattice_sample)
+    assert code == 0 and res["status"] == "guard_stopped", res["message"]
+    assert "exceeds the safe step" in res["message"]
+    assert res["timestep"]["run_s"] == pytest.approx(1.05 * res["timestep"]["safe_step_s"], rel=1e-6)
+    # at the safe step itself the plugin accepts it
+    spec = dict(spec, expect="ok", timestep_factor=1.0,
+                overrides=scenes.merge(spec["overrides"], {"cannon": {"duration": 0.002}}))
+    code, res = _run(spec, tmp_path / "ok", lattice_sample, "--instrument")
+    assert code == 0 and res["status"] == "ok", res["message"]
