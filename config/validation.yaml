@@ -43,7 +43,7 @@ full_flume:
     flow: {duration: 0.9}
     output: {dump_every_s: 0.02}
   full:
-    output: {dump_every_s: 0.02}
+    output: {dump_every_s: 0.05}  # 140 000 grains: about 20 MB a snapshot
   full_ranks: 1                   # long background run: 1 rank, no CPU lock (shared machine rule)
 
 # 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
@@ -113,6 +113,7 @@ stability:
     dt_1p05_python: {overrides: {time_step_fraction: 0.525}, expect: python_guard}
     dt_1p05_liggghts: {overrides: {time_step_fraction: 0.5}, timestep_factor: 1.05, expect: liggghts_guard}
   limits:
-    max_overlap_over_R: 0.50      # flagged above (the study's soft contacts give 0.1-0.3 R in dense impacts)
+    max_overlap_over_R: 0.50      # grain-grain and obstacle; flagged above (the study's soft contacts: 0.1-0.3 R)
+    max_wall_overlap_over_R: 1.0  # soft PVC base/side walls: a centre through the wall
     energy_creation_frac: 0.01    # residual (dissipated) below -1 % of the input: energy created
     speed_blowup_factor: 10       # a grain faster than this x sqrt(V_i^2 + 2 g L_box): blow-up

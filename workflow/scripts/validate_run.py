@@ -137,7 +137,11 @@ def stability_checks(run_dir: Path, p: dict) -> dict:
             if len(d["vx"]):
                 vmax = max(vmax, float(np.sqrt(d["vx"] ** 2 + d["vy"] ** 2 + d["vz"] ** 2).max()))
     out["max_overlap_walls_over_R"] = wall
-    out["max_overlap_over_R"] = max(out["max_overlap_grain_grain_over_R"], *wall.values())
+    # grain-grain and obstacle (stiff pairs); the soft PVC base/side walls
+    # (k1 about 1700 N/m) are reported apart: a grain pressed into them keeps
+    # its plastic overlap delta_c (walton) while it slides along them
+    out["max_overlap_over_R"] = max(out["max_overlap_grain_grain_over_R"], wall["obstacle"])
+    out["max_overlap_soft_walls_over_R"] = max(wall["base"], wall["side_walls"])
     dd = float(p["output"]["dump_every_s"])
     out["atoms"] = compare.unexplained_losses(snaps, p["derived"]["box"], dd, g=float(p["gravity"]))
     out["n_grains_initial"] = n0

@@ -44,6 +44,8 @@ def verdict(res: dict, limits: dict) -> tuple[bool, str]:
         why.append(f"{at.get('unexplained')} grains lost away from the exits")
     if s.get("max_overlap_over_R", 0) > float(limits.get("max_overlap_over_R", 0.5)):
         why.append(f"overlap {s['max_overlap_over_R']:.3f} R above the limit")
+    if s.get("max_overlap_soft_walls_over_R", 0) > float(limits.get("max_wall_overlap_over_R", 1.0)):
+        why.append(f"a grain centre through a wall ({s['max_overlap_soft_walls_over_R']:.2f} R)")
     fac = float(limits.get("speed_blowup_factor", 10.0))
     if s.get("max_speed_m_s", 0) > fac * s.get("speed_bound_m_s", math.inf):
         why.append(f"a grain faster than {fac:g} x the free-fall bound")
@@ -77,7 +79,8 @@ def main(argv=None) -> int:
             "min_dissipated_frac": e.get("min_dissipated_frac"), "ledger_window_s": e.get("t_end_s"),
             "max_overlap_over_R": s.get("max_overlap_over_R"),
             "max_overlap_gg_over_R": s.get("max_overlap_grain_grain_over_R"),
-            "max_overlap_walls_over_R": max((s.get("max_overlap_walls_over_R") or {"-": float("nan")}).values()),
+            "max_overlap_obstacle_over_R": (s.get("max_overlap_walls_over_R") or {}).get("obstacle"),
+            "max_overlap_soft_walls_over_R": s.get("max_overlap_soft_walls_over_R"),
             "grains": s.get("n_grains_initial"), "deleted": at.get("deleted"),
             "lost_unexplained": at.get("unexplained"),
             "max_speed_m_s": s.get("max_speed_m_s"), "speed_bound_m_s": s.get("speed_bound_m_s"),
@@ -94,15 +97,18 @@ def main(argv=None) -> int:
          "Short reduced cannons (10 cm channel, r44), no deletion before the ledger ends. Energy: input = "
          "initial kinetic energy + gravity work + work of the feeding zone's constraint; dissipated = input "
          "- (translational + rotational kinetic energy), over the window before the first grain is deleted; "
-         "a negative value would be energy created. Overlap / R: grain-grain every 50 steps, walls and "
-         "obstacle at each dump. Lost: grains that vanished away from the exits.", "",
+         "a negative value would be energy created. Overlap / R: grain-grain every 50 steps, obstacle and "
+         "walls at each dump; the soft PVC base and side walls (k1 about 1700 N/m, 15 times softer than a "
+         "grain pair) are listed apart: a grain pressed into them near the obstacle keeps its walton plastic "
+         "overlap delta_c while it slides on, so 0.4-0.6 R there is the law, not a blow-up (the limit there "
+         "is 1 R: a centre through the wall). Lost: grains that vanished away from the exits.", "",
          "| case | expected | outcome | accepted | dt (s) | dissipated / input | min (energy created if < 0) "
-         "| max overlap / R | deleted / lost | max speed / bound (m/s) | F_palier (N) | wall (s) | verdict |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| max overlap / R (grain, obstacle) | base/side walls | deleted / lost | max speed / bound (m/s) | F_palier (N) | wall (s) | verdict |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in df.iterrows():
         L.append(f"| {r.case} | {r.expect} | {r.status} | {'yes' if r.accepted else '**no**'} | "
                  f"{f(r.time_step_s, '.3g')} | {f(r.dissipated_frac, '.3f')} | {f(r.min_dissipated_frac, '.4f')} | "
-                 f"{f(r.max_overlap_over_R, '.4f')} | {f(r.deleted, '.0f')} / {f(r.lost_unexplained, '.0f')} | "
+                 f"{f(r.max_overlap_over_R, '.4f')} | {f(r.max_overlap_soft_walls_over_R, '.3f')} | {f(r.deleted, '.0f')} / {f(r.lost_unexplained, '.0f')} | "
                  f"{f(r.max_speed_m_s, '.2f')} / {f(r.speed_bound_m_s, '.2f')} | {f(r.F_palier_N, '.3f')} | "
                  f"{f(r.wall_time_s, '.0f')} | {r.verdict} |")
     msgs = [(r.case, r.message) for _, r in df.iterrows() if r.message]
