@@ -28,6 +28,7 @@ common:
     dump_every_s: 0.01             # per-grain dumps, s (0: none)
     contacts_every_s: 0.0          # contact dumps, s (0: none)
     thermo_every: 1000             # steps
+    restart_every_s: 0.0           # restart files of the flow phase, s (0: none); cannon and full flume
 
 deposit:
   scene: deposit
@@ -124,3 +125,4 @@ full_flume:
     roi_height: 0.25
   output:
     dump_every_s: 0.05
+    restart_every_s: 0.05          # the long scene: an interrupted run resumes from restart/

@@ -88,7 +88,7 @@ import yaml
 import meshes
 from .materials import Materials, ParameterError, material_lines
 from .render import render_deck, deck_hash
-from .run import run_deck
+from .run import LiggghtsError, run_deck
 from .timestep import critical_time_step
 
 DEFAULTS_FILE = Path(__file__).resolve().parent / "defaults.yaml"
@@ -240,8 +240,12 @@ def _output(p: dict, dt: float) -> dict:
     }
     de = _num(p, "output.dump_every_s", 0.0)
     ce = _num(p, "output.contacts_every_s", 0.0)
+    re_ = float(p.get("output", {}).get("restart_every_s") or 0.0)
+    if re_ < 0:
+        raise ParameterError(f"output.restart_every_s = {re_}, allowed >= 0")
     o["dump_every"] = _steps(de, dt) if de > 0 else 0
     o["contacts_every"] = _steps(ce, dt) if ce > 0 else 0
+    o["restart_every"] = _steps(re_, dt) if re_ > 0 else 0
     return o
 
 
@@ -497,6 +501,7 @@ def _common(p: dict) -> dict:
     d["gravity"] = _pos(p, "gravity")
     d["particle_columns"] = " ".join(PARTICLE_COLUMNS[:-1]) + " c_ncontact"
     d["contact_columns"] = CONTACT_COLUMNS
+    d["resume_from"] = p.get("resume_from")      # restart file: continue the flow phase
     return d
 
 
@@ -508,7 +513,14 @@ def _gravity_vector(p: dict) -> list[float]:
 def _finish(scene: str, template: str, p: dict, d: dict, outdir: Path) -> Path:
     outdir.mkdir(parents=True, exist_ok=True)
     (outdir / "dump").mkdir(exist_ok=True)
+    if d["out"].get("restart_every"):
+        (outdir / "restart").mkdir(exist_ok=True)
     text = render_deck(template, {"p": p, "d": d})
+    if d.get("resume_from"):
+        # the continuation deck; params.yaml keeps the record of the fresh run
+        deck = outdir / "in.resume.deck"
+        deck.write_text(text)
+        return deck
     deck = outdir / "in.deck"
     deck.write_text(text)
     record = copy.deepcopy(p)
@@ -972,22 +984,72 @@ def render_scene(scene: str, params: dict, outdir) -> Path:
     return _RENDER[scene](params, outdir)
 
 
-def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | None = None):
+def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | None = None,
+              resume: bool = True):
     """Render ``scene`` into ``outdir`` and run it there (decks.run.run_deck).
 
     The deposit also writes ``sample.yaml`` (thickness, solid fraction, ...);
     the full flume writes ``fill.yaml`` (grains and mass after the excess
     removal).  Returns the RunResult.
+
+    Restarts: with ``output.restart_every_s > 0`` the flow phase of the cannon
+    and the full flume writes ``restart/flow.{a,b}.restart`` alternately.  If
+    ``resume`` and ``outdir`` holds such files from an interrupted run of the
+    same deck (same sha256), the run continues from the newest readable one
+    (``run N upto``), appending to force.csv (rows after the restart point are
+    replaced); a changed deck starts afresh.
     """
     outdir = Path(outdir)
+    old_hash = None
+    if (outdir / "params.yaml").exists():
+        old_hash = (yaml.safe_load((outdir / "params.yaml").read_text()) or {}).get("deck_sha256")
+    restarts = sorted((outdir / "restart").glob("flow.*.restart"), key=lambda f: f.stat().st_mtime,
+                      reverse=True) if (outdir / "restart").is_dir() else []
     deck = render_scene(scene, params, outdir)
-    res = run_deck(deck.read_text(), outdir, np=np, timeout_s=timeout_s)
+    new_hash = deck_hash(deck.read_text())
+    res = None
+    if resume and restarts and scene in RESTARTABLE and old_hash == new_hash:
+        for rf in restarts:                       # the newest first; a torn file: the other
+            rdeck = render_scene(scene, merge(params, {"resume_from": str(rf.resolve())}), outdir)
+            try:
+                res = run_deck(rdeck.read_text(), outdir, np=np, timeout_s=timeout_s,
+                               deck_name="in.resume.deck")
+                _dedupe_force(outdir / "force.csv")
+                (outdir / "resumed_from.txt").write_text(f"{rf.name}\n")
+                break
+            except LiggghtsError as exc:
+                if "restart" not in str(exc).lower() and rf is restarts[-1]:
+                    raise
+                res = None
+        # neither restart file readable: start again below
+    if res is None:
+        for f in restarts:
+            f.unlink()
+        res = run_deck(deck.read_text(), outdir, np=np, timeout_s=timeout_s)
     p = _VALIDATE[scene](params)
     if scene == "deposit":
         _after_deposit(p, outdir)
     if scene == "full_flume":
         _after_fill(p, outdir)
     return res
+
+
+#: scenes whose flow phase can continue from restart files
+RESTARTABLE = ("cannon", "full_flume")
+
+
+def _dedupe_force(path: Path) -> None:
+    """After a resumed run appended to force.csv: keep the old rows only up to
+    the first appended one (times must increase)."""
+    lines = path.read_text().splitlines()
+    head, rows = lines[0], [l for l in lines[1:] if l and not l.startswith("time_s")]
+    times = [float(r.split(",", 1)[0]) for r in rows]
+    for i in range(1, len(times)):
+        if times[i] <= times[i - 1]:                  # the resumed part starts here
+            t0 = times[i]
+            keep = [r for r, t in zip(rows[:i], times[:i]) if t < t0] + rows[i:]
+            path.write_text("\n".join([head, *keep]) + "\n")
+            return
 
 
 def _after_fill(p: dict, outdir: Path) -> dict:

@@ -204,3 +204,47 @@ def test_full_flume_reduced(tmp_path):
     assert 0.5 * slide < run < 0.5 * G * t1 ** 2 + 0.05
     assert d1["vx"].mean() > 0.3 * G * (math.sin(A43) - math.tan(math.radians(30)) * math.cos(A43)) * t1
     assert "1 by 1 by 2 MPI processor grid" in res.log
+
+
+def test_interrupted_cannon_resumes_from_restart(deposit, tmp_path):
+    """A cannon run killed mid-flow continues from its restart files: the
+    force series is complete (times increasing, same rows as an uninterrupted
+    run) and its plateau agrees with the uninterrupted one (granular restarts
+    are not bit-exact: velocities enter the forces at half steps)."""
+    import os
+    import signal
+    import subprocess
+    import time
+
+    from decks.run import command, mpi_env
+
+    p = {"sample": str(deposit / "sample.data"), "flume": {"width": 0.10},
+         "cannon": {"feed_length": 0.25, "h_i": 0.03, "tail": 0.03},
+         "output": {"dump_every_s": 0.01, "restart_every_s": 0.01}}
+    ref = tmp_path / "ref"
+    scenes.run_scene("cannon", p, ref, np=NP)
+    run = tmp_path / "int"
+    deck = scenes.render_scene("cannon", p, run)
+    proc = subprocess.Popen(command(deck, NP), cwd=run, env=mpi_env(), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    t0 = time.time()
+    while len(list((run / "restart").glob("flow.*.restart"))) < 2:   # two complete restarts
+        assert proc.poll() is None and time.time() - t0 < 300, "the run ended before two restarts"
+        time.sleep(0.1)
+    time.sleep(1.0)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    n_before = len(force(run)["time_s"])
+    scenes.run_scene("cannon", p, run, np=NP)
+    assert (run / "resumed_from.txt").exists()
+    a, b = force(ref), force(run)
+    assert n_before < len(b["time_s"]) == len(a["time_s"])
+    assert np.all(np.diff(b["time_s"]) > 0)
+    assert np.allclose(a["time_s"], b["time_s"])
+    half = len(a["fx_N"]) // 2
+    assert b["fx_N"][half:].mean() == pytest.approx(a["fx_N"][half:].mean(), rel=0.05)
+    # a changed deck does not resume from another run's restart files
+    p2 = scenes.merge(p, {"cannon": {"V_i": 2.5}})
+    (run / "resumed_from.txt").unlink()
+    scenes.run_scene("cannon", p2, run, np=NP)
+    assert not (run / "resumed_from.txt").exists()

@@ -103,6 +103,10 @@ def plot_all(path: Path, curves) -> None:
                     label=f"  Cd = {f.a:.3g} Fr^-{f.b:.3g} (R2 {f.r2:.3f})")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    from matplotlib.ticker import ScalarFormatter
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(ScalarFormatter())
+        axis.set_minor_formatter(ScalarFormatter())
     ax.set_xlabel("Fr = U / sqrt(g h)")
     ax.set_ylabel("Cd = F / (0.5 rho Phi U^2 S_o)")
     ax.grid(True, which="both", alpha=0.3)
