@@ -1,11 +1,13 @@
 # One LIGGGHTS scene run per sweep point (cannon or slow drag, chosen by Fr).
 # The run folder keeps the deck, params.yaml, force.csv, dumps, the LIGGGHTS
 # log and provenance.json; a failed run fails here with LIGGGHTS' reason.
+# Only provenance.json (written last) is declared: Snakemake then never
+# deletes the partial force.csv and restart files of an interrupted run,
+# which run_scene.py continues (decks.scenes.run_scene, restart files).
 rule scene_run:
     input:
         sample=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/sample.data",
     output:
-        force=f"{RESULTS}/runs/{{run}}/force.csv",
         provenance=f"{RESULTS}/runs/{{run}}/provenance.json",
     params:
         scene=lambda w: RUNS[w.run]["scene"],
@@ -24,7 +26,6 @@ rule scene_run:
 
 rule summarize_run:
     input:
-        force=f"{RESULTS}/runs/{{run}}/force.csv",
         provenance=f"{RESULTS}/runs/{{run}}/provenance.json",
     output:
         summary=f"{RESULTS}/runs/{{run}}/summary.json",
