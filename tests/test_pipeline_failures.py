@@ -53,3 +53,16 @@ Loop time of 2.0 on 2 procs for 200 steps with 500 atoms
     # 100 steps at 1000 grains + 100 steps averaging 750 grains
     assert t["particle_steps"] == 175000
     assert t["particle_steps_per_s"] == 87500
+
+
+def test_progress_reads_the_live_log(tmp_path):
+    import progress
+    run = tmp_path / "runs" / "r1"
+    run.mkdir(parents=True)
+    (run / "params.yaml").write_text("time_step: 1.0e-5\nderived: {n_steps: 4000}\n")
+    (run / "log.liggghts").write_text("Step Atoms KinEng\n       0  500 1.0\n    1000  480 0.9\n")
+    s = progress.run_state(run)
+    assert s["state"] == "running" and s["step"] == 1000 and s["grains"] == 480
+    assert s["t_s"] == pytest.approx(0.01) and s["steps"] == 4000
+    (run / "provenance.json").write_text("{}")
+    assert progress.run_state(run)["state"] == "done"
