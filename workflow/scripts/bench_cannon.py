@@ -370,6 +370,20 @@ def main(argv=None) -> int:
         args.sizes, args.steps = [20000], 1500
     overrides = parse_set(args.set)
     rows = []
+    previous = []
+    if args.append and args.out.exists():
+        with open(args.out, newline="") as fh:
+            previous = list(csv.DictReader(fh))
+
+    def save(rows):
+        """(Re)write --out after every run: an interrupted benchmark keeps its rows."""
+        derive(rows)
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        with open(args.out, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLS, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(previous)
+            w.writerows(rows)
     tmp = tempfile.mkdtemp(prefix="bench_cannon_") if args.keep is None else str(args.keep)
     base = Path(tmp)
     try:
@@ -393,7 +407,8 @@ def main(argv=None) -> int:
                     r.update(variant=args.variant, size=size, engine="LIGGGHTS 3.8",
                              model=MODELS[model][0], ranks=ranks)
                     rows.append(r)
-                    print_table([dict(r, ratio_to_hooke=float("nan"), parallel_efficiency=float("nan"))])
+                    save(rows)
+                    print_table([r])
                     shutil.rmtree(wd / "dump", ignore_errors=True)
             if not args.no_yade and yade_available():
                 ysteps = args.yade_steps or (args.steps if size <= 50000 else max(100, args.steps // 3))
@@ -403,7 +418,8 @@ def main(argv=None) -> int:
                     r.update(variant=args.variant, size=size, engine="YADE",
                              model=f"YADE {r.pop('yade_version')} ViscElMat (threads)", ranks=ranks)
                     rows.append(r)
-                    print_table([dict(r, ratio_to_hooke=float("nan"), parallel_efficiency=float("nan"))])
+                    save(rows)
+                    print_table([r])
             elif not args.no_yade:
                 print("# yade not found: apt-get install -y --no-install-recommends yade", flush=True)
     finally:
@@ -412,13 +428,7 @@ def main(argv=None) -> int:
     derive(rows)
     print()
     print_table(rows)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    mode = "a" if args.append and args.out.exists() else "w"
-    with open(args.out, mode, newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLS, extrasaction="ignore")
-        if mode == "w":
-            w.writeheader()
-        w.writerows(rows)
+    save(rows)
     print(f"written {args.out}")
     return 0
 
