@@ -45,7 +45,7 @@ test: setup
 	$(PY) -m pytest tests -q
 
 bench: setup
-	$(PY) workflow/scripts/bench_contact.py
+	$(PY) workflow/scripts/bench_all.py $(if $(QUICK),--quick)
 
 clean:
 	rm -rf build results .snakemake
