@@ -277,7 +277,7 @@ namespace ContactModels {
       const int ti = global_min.pair / (ntypes + 1), tj = global_min.pair % (ntypes + 1);
       const double dt = update->dt;
       const double safe = safety_factor_ * global_min.dt;
-      char msg[512];
+      static char msg[512];   // static: LIGGGHTS may print the message again after this frame is gone
       snprintf(msg, sizeof(msg),
                "walton: timestep %.6g s, dt_crit %.6g s (sqrt(m/k2), types %d-%d), "
                "safe step %.6g s = %.3g x dt_crit, timestep/dt_crit = %.4g",
@@ -289,7 +289,7 @@ namespace ContactModels {
       reported_dt_crit_ = global_min.dt;
       reported_dt_ = dt;
       if (dt > safe) {
-        char err[640];
+        static char err[640];  // static: see walton_properties.h
         snprintf(err, sizeof(err),
                  "walton: timestep %.6g s exceeds the safe step %.6g s "
                  "(criticalTimeStepFactor %.3g x dt_crit %.6g s for types %d-%d); "

@@ -90,7 +90,7 @@ namespace WaltonProperties {
   inline void fail_type(LAMMPS_NS::LAMMPS * lmp, const char * caller, const char * name,
                         int i, double v, const char * range)
   {
-    char msg[512];
+    static char msg[512];   // static: LIGGGHTS may print the message again after this frame is gone
     snprintf(msg, sizeof(msg), "%s: %s of atom type %d is %g, allowed %s", caller, name, i, v, range);
     lmp->error->all(FLERR, msg);
   }
@@ -98,7 +98,7 @@ namespace WaltonProperties {
   inline void fail_pair(LAMMPS_NS::LAMMPS * lmp, const char * caller, const char * name,
                         int i, int j, double v, const char * range)
   {
-    char msg[512];
+    static char msg[512];   // static: LIGGGHTS may print the message again after this frame is gone
     snprintf(msg, sizeof(msg), "%s: %s of type pair (%d,%d) is %g, allowed %s", caller, name, i, j, v, range);
     lmp->error->all(FLERR, msg);
   }
@@ -156,7 +156,7 @@ namespace WaltonProperties {
     if (!f) return 0.5;
     const double c = f->compute_scalar();
     if (!(c > 0.0 && c <= 2.0)) {
-      char msg[256];
+      static char msg[256];
       snprintf(msg, sizeof(msg), "%s: criticalTimeStepFactor is %g, allowed 0 < C_t <= 2", caller, c);
       lmp->error->all(FLERR, msg);
     }

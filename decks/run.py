@@ -64,7 +64,7 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
     deck = workdir / deck_name
     deck.write_text(deck_text)
     proc = subprocess.run(command(deck, np, mpirun), cwd=workdir, env=mpi_env(), capture_output=True,
-                          text=True, timeout=timeout_s)
+                          text=True, errors="replace", timeout=timeout_s)
     out = proc.stdout + proc.stderr
     (workdir / "stdout.txt").write_text(out)
     log_file = workdir / "log.liggghts"
