@@ -38,11 +38,16 @@ def main(argv=None) -> int:
     t = pd.read_csv(a.table)
     f = pd.read_csv(a.fits)
     ref = ", ".join(sorted(set(t["reference_area"].dropna().astype(str)))) or "n/a"
+    basis = ", ".join(sorted(set(t["flow_values"].dropna().astype(str)))) if "flow_values" in t else "measured"
+    basis_text = {"imposed": "the imposed flow (cannon: injected V_i, h_i, Phi_i; slow drag: obstacle "
+                             "speed, bed thickness and solid fraction)",
+                  "measured": "the flow measured at the influence length D_c upstream of the obstacle"}
     parts = [
         "# Drag coefficient Cd(Fr, alpha_c)",
         "",
         f"{len(t)} runs; Cd = F_palier / (0.5 rho Phi U^2 S_o), reference area: {ref}; "
-        "Fr = U / sqrt(g h) at the influence length D_c upstream of the obstacle.",
+        f"Fr = U / sqrt(g h); U, h and Phi of {basis_text.get(basis, basis)} "
+        "(the values measured at D_c are in the columns *_measured of cd_table.csv).",
         "",
         f"![Cd vs Fr]({rel(a.cd_plot)})",
         "",
