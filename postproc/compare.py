@@ -19,7 +19,7 @@ from typing import Iterable, Optional, Sequence
 import numpy as np
 
 __all__ = ["rel_diff", "compare_row", "profile_vs_experiment", "knob_errors", "cheapest_within",
-           "energy_ledger", "unexplained_losses", "wall_overlaps"]
+           "energy_ledger", "unexplained_losses", "wall_overlaps", "wall_leaks"]
 
 
 def rel_diff(ours: Optional[float], ref: Optional[float]) -> float:
@@ -202,3 +202,23 @@ def wall_overlaps(x, y, z, r, width: float, obstacle: Optional[dict] = None) -> 
             obst = float(np.max((x[inside] + r[inside] - xf) / r[inside]))
     return {"base": float(max(base, 0.0)), "side_walls": float(max(side, 0.0)),
             "obstacle": float(max(obst, 0.0))}
+
+
+def wall_leaks(snaps: Sequence[dict], width: float) -> dict:
+    """Grains whose centre is beyond the base (y < 0) or a side wall (z < 0,
+    z > width) in some snapshot: they went through a wall (a LIGGGHTS
+    primitive plane pushes a grain whose centre has crossed it further out).
+    Returns ``{"count", "ids" (up to 20), "first_time_index"}``."""
+    ids: list = []
+    seen: set = set()
+    first = None
+    for k, s in enumerate(snaps):
+        y, z = np.asarray(s["y"], float), np.asarray(s["z"], float)
+        out = (y < 0) | (z < 0) | (z > width)
+        if out.any() and first is None:
+            first = k
+        for i in np.asarray(s["id"])[out]:
+            if int(i) not in seen:
+                seen.add(int(i))
+                ids.append(int(i))
+    return {"count": len(seen), "ids": ids[:20], "first_time_index": first}

@@ -144,3 +144,14 @@ def test_value_tag_and_set_key():
     assert validate_specs.value_tag(0.0) == "0"
     d = validate_specs.set_key({"a": {"b": 1}}, "a.c.d", 2)
     assert d == {"a": {"b": 1, "c": {"d": 2}}}
+
+
+def test_wall_leaks():
+    a = _snap([1, 2], [0.1, 0.2])
+    b = _snap([1, 2], [0.1, 0.2])
+    b["y"][1] = -0.001
+    c = _snap([1], [0.1])
+    c["z"][0] = 0.11
+    r = compare.wall_leaks([a, b, c], 0.1)
+    assert r["count"] == 2 and r["first_time_index"] == 1 and r["ids"] == [2, 1]
+    assert compare.wall_leaks([a], 0.1)["count"] == 0

@@ -132,7 +132,7 @@ rule stability_table:
         md=f"{VRES}/stability.md",
     shell:
         "{PY} workflow/scripts/validate_stability.py {output.table} --md {output.md} "
-        "--config {VCONFIG_FILE} {input}"
+        "--config {VCONFIG_FILE} --results {input}"
 
 
 rule validation:

@@ -113,6 +113,15 @@ def read_csv_columns(path: Path) -> dict:
     return {h.strip(): a[:, k] for k, h in enumerate(header)}
 
 
+def recheck(run_dir: Path) -> dict:
+    """Recompute the stability checks of a finished run (result.json updated)."""
+    res = json.loads((run_dir / "result.json").read_text())
+    if res.get("status") == "ok" and (run_dir / "ledger.csv").exists():
+        res["stability"] = stability_checks(run_dir, yaml.safe_load((run_dir / "params.yaml").read_text()))
+        (run_dir / "result.json").write_text(json.dumps(res, indent=1, default=float))
+    return res
+
+
 def stability_checks(run_dir: Path, p: dict) -> dict:
     """Energy ledger, largest overlaps, lost atoms, largest speed."""
     out: dict = {}
@@ -144,6 +153,9 @@ def stability_checks(run_dir: Path, p: dict) -> dict:
     out["max_overlap_soft_walls_over_R"] = max(wall["base"], wall["side_walls"])
     dd = float(p["output"]["dump_every_s"])
     out["atoms"] = compare.unexplained_losses(snaps, p["derived"]["box"], dd, g=float(p["gravity"]))
+    out["leaks"] = compare.wall_leaks(snaps, float(p["flume"]["width"]))
+    if out["leaks"]["first_time_index"] is not None:
+        out["leaks"]["first_time_s"] = float(out["leaks"]["first_time_index"] * dd)
     out["n_grains_initial"] = n0
     out["n_grains_final"] = int(led["atoms"][-1])
     out["max_speed_m_s"] = vmax

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The stability table of the hard cases (config stability).
 
-    validate_stability.py OUT.csv --md OUT.md --config config/validation.yaml RESULT.json...
+    validate_stability.py OUT.csv --md OUT.md --config config/validation.yaml --results RESULT.json...
 
 Per case: outcome (ran / stopped by the guard / failed), the expected
 outcome, the energy balance (input, dissipated fraction, most negative
@@ -44,7 +44,10 @@ def verdict(res: dict, limits: dict) -> tuple[bool, str]:
         why.append(f"{at.get('unexplained')} grains lost away from the exits")
     if s.get("max_overlap_over_R", 0) > float(limits.get("max_overlap_over_R", 0.5)):
         why.append(f"overlap {s['max_overlap_over_R']:.3f} R above the limit")
-    if s.get("max_overlap_soft_walls_over_R", 0) > float(limits.get("max_wall_overlap_over_R", 1.0)):
+    if (s.get("leaks") or {}).get("count", 0):
+        lk = s["leaks"]
+        why.append(f"{lk['count']} grains through the base/side walls (first at t = {lk.get('first_time_s', 0):.3f} s)")
+    elif s.get("max_overlap_soft_walls_over_R", 0) > float(limits.get("max_wall_overlap_over_R", 1.0)):
         why.append(f"a grain centre through a wall ({s['max_overlap_soft_walls_over_R']:.2f} R)")
     fac = float(limits.get("speed_blowup_factor", 10.0))
     if s.get("max_speed_m_s", 0) > fac * s.get("speed_bound_m_s", math.inf):
@@ -57,7 +60,7 @@ def main(argv=None) -> int:
     ap.add_argument("out", type=Path)
     ap.add_argument("--md", type=Path, required=True)
     ap.add_argument("--config", type=Path, required=True)
-    ap.add_argument("results", nargs="*")
+    ap.add_argument("--results", nargs="+", required=True)
     a = ap.parse_args(argv)
     vc = yaml.safe_load(a.config.read_text())
     limits = vc["stability"].get("limits", {})
@@ -82,6 +85,7 @@ def main(argv=None) -> int:
             "max_overlap_obstacle_over_R": (s.get("max_overlap_walls_over_R") or {}).get("obstacle"),
             "max_overlap_soft_walls_over_R": s.get("max_overlap_soft_walls_over_R"),
             "grains": s.get("n_grains_initial"), "deleted": at.get("deleted"),
+            "leaked_through_walls": (s.get("leaks") or {}).get("count"),
             "lost_unexplained": at.get("unexplained"),
             "max_speed_m_s": s.get("max_speed_m_s"), "speed_bound_m_s": s.get("speed_bound_m_s"),
             "F_palier_N": summ.get("F_palier_N"), "wall_time_s": res.get("wall_time_s"),
@@ -103,12 +107,12 @@ def main(argv=None) -> int:
          "overlap delta_c while it slides on, so 0.4-0.6 R there is the law, not a blow-up (the limit there "
          "is 1 R: a centre through the wall). Lost: grains that vanished away from the exits.", "",
          "| case | expected | outcome | accepted | dt (s) | dissipated / input | min (energy created if < 0) "
-         "| max overlap / R (grain, obstacle) | base/side walls | deleted / lost | max speed / bound (m/s) | F_palier (N) | wall (s) | verdict |",
+         "| max overlap / R (grain, obstacle) | base/side walls | deleted / lost / through walls | max speed / bound (m/s) | F_palier (N) | wall (s) | verdict |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in df.iterrows():
         L.append(f"| {r.case} | {r.expect} | {r.status} | {'yes' if r.accepted else '**no**'} | "
                  f"{f(r.time_step_s, '.3g')} | {f(r.dissipated_frac, '.3f')} | {f(r.min_dissipated_frac, '.4f')} | "
-                 f"{f(r.max_overlap_over_R, '.4f')} | {f(r.max_overlap_soft_walls_over_R, '.3f')} | {f(r.deleted, '.0f')} / {f(r.lost_unexplained, '.0f')} | "
+                 f"{f(r.max_overlap_over_R, '.4f')} | {f(r.max_overlap_soft_walls_over_R, '.3f')} | {f(r.deleted, '.0f')} / {f(r.lost_unexplained, '.0f')} / {f(r.leaked_through_walls, '.0f')} | "
                  f"{f(r.max_speed_m_s, '.2f')} / {f(r.speed_bound_m_s, '.2f')} | {f(r.F_palier_N, '.3f')} | "
                  f"{f(r.wall_time_s, '.0f')} | {r.verdict} |")
     msgs = [(r.case, r.message) for _, r in df.iterrows() if r.message]
