@@ -55,6 +55,11 @@ def cannon_rows(results: list[dict], ref: dict) -> list[dict]:
     rows.append(compare_row("cannon r44: F_palier vs the study's full flume", ff, F44, None,
                             "numerical_results full_flume_simulation.force_plateau",
                             f"study's cannon: {cv['force_plateau_r44']['vs_full_flume']:+.3f}", "N"))
+    imp44 = r44.get("imposed") or {}
+    rows.append(compare_row("cannon r44: Cd (injected U, Phi, h) vs the study's full-flume centre Cd",
+                            ref["full_flume_simulation"]["Fr_and_Cd"]["centre_numerical"]["Cd"], imp44.get("Cd"),
+                            None, "full_flume_simulation.Fr_and_Cd.centre_numerical",
+                            f"same U, Phi, h (Fr {imp44.get('Fr', float('nan')):.3f} vs 5.850)", "-"))
     tall = by.get("tall", {}).get("summary", {})
     rows.append(compare_row("cannon tall 4w x 12h: F_palier", ff * (1 + cv["tall_obstacle_4w_12h"]["vs_full_flume"]),
                             tall.get("F_palier_N"), 0.10,
