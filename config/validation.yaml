@@ -93,6 +93,10 @@ speed_vs_error:
       values: [0.30, 0.10, 0.03]
       reference: 0.30
   tolerances: [0.02, 0.05]
+  # F_palier over the same kinematic window for every value (validate_run.physical_plateau):
+  # D_tir/V_i + 0.04 s to (feed_length + D_tir)/V_i - 0.01 s; "auto": the detected plateau
+  plateau: physical
+  postproc: {block_s: 0.01}       # 10 blocks in the 0.1 s window for the standard error
 
 # 3. Stability on hard cases: short reduced cannons (10 cm channel), with an
 # energy ledger and overlap/lost-atom checks (validate_run.py --instrument).

@@ -85,7 +85,8 @@ def knob_errors(rows: Iterable[dict], value_key: str = "F_palier_N") -> list[dic
         r["cost_rel"] = wt / rt if rt and wt else float("nan")
         s1, s0 = r.get(value_key.replace("_N", "_sem_N")), ref.get(value_key.replace("_N", "_sem_N"))
         if s1 is not None and s0 is not None and ref.get(value_key):
-            r["noise_rel"] = (0.0 if r is ref or r.get("is_reference") else
+            same = r is ref or r.get("is_reference") or (r.get("run") is not None and r.get("run") == ref.get("run"))
+            r["noise_rel"] = (0.0 if same else
                               math.hypot(float(s1), float(s0)) / abs(float(ref[value_key])))
         else:
             r["noise_rel"] = float("nan")

@@ -35,6 +35,8 @@ def _vpostproc(w):
     pp = dict(VCONF.get("postproc", {}))
     if r["group"] == "flume":
         pp.update((VCONF.get("full_flume") or {}).get("postproc", {}))
+    if r["group"] == "sve":
+        pp.update((VCONF.get("speed_vs_error") or {}).get("postproc", {}))
     return as_json(pp)
 
 

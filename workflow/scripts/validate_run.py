@@ -166,6 +166,20 @@ def stability_checks(run_dir: Path, p: dict) -> dict:
     return out
 
 
+def physical_plateau(p: dict, formation_s: float = 0.04, end_margin_s: float = 0.01) -> list[float]:
+    """The cannon's steady window from its kinematics, the same rule for every
+    knob value: from the front's arrival (D_tir / V_i) plus the dead-zone
+    formation time (about 0.05 s in the study; 0.04 s here) to the arrival of
+    the last fed grain (feed_length / V_i + D_tir / V_i) minus a margin."""
+    c = p["cannon"]
+    V, D, L = float(c["V_i"]), float(c["D_tir"]), float(c["feed_length"])
+    t0 = D / V + formation_s
+    t1 = (L + D) / V - end_margin_s
+    if t1 <= t0 + 0.02:
+        t1 = t0 + 0.02
+    return [t0, t1]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run_json")
@@ -177,6 +191,7 @@ def main(argv=None) -> int:
     ap.add_argument("--instrument", action="store_true")
     ap.add_argument("--ledger-every", type=int, default=50)
     ap.add_argument("--timeout-s", type=float)
+    ap.add_argument("--reduce-only", action="store_true", help="redo the reduction of a finished run")
     a = ap.parse_args(argv)
     spec = json.loads(a.run_json)
     scene = spec["scene"]
@@ -201,6 +216,13 @@ def main(argv=None) -> int:
         res["message"] = "the Python check accepted the step (expected a refusal)"
         return finish(1)
 
+    if a.reduce_only:
+        old_res = json.loads((a.outdir / "result.json").read_text())
+        for k in ("wall_time_s", "lock_wait_s"):
+            res[k] = old_res.get(k)
+        p = yaml.safe_load((a.outdir / "params.yaml").read_text())
+        log = (a.outdir / "stdout.txt").read_text()
+        return _reduce(a, spec, scene, p, res, log, finish)
     try:
         deck = scenes.render_scene(scene, params, a.outdir)
     except ParameterError as exc:
@@ -234,13 +256,19 @@ def main(argv=None) -> int:
     if err:
         res["message"] = err
         return finish(1)
-    loops = re.findall(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", run.log, re.M)
+    return _reduce(a, spec, scene, p, res, run.log, finish)
+
+
+def _reduce(a, spec, scene, p, res, log, finish) -> int:
+    loops = re.findall(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", log, re.M)
     res["loop_time_s"] = sum(float(x[0]) for x in loops)
     res["steps"] = sum(int(x[2]) for x in loops)
     res["time_step_s"] = p["time_step"]
     pp = scenes.merge(p.get("postproc") or {}, json.loads(a.postproc))
     if scene == "cannon":
         pp.setdefault("D_c", float(p["cannon"]["D_tir"]))
+    if spec.get("plateau") == "physical" and scene == "cannon":
+        pp["plateau"] = physical_plateau(p)
     p["postproc"] = pp
     try:
         summ = reduce_run(a.outdir, p)

@@ -82,7 +82,7 @@ def expand(vc: dict) -> tuple[dict, dict]:
                              "sample": _sample_for(knob, v, sv["sample"]), "knob": kname,
                              "key": knob["key"], "value": v,
                              "is_reference": abs(float(v) - float(knob["reference"])) < 1e-12,
-                             "overrides": ov, "expect": "ok"}
+                             "overrides": ov, "expect": "ok", "plateau": sv.get("plateau", "auto")}
         # identical parameter sets (the base appears in several knobs) run once
         seen: dict = {}
         for rid, r in runs.items():
