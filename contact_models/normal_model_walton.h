@@ -40,6 +40,11 @@
    in sidata.kt:  k_s (state 1), k_s k2/k1 (states 2, 3 adhesive, 4),
    0 (state 3 of the non-adhesive law).  No viscous damping.
 
+   Primitive (plane) walls are one-sided: a plane contact keeps its first
+   normal (3 more history values, walls only), so a grain pressed past its
+   centre into a soft wall is still pushed back (LIGGGHTS' planes are
+   two-sided; the study's walls are solid boxes).
+
    Time-step guard (section 5): at the first force computation, and again
    whenever grains are inserted or the time step changes, every grain i and
    every type j (a type without atoms is a wall: mirror grain of radius
@@ -86,6 +91,13 @@ namespace ContactModels {
       history_offset_ = hsetup->add_history_value("walton_delta_c", "0");
       hsetup->add_history_value("walton_state", "0");
       c->add_history_offset("walton_delta_c", history_offset_);
+      // walls only: the normal the contact was created with (one-sided planes)
+      wall_normal_offset_ = -1;
+      if (c->is_wall()) {
+        wall_normal_offset_ = hsetup->add_history_value("walton_wall_nx", "0");
+        hsetup->add_history_value("walton_wall_ny", "0");
+        hsetup->add_history_value("walton_wall_nz", "0");
+      }
     }
 
     ~NormalModel()
@@ -135,8 +147,10 @@ namespace ContactModels {
     {
       const int itype = sidata.itype;
       const int jtype = sidata.jtype;
-      const double deltan = sidata.deltan;
       const double radi = sidata.radi;
+      if (sidata.is_wall && sidata.j < 0 && wall_normal_offset_ >= 0)
+        one_sided_plane(sidata);
+      const double deltan = sidata.deltan;
       const double radj = sidata.is_wall ? sidata.radi : sidata.radj; // mirror grain
 
       double k1, ks;
@@ -204,6 +218,10 @@ namespace ContactModels {
       double * const history = &scdata.contact_history[history_offset_];
       history[0] = 0.0;
       history[1] = 0.0;
+      if (wall_normal_offset_ >= 0) {
+        double * const n0 = &scdata.contact_history[wall_normal_offset_];
+        n0[0] = n0[1] = n0[2] = 0.0;
+      }
     }
 
     // called once per pair-force pass on every rank (collective-safe)
@@ -222,6 +240,30 @@ namespace ContactModels {
     inline void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
   private:
+    // LIGGGHTS' primitive planes are two-sided (primitive_wall_definitions.h):
+    // a grain pressed past its centre into a soft wall would be pushed out of
+    // the far side.  The study's walls are solid boxes; here a plane contact
+    // keeps the normal it was created with, and a reversed normal means the
+    // centre has crossed: overlap 2R - (R - |d|) = R + |d|, normal restored.
+    // (Planes only, sidata.j < 0: a mesh contact's normal turns legitimately
+    // around a triangle's edges.)
+    inline void one_sided_plane(SurfacesIntersectData & sidata) const
+    {
+      double * const n0 = &sidata.contact_history[wall_normal_offset_];
+      if (n0[0] == 0.0 && n0[1] == 0.0 && n0[2] == 0.0) {
+        if (sidata.computeflag && sidata.shearupdate) {
+          n0[0] = sidata.en[0]; n0[1] = sidata.en[1]; n0[2] = sidata.en[2];
+        }
+        return;
+      }
+      if (n0[0] * sidata.en[0] + n0[1] * sidata.en[1] + n0[2] * sidata.en[2] < 0.0) {
+        sidata.deltan = 2.0 * sidata.radi - sidata.deltan;
+        sidata.en[0] = -sidata.en[0];
+        sidata.en[1] = -sidata.en[1];
+        sidata.en[2] = -sidata.en[2];
+      }
+    }
+
     // section 1: k_n^X = E_n^X R^X, k_s^X = nu^X k_n^X, springs in series
     inline void stiffnesses(int itype, int jtype, double radi, double radj, double & k1, double & ks) const
     {
@@ -309,6 +351,7 @@ namespace ContactModels {
     double ** adhesion_factor_;
     double safety_factor_;
     int history_offset_;
+    int wall_normal_offset_;
     int max_type_;
     bigint checked_natoms_;
     double checked_dt_;

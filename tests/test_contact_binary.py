@@ -21,7 +21,7 @@ import math
 import numpy as np
 import pytest
 
-from decks.verification import run_binary, two_type_materials
+from decks.verification import R_MEAN, run_binary, two_type_materials
 
 
 def e_eff_adhesive(e: float, a: float) -> float:
@@ -88,3 +88,17 @@ def test_unbreakable_pair_stays_bound_and_bounded(tmp_path, alpha):
     if alpha == 0.5:
         # borderline: the pair ends with (almost) no relative motion
         assert late < 0.05 * v0
+
+
+@pytest.mark.parametrize("v_impact", [4.0, 5.0])
+def test_soft_plane_wall_holds_a_grain_pressed_past_its_centre(tmp_path, v_impact):
+    """LIGGGHTS' primitive planes are two-sided; the walton model keeps a plane
+    contact's first normal, so a grain whose centre is pressed through a very
+    soft wall (the cohesive-run PVC, k1 about 175 N/m; overlap 1.5-1.9 R) is
+    still pushed back and leaves with e_n, on its own side."""
+    m = two_type_materials(E_wall=3.5714e4, e_n=0.5)
+    r = run_binary(tmp_path, target="plane", v_impact_m_s=v_impact, materials=m)
+    assert r["max_overlap_m"] > 1.4 * R_MEAN                 # the centre crossed the plane
+    assert r["max_overlap_m"] == pytest.approx(v_impact * math.sqrt(r["m_eff"] / r["k1"]), rel=0.02)
+    assert r["restitution"] == pytest.approx(0.5, rel=0.01)
+    assert r["trace"][-1, 1] > 0                               # back on its side, gap open
