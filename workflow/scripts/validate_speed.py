@@ -48,6 +48,15 @@ def collect(vc: dict, runs_dir: Path) -> list[dict]:
     return rows
 
 
+def resolved(r) -> str:
+    e, n = r.get("rel_error"), r.get("noise_rel")
+    if e is None or n is None or pd.isna(e) or pd.isna(n) or r.get("is_reference"):
+        return "–"
+    if n == 0:
+        return "exact" if abs(e) < 1e-12 else "yes"
+    return "yes" if abs(e) > 2 * n else "no"
+
+
 def plot(df: pd.DataFrame, out: Path):
     import matplotlib
     matplotlib.use("Agg")
@@ -98,8 +107,8 @@ def main(argv=None) -> int:
          "varied alone around the base set; error = F_palier relative to the knob's most faithful value "
          "(marked ref). 'noise' = the two runs' combined standard error of F_palier: an error below it "
          "is not resolved.", "",
-         "| knob | value | F_palier (N) | Cd | error | noise | wall time (s) | cost vs ref | steps |",
-         "|---|---|---|---|---|---|---|---|---|"]
+         "| knob | value | F_palier (N) | Cd | error | noise | resolved (> 2 noise) | wall time (s) | cost vs ref | steps |",
+         "|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in df.sort_values(["knob", "value"]).iterrows():
         e = r.get("rel_error")
         L.append(f"| {r.knob} | {r.value:g}{' (ref)' if r.is_reference else ''} | "
@@ -107,6 +116,7 @@ def main(argv=None) -> int:
                  f"{'–' if pd.isna(r.Cd) else f'{r.Cd:.3f}'} | "
                  f"{'–' if e is None or pd.isna(e) else f'{e:+.1%}'} | "
                  f"{'–' if pd.isna(r.get('noise_rel')) else f'{r.noise_rel:.1%}'} | "
+                 f"{resolved(r)} | "
                  f"{'–' if pd.isna(r.wall_time_s) else f'{r.wall_time_s:.1f}'} | "
                  f"{'–' if pd.isna(r.get('cost_rel')) else f'{r.cost_rel:.2f}'} | {r.steps} |")
     L += ["", "Cheapest value of each knob within the tolerance (the others at the base):", "",
@@ -124,6 +134,12 @@ def main(argv=None) -> int:
             b = best[t].get(k)
             cells.append("–" if b is None else f"{b['value']:g} ({b['wall_time_s']:.0f} s, {b['rel_error']:+.1%})")
         L.append(f"| {k} | {bval} | " + " | ".join(cells) + " |")
+    L += ["", "Wall times are single runs on a shared 2-core machine (repeat runs of the same set "
+          "differ by about 15 %); F_palier's standard error on this short (0.1 s) plateau is 3-5 % per "
+          "run, so errors below about 2 x noise are not resolved and 'within 2 %' is a statement about "
+          "the measured means only. D_tir is part of the scene's definition (the flow accelerates "
+          "under gravity over D_tir before the obstacle), so its error is a change of the "
+          "experiment rather than a numerical error."]
     bad = [r for r in rows if r["status"] != "ok"]
     if bad:
         L += ["", "Runs missing or failed: " + ", ".join(f"{r['run']} ({r['status']})" for r in bad)]
