@@ -122,6 +122,17 @@ def recheck(run_dir: Path) -> dict:
     return res
 
 
+def leaks_from_dumps(run_dir: Path, width: float) -> dict:
+    """Grains seen through the base or a side wall in the particle dumps."""
+    snaps = []
+    for f in find_dump_files(run_dir / "dump", "particles"):
+        for s in iter_dump(f, required=("id", "y", "z")):
+            snaps.append({"id": np.asarray(s["id"]), "y": np.asarray(s["y"]), "z": np.asarray(s["z"])})
+    out = compare.wall_leaks(snaps, width)
+    out["n_snapshots"] = len(snaps)
+    return out
+
+
 def stability_checks(run_dir: Path, p: dict) -> dict:
     """Energy ledger, largest overlaps, lost atoms, largest speed."""
     out: dict = {}
@@ -298,6 +309,8 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
             at[f"{float(D):g}"] = {k: s2.get(k) for k in ("h_m", "U_m_s", "U_wall_m_s", "Phi", "Fr",
                                                             "Fr_wall")}
         res["at_D_o"] = at
+    if scene == "cannon":
+        res["leaks"] = leaks_from_dumps(a.outdir, float(p["flume"]["width"]))
     if a.instrument:
         try:
             res["stability"] = stability_checks(a.outdir, p)

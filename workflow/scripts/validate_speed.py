@@ -44,7 +44,8 @@ def collect(vc: dict, runs_dir: Path) -> list[dict]:
                      "Cd": imp.get("Cd"), "Fr": imp.get("Fr"),
                      "plateau_s": (s.get("plateau") or {}).get("duration_s"),
                      "wall_time_s": res.get("wall_time_s"), "steps": res.get("steps"),
-                     "time_step_s": res.get("time_step_s")})
+                     "time_step_s": res.get("time_step_s"),
+                     "through_walls": (res.get("leaks") or {}).get("count")})
     return rows
 
 
@@ -107,8 +108,8 @@ def main(argv=None) -> int:
          "varied alone around the base set; error = F_palier relative to the knob's most faithful value "
          "(marked ref). 'noise' = the two runs' combined standard error of F_palier: an error below it "
          "is not resolved.", "",
-         "| knob | value | F_palier (N) | Cd | error | noise | resolved (> 2 noise) | wall time (s) | cost vs ref | steps |",
-         "|---|---|---|---|---|---|---|---|---|---|"]
+         "| knob | value | F_palier (N) | Cd | error | noise | resolved (> 2 noise) | wall time (s) | cost vs ref | steps | grains through walls |",
+         "|---|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in df.sort_values(["knob", "value"]).iterrows():
         e = r.get("rel_error")
         L.append(f"| {r.knob} | {r.value:g}{' (ref)' if r.is_reference else ''} | "
@@ -118,11 +119,14 @@ def main(argv=None) -> int:
                  f"{'–' if pd.isna(r.get('noise_rel')) else f'{r.noise_rel:.1%}'} | "
                  f"{resolved(r)} | "
                  f"{'–' if pd.isna(r.wall_time_s) else f'{r.wall_time_s:.1f}'} | "
-                 f"{'–' if pd.isna(r.get('cost_rel')) else f'{r.cost_rel:.2f}'} | {r.steps} |")
-    L += ["", "Cheapest value of each knob within the tolerance (the others at the base):", "",
+                 f"{'–' if pd.isna(r.get('cost_rel')) else f'{r.cost_rel:.2f}'} | {r.steps} | "
+                 f"{'–' if pd.isna(r.get('through_walls')) else int(r.through_walls)} |")
+    L += ["", "Cheapest value of each knob within the tolerance (the others at the base), among the "
+          "runs where no grain went through a wall:", "",
           "| knob | base value | " + " | ".join(f"within {t:.0%}" for t in tols) + " |",
           "|---|---|" + "---|" * len(tols)]
-    best = {t: cheapest_within(rows_e, t) for t in tols}
+    clean = [r for r in rows_e if not r.get("through_walls")]
+    best = {t: cheapest_within(clean, t) for t in tols}
     for k in sorted({r["knob"] for r in rows_e}):
         key = vc["speed_vs_error"]["knobs"][k]["key"]
         cur = base
