@@ -38,11 +38,16 @@ cannon_validation:
 full_flume:
   postproc: {dt_s: 0.1, reference_area: min}
   D_o_experiments: [0.10, 0.15, 0.20, 0.40, 0.50]   # the experiments' D_o and the study's D_c
+  # Fill: a 43 deg reservoir never gets to the scene default 1e-4 J/kg (its surface
+  # avalanches toward the gate: 0.04-0.06 J/kg still at t = 0.46 s, 30 cm reservoir),
+  # so the fill is stopped at min_time (ke < 0.1 J/kg), then the excess is removed.
   reduced:
     reservoir: {length: 0.30, height_upper: 0.065, height_at_gate: 0.05}
+    rest: {ke_per_mass: 0.1, min_time: 0.25}
     flow: {duration: 0.9}
     output: {dump_every_s: 0.02}
   full:
+    rest: {ke_per_mass: 0.1, min_time: 0.4}
     output: {dump_every_s: 0.05}  # 140 000 grains: about 20 MB a snapshot
   full_ranks: 1                   # long background run: 1 rank, no CPU lock (shared machine rule)
 
