@@ -4,6 +4,7 @@
 # snakemake --cores 2                      (config/config.yaml: the small default)
 # snakemake --cores 2 --configfile config/full.yaml
 # snakemake --profile workflow/profiles/slurm --configfile config/full.yaml
+# snakemake --cores 2 validation | speed_vs_error | stability | bench  (config/validation.yaml)
 from snakemake.utils import min_version, validate
 
 min_version("8.0")
@@ -17,6 +18,7 @@ include: "workflow/rules/runs.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/bench.smk"
+include: "workflow/rules/validation.smk"
 
 
 rule all:

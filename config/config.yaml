@@ -25,7 +25,7 @@ samples:
 # overrides of the scene defaults (decks/defaults.yaml), per scene
 scene_defaults:
   cannon:
-    cannon: {feed_length: 0.40}
+    cannon: {feed_length: 0.45}   # speed vs error: 0.45 m of sample is within 5 % of 0.9 m
     output: {dump_every_s: 0.01}
 
 reduction:

@@ -107,8 +107,11 @@ full_flume:
     lattice_gap: 0.05
     initial_speed: 1.0             # m/s toward the base
   rest:
-    ke_per_mass: 1.0e-4
-    min_time: 0.05
+    # a 43 deg reservoir does not settle to 1e-4 J/kg (its surface keeps
+    # creeping toward the gate: 0.04-0.06 J/kg at 0.46 s, validation runs), so
+    # the fill stops once below 0.1 J/kg after 0.4 s; the excess is then removed
+    ke_per_mass: 0.1
+    min_time: 0.4
     check_every_s: 0.005
     max_time: 2.0
   obstacle:
