@@ -118,6 +118,9 @@ stability:
     stiff_kn2p5e6:  {overrides: {materials: {E_n_divided_by: 0.01}, cannon: {duration: 0.08}}}   # k_n = E_n R = 2.5e6 N/m
     alpha1:         {overrides: {materials: {E_n_divided_by: 10.0, pairs: {grain-grain: {alpha_c: 1.0}}}}}
     alpha0p5_en0p5: {overrides: {materials: {E_n_divided_by: 10.0, pairs: {grain-grain: {alpha_c: 0.5, e_n: 0.5}}}}}
+    # the same two with the PVC walls kept at the dry stiffness (materials.wall_E_n_divided_by)
+    alpha1_dry_walls:         {overrides: {materials: {E_n_divided_by: 10.0, wall_E_n_divided_by: 1.0, pairs: {grain-grain: {alpha_c: 1.0}}}}}
+    alpha0p5_en0p5_dry_walls: {overrides: {materials: {E_n_divided_by: 10.0, wall_E_n_divided_by: 1.0, pairs: {grain-grain: {alpha_c: 0.5, e_n: 0.5}}}}}
     dt_at_safe:     {overrides: {time_step_fraction: 0.5}}          # = criticalTimeStepFactor 0.5
     dt_1p05_python: {overrides: {time_step_fraction: 0.525}, expect: python_guard}
     dt_1p05_liggghts: {overrides: {time_step_fraction: 0.5}, timestep_factor: 1.05, expect: liggghts_guard}

@@ -19,6 +19,7 @@ common:
       grain-wall:     {e_n: 0.5, friction_deg: 19.0}   # README: wall 19 deg
       grain-obstacle: {e_n: 0.5, friction_deg: 18.0}   # README: obstacle 18 deg
     E_n_divided_by: 1.0            # 10 for the cohesive runs (parameters.yaml cohesive_runs)
+    wall_E_n_divided_by: null      # null: as E_n_divided_by (the study); 1 keeps the PVC walls at the dry stiffness
     critical_time_step_factor: 0.5 # the plugin stops LIGGGHTS above this x dt_crit
   time_step_fraction: 0.25         # dt = fraction x dt_crit (about 1e-5 s for the reference grains)
   time_step: null                  # or an explicit step (s), checked against the safe step

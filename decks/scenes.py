@@ -171,11 +171,17 @@ def scene_materials(p: dict) -> Materials:
     """Materials (types grain, wall, obstacle) of a parameter set."""
     mp = _get(p, "materials")
     div = _num(p, "materials.E_n_divided_by", 0.0, lo_open=True)
+    # the study lowers every stiffness (walls included) in its cohesive runs;
+    # wall_E_n_divided_by keeps the PVC walls stiffer (a documented departure:
+    # at E_n/10 grains under a cohesive dead zone sink up to 2 R into the base)
+    wall_div = div if mp.get("wall_E_n_divided_by") is None else \
+        _num(p, "materials.wall_E_n_divided_by", 0.0, lo_open=True)
     per_type = {}
     for t in TYPES:
         _pos(p, f"materials.{t}.E_n")
         _num(p, f"materials.{t}.nu", 0.0)
-        per_type[t] = {"E_n": float(mp[t]["E_n"]) / div, "nu": float(mp[t]["nu"])}
+        per_type[t] = {"E_n": float(mp[t]["E_n"]) / (wall_div if t == "wall" else div),
+                       "nu": float(mp[t]["nu"])}
     pairs = {}
     for key, v in _get(p, "materials.pairs").items():
         pairs[key] = dict(v)
