@@ -13,18 +13,19 @@ the same rank count, measured in this same command (machines are noisy).
 from __future__ import annotations
 
 import argparse
-import csv
 import re
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from csvout import write_rows  # noqa: E402
 from decks.materials import builtin_hooke_lines  # noqa: E402
 from decks.render import render_deck  # noqa: E402
 from decks.run import run_deck  # noqa: E402
-from decks.verification import block_params, two_type_materials  # noqa: E402
+from decks.verification import block_params  # noqa: E402
 
 MODELS = {
     "walton/walton_coulomb": ("walton", "walton_coulomb"),
@@ -83,12 +84,7 @@ def main(argv=None) -> int:
         print(f"{r['model']:30s} {r['ranks']:5d} {r['grains']:7d} {r['particle_steps_per_s'] / 1e6:8.2f} "
               f"{r['ratio_to_hooke']:7.3f} {r['parallel_efficiency']:7.3f} {r['pair']:6.1f} "
               f"{r['neigh']:6.1f} {r['comm']:6.1f}")
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    print(f"written {args.out}")
+    write_rows(args.out, rows)
     return 0
 
 

@@ -10,14 +10,15 @@ and the critical time step of the reference parameters.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from csvout import write_rows  # noqa: E402
 from decks.timestep import critical_time_step  # noqa: E402
 from decks.verification import R_MEAN, run_binary, run_block, two_type_materials  # noqa: E402
 
@@ -61,12 +62,7 @@ def main(argv=None) -> int:
         r["rel_error"] = abs(r["measured"] - r["expected"]) / r["expected"] if r["expected"] else abs(r["measured"])
         print(f"{r['case']:32s} {r['e_n']:4.2f} {r['alpha_c']:5.2f} {r['v_m_s']:5.1f} "
               f"{r['expected']:10.6g} {r['measured']:10.6g} {r['rel_error']:9.2e}")
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    print(f"written {args.out}")
+    write_rows(args.out, rows)
     return 0
 
 
