@@ -432,7 +432,7 @@ def _parse_lines(lines, ncol, columns, path, index, timestep, first_line):
         # Cheap guard against a new snapshot starting inside the block.
         if ln[:5] == b"ITEM:":
             raise DumpFormatError(
-                f"header declares more rows: a new 'ITEM:' section starts at this line",
+                "header declares more rows: a new 'ITEM:' section starts at this line",
                 path, index, timestep, first_line + k)
     n = len(lines)
     buf = io.BytesIO(b"".join(lines))

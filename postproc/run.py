@@ -211,7 +211,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     pf = plateau_force(t, F, cfg.dt_s, rel_band=cfg.rel_band,
                        block_s=None if cfg.block_s is None else float(cfg.block_s),
                        plateau=None if cfg.plateau is None else tuple(cfg.plateau))
-    smoothed = pf.pop("smoothed")
+    pf.pop("smoothed")          # the series is not part of the summary
     t0, t1 = pf["t_start_s"], pf["t_end_s"]
     force = dict(pf)
     force["file"] = fpath

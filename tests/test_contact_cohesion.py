@@ -7,7 +7,6 @@ constant overlap) slides at
 """
 import math
 
-import numpy as np
 import pytest
 
 from decks.verification import run_path, two_type_materials

@@ -9,7 +9,7 @@ from decks.materials import ParameterError, material_lines
 from decks.render import render_deck
 from decks.run import run_deck
 from decks.timestep import critical_time_step
-from decks.verification import R_MEAN, block_params, run_binary, two_type_materials
+from decks.verification import R_MEAN, run_binary, two_type_materials
 
 
 def binary_deck(materials_text: str, dt_s: float = 1e-6) -> str:

@@ -2,9 +2,7 @@
 a table with finite Cd for every run, fits, plots and the report; and the
 same rules through Snakemake's generic cluster executor with a local submit
 script (the path a SLURM profile takes)."""
-import json
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path

@@ -1,8 +1,6 @@
 """Readers: dump custom / dump local (text, gzip), streaming, bad files, force series."""
 
-import gzip
 import tracemalloc
-import warnings
 
 import numpy as np
 import pandas as pd

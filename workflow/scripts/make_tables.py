@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -25,7 +24,6 @@ sys.path.insert(0, str(ROOT))
 import pandas as pd  # noqa: E402
 
 from postproc.fits import fit_by_ranges  # noqa: E402
-from postproc.plots import plot_cd_fr  # noqa: E402
 
 
 def row_of(summary: dict, name: str) -> dict:
