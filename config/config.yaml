@@ -1,6 +1,7 @@
 # Small default sweep (make run): reference cannon, r44, 3 Froude numbers x
 # alpha_c in {0, 1}, cohesive-run stiffness (E_n / 10, parameters.yaml
-# cohesive_runs) for both so the two curves compare.  About 10 minutes on 2 cores.
+# cohesive_runs) for both so the two curves compare.  About 6 minutes on 2 cores
+# (5 min 54 s measured: a deposit and six cannons of 0.45 m of sample).
 results: results
 ranks: 2                      # MPI ranks per LIGGGHTS run (mpirun -np)
 gravity: 9.81
