@@ -16,16 +16,11 @@ Every run is ``{"group", "scene", "sample", "overrides", ...}``:
 from __future__ import annotations
 
 import copy
+import sys
+from pathlib import Path
 
-
-def deep_merge(base: dict, override: dict | None) -> dict:
-    out = copy.deepcopy(base)
-    for k, v in (override or {}).items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict):
-            out[k] = deep_merge(out[k], v)
-        else:
-            out[k] = copy.deepcopy(v)
-    return out
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+from decks.scenes import merge as deep_merge  # noqa: E402,F401  (the scenes' own merge)
 
 
 def set_key(d: dict, dotted: str, value) -> dict:
