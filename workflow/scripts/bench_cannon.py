@@ -29,9 +29,7 @@ Every timed run holds an exclusive flock on /tmp/cpu.lock (shared machine).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import csv
-import fcntl
 import json
 import math
 import os
@@ -47,6 +45,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 LOCK = "/tmp/cpu.lock"
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from cpulock import cpu_lock  # noqa: E402
 R_MEAN = 2.466e-3
 SPREAD = 0.02
 DENSITY = 2500.0
@@ -204,23 +204,13 @@ def builtin_deck(deck: str, model: str, record: dict) -> str:
     return deck.replace("model walton tangential walton_coulomb", f"model {normal} tangential {tangential}")
 
 
-@contextlib.contextmanager
-def cpu_lock():
-    with open(LOCK, "a") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
-
-
 def run_liggghts(deck: str, workdir: Path, ranks: int, timeout_s: float = 1800) -> dict:
     from decks.run import command, mpi_env
     workdir.mkdir(parents=True, exist_ok=True)
     (workdir / "dump").mkdir(exist_ok=True)
     (workdir / "in.deck").write_text(deck)
     cmd = ["/usr/bin/time", "-f", "%M", "-o", "maxrss.txt"] + command(workdir / "in.deck", ranks)
-    with cpu_lock():
+    with cpu_lock(LOCK):
         proc = subprocess.run(cmd, cwd=workdir, env=mpi_env(), capture_output=True, text=True,
                               timeout=timeout_s)
     out = proc.stdout + proc.stderr
@@ -278,7 +268,7 @@ def run_yade(spec: Path, threads: int, timeout_s: float = 1800) -> dict:
            str(script), str(spec)]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     env.pop("DISPLAY", None)
-    with cpu_lock():
+    with cpu_lock(LOCK):
         proc = subprocess.run(cmd, cwd=spec.parent, env=env, capture_output=True, text=True,
                               timeout=timeout_s, stdin=subprocess.DEVNULL)
     out = proc.stdout + proc.stderr

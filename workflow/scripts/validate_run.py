@@ -23,8 +23,6 @@ result.json always has ``status`` (ok / guard_stopped / failed) and
 from __future__ import annotations
 
 import argparse
-import contextlib
-import fcntl
 import json
 import math
 import re
@@ -42,25 +40,12 @@ import yaml  # noqa: E402
 from decks import scenes  # noqa: E402
 from decks.materials import ParameterError  # noqa: E402
 from decks.run import LiggghtsError, run_deck  # noqa: E402
+from cpulock import cpu_lock  # noqa: E402
 from postproc import compare  # noqa: E402
 from postproc.dumpio import find_dump_files, iter_dump  # noqa: E402
 from postproc.run import reduce_run  # noqa: E402
 
 LEDGER_COLUMNS = "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"
-
-
-@contextlib.contextmanager
-def cpu_lock(path):
-    """Hold an exclusive flock on ``path`` (None: no lock)."""
-    if not path:
-        yield
-        return
-    with open(path, "a") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
 
 
 def ledger_lines(params: dict, every: int) -> str:
