@@ -90,11 +90,16 @@ namespace ContactModels {
           F1 *= s; F2 *= s; F3 *= s;
         }
       }
-      // 2. elastic increment with the state-dependent stiffness
-      const double kdt = sidata.kt * update->dt;
-      F1 -= kdt * sidata.vtr1;
-      F2 -= kdt * sidata.vtr2;
-      F3 -= kdt * sidata.vtr3;
+      // 2. elastic increment with the state-dependent stiffness; not in a
+      //    run's set-up pass (shearupdate false), which must give the force of
+      //    the step before, as LIGGGHTS' own history model does: a deck that
+      //    runs in chunks or resumes from a restart then equals one long run
+      if (sidata.shearupdate) {
+        const double kdt = sidata.kt * update->dt;
+        F1 -= kdt * sidata.vtr1;
+        F2 -= kdt * sidata.vtr2;
+        F3 -= kdt * sidata.vtr3;
+      }
       // 3. Coulomb limit with cohesion
       double Fmax = coeffFrict_[sidata.itype][sidata.jtype] * (sidata.Fn - sidata.Ft);
       if (Fmax < 0.0) Fmax = 0.0;

@@ -164,8 +164,11 @@ def block_params(n_per_side: int = 10, radius_m: float = R_MEAN, v_m_s: float = 
                  dt_s: float = 1.0e-5, nsteps: int = 1000, processors: str = "* * *",
                  materials: Materials | None = None, normal_model: str = "walton",
                  tangential_model: str = "walton_coulomb", density: float = GLASS_DENSITY,
-                 spacing_factor: float = 1.0) -> dict:
-    """Parameters of verification_block: n^3 grains touching (sc lattice)."""
+                 spacing_factor: float = 1.0, chunks: int = 1) -> dict:
+    """Parameters of verification_block: n^3 grains touching (sc lattice),
+    ``nsteps`` run as ``chunks`` runs of nsteps / chunks steps."""
+    if chunks < 1 or nsteps % chunks:
+        raise ValueError(f"chunks = {chunks}: must be >= 1 and divide nsteps = {nsteps}")
     m = materials or two_type_materials(E_wall=3.5714e5)
     a = 2 * radius_m * spacing_factor
     side = n_per_side * a
@@ -175,7 +178,7 @@ def block_params(n_per_side: int = 10, radius_m: float = R_MEAN, v_m_s: float = 
                 materials=material_lines(m), normal_model=normal_model,
                 tangential_model=tangential_model, dt_s=dt_s, spacing_m=a,
                 x0_m=x0, x1_m=x0 + side - 1e-9, bh_m=side / 2 - 1e-9, radius_m=radius_m,
-                density=density, v_m_s=v_m_s, nsteps=nsteps)
+                density=density, v_m_s=v_m_s, nsteps=nsteps, chunks=chunks)
 
 
 def run_block(workdir: str | Path, np_ranks: int = 1, **kw) -> dict:

@@ -27,3 +27,16 @@ def test_collision_crossing_processor_boundary(tmp_path, alpha):
     par = run_binary(tmp_path / "np2", np_ranks=2, processors="1 2 1", **kw)
     assert par["restitution"] == pytest.approx(serial["restitution"], rel=1e-9)
     assert serial["restitution"] > 0.3
+
+
+@pytest.mark.parametrize("tangential", ["walton_coulomb", "history"])
+def test_runs_in_chunks_equal_one_run(tmp_path, tangential):
+    """A run's set-up pass recomputes the forces without updating the contact
+    history; it must give the forces of the step before, so that a deck run in
+    chunks (the cannon's feed exclusion, a resumed restart) is the same
+    trajectory as one run.  1500 steps of the dense block impact, in 1 and 3 runs."""
+    one = run_block(tmp_path / "one", nsteps=1500, tangential_model=tangential)
+    three = run_block(tmp_path / "three", nsteps=1500, chunks=3, tangential_model=tangential)
+    assert one["contacts"] > 100
+    for key in ("ke", "rke", "vx"):
+        assert three[key] == pytest.approx(one[key], rel=1e-10, abs=1e-15), key
