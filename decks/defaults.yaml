@@ -76,6 +76,8 @@ cannon:
     pass_margin: 0.03              # m behind the obstacle's rear: grains beyond are deleted
     roi_height: 0.25               # m: grains above are deleted
     upstream_margin: 0.02          # m behind the sample's back
+    feed_exclusion: true           # feed grains far from x_feed skip neighbour lists, walls, gravity (exact; README)
+    feed_exclusion_chunk: 0.005    # m of feed travel per chunk (the active zone's margin grows with it)
   output:
     dump_every_s: 0.01
 

@@ -741,6 +741,22 @@ def place_cannon_sample(sample: dict, h_i: float, phi_i: float, feed_length: flo
             "period": period, "cut_height": float(lo)}
 
 
+def feed_exclusion_plan(x_feed_m: float, V_i_m_s: float, dt_s: float, n_steps: int,
+                        r_max_m: float, skin_m: float, chunk_travel_m: float) -> dict:
+    """Chunks of the cannon's idle-feed exclusion.
+
+    Feed grains move rigidly at V_i with every force cancelled; one can touch
+    a free grain (x > x_feed) only within 2 R_max (+ skin, to be in the
+    neighbour list) of x_feed.  A grain upstream of x_active at the start of a
+    chunk of N steps cannot get there before the chunk ends:
+    x_active = x_feed - 2 R_max - skin - 1.1 V_i dt N.  N is the number of
+    steps for the feed to travel ``chunk_travel_m``.
+    """
+    n = max(1, int(chunk_travel_m / (V_i_m_s * dt_s)))
+    x_active = x_feed_m - 2.0 * r_max_m - skin_m - 1.1 * V_i_m_s * dt_s * n
+    return {"chunk_steps": n, "n_chunks": max(1, -(-n_steps // n)), "x_active": x_active}
+
+
 def validate_cannon(params: dict) -> dict:
     """Checked cannon parameter set (obstacle resolved, derived values added)."""
     p = _with_defaults("cannon", params)
@@ -758,6 +774,9 @@ def validate_cannon(params: dict) -> dict:
     _pos(p, "cannon.pass_margin")
     roi = _pos(p, "cannon.roi_height")
     _pos(p, "cannon.upstream_margin")
+    if not isinstance(p["cannon"].get("feed_exclusion", True), bool):
+        raise ParameterError(f"cannon.feed_exclusion = {p['cannon']['feed_exclusion']!r}: must be true or false")
+    _num(p, "cannon.feed_exclusion_chunk", 0.0, 0.05, lo_open=True)
     if roi <= max(h, o["height"] + o["elevation"]):
         raise ParameterError(f"cannon.roi_height = {roi:g} m: must be above the flow and the obstacle")
     if p["cannon"].get("duration") is None:
@@ -797,6 +816,9 @@ def render_cannon(params: dict, outdir) -> Path:
     dt = d["time_step"]
     d.update({"box": box, "gvec": g, "x_feed": x_feed, "obst": ob, "width": W,
               "n_steps": _steps(float(c["duration"]), dt), "V_i": V})
+    d["feed_exclusion"] = feed_exclusion_plan(x_feed, V, dt, d["n_steps"], d["r_max"], d["skin"],
+                                              float(c["feed_exclusion_chunk"])) \
+        if c.get("feed_exclusion", True) else None
     rho_bulk = float(c["Phi_i"]) * d["density"]
     area = o["width"] * min(o["height"], float(c["h_i"]))
     d["record"] = {"n_grains": int(len(pos)), "x_feed": x_feed, "box": box,
@@ -806,7 +828,8 @@ def render_cannon(params: dict, outdir) -> Path:
                    "sample_cut_height": placed["cut_height"],
                    "obstacle_projected_area": ob["projected_area"],
                    "force_scale_N": 0.5 * rho_bulk * V * V * area,
-                   "force_scale_note": "0.5 rho Phi V_i^2 l_o min(h_o, h_i)"}
+                   "force_scale_note": "0.5 rho Phi V_i^2 l_o min(h_o, h_i)",
+                   "feed_exclusion": d["feed_exclusion"]}
     return _finish("cannon", "cannon.j2", p, d, outdir)
 
 

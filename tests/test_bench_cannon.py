@@ -50,9 +50,17 @@ def test_parse_liggghts_log():
     assert bc.parse_neigh_builds(LOG) == 17
 
 
-def test_parse_last_run_only():
-    two = LOG.replace("Loop time of 2.5", "Loop time of 9.0") + "\n" + LOG
-    assert bc.parse_loop(two)[0] == 2.5
+def test_parse_sums_the_runs_of_a_chunked_deck():
+    second = LOG.replace("Loop time of 2.5", "Loop time of 7.5").replace("       0    20000", "     600    19980") \
+        .replace("     300    19990", "     900    19970").replace("     600    19980    1.3", "    1200    19960    1.3") \
+        .replace("Pair  time (%) = 1.0 (40.0)", "Pair  time (%) = 5.0 (66.7)")
+    two = LOG + "\n" + second
+    assert bc.parse_loop(two) == (10.0, 2, 1200)
+    assert bc.parse_thermo_atoms(two) == [20000, 19990, 19980, 19970, 19960]   # step 600 once
+    assert bc.parse_neigh_builds(two) == 34
+    b = bc.parse_breakdown(two)       # seconds: pair 6, neigh 1, comm 0.5, outpt 0.25, other 1.25 (of 9)
+    assert b["pair"] == pytest.approx(600 / 9) and b["other"] == pytest.approx(125 / 9)
+    assert sum(b.values()) == pytest.approx(100.0)
     with pytest.raises(ValueError):
         bc.parse_loop("no run here")
     assert math.isnan(bc.parse_breakdown("")["pair"])
@@ -102,7 +110,7 @@ def test_fcc_sample_has_no_overlaps(tmp_path):
 def test_builtin_deck_swaps_model_and_properties(tmp_path):
     bc.fcc_sample(tmp_path / "s.data", length=0.05, width=0.198, thickness=0.046)
     deck, record = bc.render(tmp_path / "scene", bc.scene_params(tmp_path / "s.data", 2000, 0.05, {}), 100)
-    assert "run 100" in deck and "thermo 10" in deck
+    assert "thermo 10" in deck and record["derived"]["n_steps"] == 100
     h = bc.builtin_deck(deck, "hysteresis", record)
     assert not [l for l in h.splitlines() if "walton" in l.split("#")[0]]    # comments only
     assert "pair_style      gran model hooke/hysteresis tangential history" in h

@@ -158,3 +158,34 @@ def test_cohesive_variant():
     # softer contacts: a longer critical step
     assert scenes.scene_time_step(p)["dt_crit"] == pytest.approx(
         np.sqrt(10) * scenes.scene_time_step(scenes.default_params("cannon"))["dt_crit"])
+
+
+def test_feed_exclusion_plan_keeps_every_reachable_grain_active():
+    """Idle grains (upstream of x_active at a chunk's start) move at V_i: after
+    the chunk's N steps they must still be 2 R_max + skin upstream of x_feed."""
+    V, dt, r_max, skin = 3.2, 9.68e-6, 2.52e-3, 1e-3
+    plan = scenes.feed_exclusion_plan(0.8, V, dt, 31000, r_max, skin, 0.005)
+    n = plan["chunk_steps"]
+    assert n == int(0.005 / (V * dt)) and plan["n_chunks"] * n >= 31000 > (plan["n_chunks"] - 1) * n
+    assert plan["x_active"] + V * dt * n < 0.8 - 2 * r_max - skin
+    assert plan["x_active"] > 0.8 - 0.02          # and the active margin stays small
+    assert scenes.feed_exclusion_plan(0.8, 100.0, 1e-5, 10, r_max, skin, 1e-6)["chunk_steps"] == 1
+
+
+@pytest.mark.parametrize("over,name", [
+    ({"cannon": {"feed_exclusion": "yes"}}, "cannon.feed_exclusion"),
+    ({"cannon": {"feed_exclusion_chunk": 0.0}}, "cannon.feed_exclusion_chunk"),
+    ({"cannon": {"feed_exclusion_chunk": 0.2}}, "cannon.feed_exclusion_chunk"),
+])
+def test_feed_exclusion_errors_name_the_value(sample, tmp_path, over, name):
+    with pytest.raises(scenes.ParameterError, match=name.replace(".", r"\.")):
+        scenes.render_cannon(_cannon(sample, **over), tmp_path)
+
+
+def test_feed_exclusion_off_renders_the_plain_deck(sample, tmp_path):
+    on = scenes.render_cannon(_cannon(sample), tmp_path / "on").read_text()
+    off = scenes.render_cannon(_cannon(sample, cannon={"feed_exclusion": False}), tmp_path / "off").read_text()
+    assert "group active region active_zone" in on and "jump SELF feed_chunk" in on
+    assert "first active" in on and "fix grav active gravity" in on
+    assert "active" not in off and "fix grav all gravity" in off
+    assert len([l for l in off.splitlines() if l.startswith("run ")]) == 1

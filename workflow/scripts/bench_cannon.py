@@ -66,35 +66,35 @@ BREAKDOWN_KEYS = ("Pair", "Neigh", "Comm", "Outpt", "Other")
 # ---------------------------------------------------------------------------
 
 def parse_breakdown(log: str) -> dict:
-    """Shares (%) of the last run's timing breakdown: pair, neigh, comm, outpt,
-    other (LIGGGHTS 3.8 'Pair  time (%) = 1.23 (45.6)' lines; 'other' holds the
-    fixes: walls, mesh, setforce, gravity, integration)."""
-    out = {}
-    for key in BREAKDOWN_KEYS:
-        found = re.findall(rf"^{key}\s+time \(%\) = \S+ \((\S+)\)", log, re.M)
-        out[key.lower()] = float(found[-1]) if found else float("nan")
-    return out
+    """Shares (%) of pair, neigh, comm, outpt, other over all the runs of a log
+    (a chunked deck runs many): seconds summed per category over the summed
+    loop time (LIGGGHTS 3.8 'Pair  time (%) = 1.23 (45.6)' lines; 'other' holds
+    the fixes: walls, mesh, setforce, gravity, integration)."""
+    secs = {key.lower(): sum(float(v) for v in re.findall(rf"^{key}\s+time \(%\) = (\S+) \(", log, re.M))
+            for key in BREAKDOWN_KEYS}
+    total = sum(secs.values())
+    return {k: (100.0 * v / total if total > 0 else float("nan")) for k, v in secs.items()}
 
 
 def parse_loop(log: str) -> tuple[float, int, int]:
-    """(loop time s, procs, steps) of the last 'Loop time of T on P procs for N steps'."""
+    """(loop time s, procs, steps) summed over the 'Loop time of T on P procs
+    for N steps' lines of a log (one per run; a chunked deck has many)."""
     found = re.findall(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", log, re.M)
     if not found:
         raise ValueError("no 'Loop time' line in the LIGGGHTS output")
-    t, p, n = found[-1]
-    return float(t), int(p), int(n)
+    return sum(float(t) for t, _, _ in found), int(found[-1][1]), sum(int(n) for _, _, n in found)
 
 
 def parse_thermo_atoms(log: str) -> list[int]:
-    """Atom counts of the thermo rows of the last run (column 'Atoms')."""
-    blocks = re.findall(r"^\s*Step\s+Atoms[^\n]*\n(.*?)^Loop time", log, re.M | re.S)
-    if not blocks:
-        return []
-    rows = []
-    for line in blocks[-1].splitlines():
-        f = line.split()
-        if len(f) >= 2 and f[0].isdigit() and f[1].isdigit():
-            rows.append(int(f[1]))
+    """Atom counts of the thermo rows of all runs (column 'Atoms'); the row
+    that starts a run repeats the step that ended the previous one: kept once."""
+    rows, seen = [], set()
+    for block in re.findall(r"^\s*Step\s+Atoms[^\n]*\n(.*?)^Loop time", log, re.M | re.S):
+        for line in block.splitlines():
+            f = line.split()
+            if len(f) >= 2 and f[0].isdigit() and f[1].isdigit() and int(f[0]) not in seen:
+                seen.add(int(f[0]))
+                rows.append(int(f[1]))
     return rows
 
 
@@ -108,8 +108,9 @@ def parse_nlocal(log: str) -> dict:
 
 
 def parse_neigh_builds(log: str) -> int | None:
+    """Neighbour-list builds summed over the runs of a log."""
     found = re.findall(r"^Neighbor list builds = (\d+)", log, re.M)
-    return int(found[-1]) if found else None
+    return sum(int(v) for v in found) if found else None
 
 
 def parse_maxrss_kb(text: str) -> int | None:
@@ -176,13 +177,15 @@ def scene_params(sample: Path, size: int, d_tir: float, overrides: dict) -> dict
 def render(outdir: Path, params: dict, steps: int) -> tuple[str, dict]:
     """The cannon deck (walton) for ``steps`` steps, and the scene record."""
     import yaml
-    from decks.scenes import render_cannon
+    from decks.scenes import _with_defaults, merge, render_cannon, scene_time_step
+    dt = scene_time_step(_with_defaults("cannon", params))["time_step"]
+    params = merge(params, {"cannon": {"duration": steps * dt}})    # the scene's own run lines
     deck = render_cannon(params, outdir).read_text()
-    deck, n = re.subn(r"^run \d+( upto)?[ \t]*$", f"run {steps}", deck, flags=re.M)
-    if n != 1:
-        raise RuntimeError("cannon deck: expected one 'run' line")
+    record = yaml.safe_load((outdir / "params.yaml").read_text())
+    if record["derived"]["n_steps"] != steps:
+        raise RuntimeError(f"cannon deck: {record['derived']['n_steps']} steps rendered, {steps} wanted")
     deck = re.sub(r"^thermo\s+\d+\s*$", f"thermo {max(1, steps // 10)}", deck, flags=re.M)
-    return deck, yaml.safe_load((outdir / "params.yaml").read_text())
+    return deck, record
 
 
 def builtin_deck(deck: str, model: str, record: dict) -> str:
