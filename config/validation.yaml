@@ -97,6 +97,10 @@ speed_vs_error:
       key: cannon.pass_margin
       values: [0.30, 0.10, 0.03]
       reference: 0.30
+    feed_exclusion:               # idle feed grains out of the neighbour lists and walls (1 = on, the default; exact)
+      key: cannon.feed_exclusion
+      values: [false, true]
+      reference: false
   tolerances: [0.02, 0.05]
   # F_palier over the same kinematic window for every value (validate_run.physical_plateau):
   # D_tir/V_i + 0.04 s to (feed_length + D_tir)/V_i - 0.01 s; "auto": the detected plateau

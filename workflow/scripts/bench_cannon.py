@@ -56,6 +56,9 @@ MODELS = {
     "walton": ("walton/walton_coulomb (plugin)", "walton", "walton_coulomb"),
     "hooke": ("hooke/history (built-in)", "hooke", "history"),
     "hysteresis": ("hooke/hysteresis (built-in)", "hooke/hysteresis", "history"),
+    # the same deck without cannon.feed_exclusion: every feed grain in the neighbour
+    # lists and walls, as before the exclusion (like-for-like with YADE's script)
+    "walton_nofx": ("walton/walton_coulomb (plugin), no feed exclusion", "walton", "walton_coulomb"),
 }
 BASELINE = "hooke"
 BREAKDOWN_KEYS = ("Pair", "Neigh", "Comm", "Outpt", "Other")
@@ -390,9 +393,14 @@ def main(argv=None) -> int:
             deck, record = render(sdir / "scene", params, args.steps)
             print(f"# {size}: rendered {record['derived']['n_grains']} grains in {time.time() - t0:.0f} s",
                   flush=True)
+            deck_nofx = None
+            if "walton_nofx" in args.models:
+                from decks.scenes import merge
+                deck_nofx, _ = render(sdir / "scene_nofx", merge(params, {"cannon": {"feed_exclusion": False}}),
+                                      args.steps)
             for ranks in args.ranks:
                 for model in args.models:
-                    d = deck if model == "walton" else builtin_deck(deck, model, record)
+                    d = {"walton": deck, "walton_nofx": deck_nofx}.get(model) or builtin_deck(deck, model, record)
                     wd = sdir / f"{model}_{ranks}"
                     shutil.copytree(sdir / "scene" / "meshes", wd / "meshes", dirs_exist_ok=True)
                     shutil.copy(sdir / "scene" / "sample_placed.data", wd / "sample_placed.data")

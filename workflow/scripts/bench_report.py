@@ -39,16 +39,17 @@ def read_rows(paths) -> list[dict]:
     return rows
 
 
-def _get(rows, variant, size, model_prefix, ranks):
+def _get(rows, variant, size, model, ranks):
+    """The row of ``model`` (an exact label; "YADE": any YADE row)."""
     for r in rows:
         if (r["variant"] == variant and r["size"] == size and r["ranks"] == ranks
-                and r["model"].startswith(model_prefix)):
+                and (r["model"] == model or (model == "YADE" and r["model"].startswith("YADE")))):
             return r
     return None
 
 
 def targets(rows: list[dict], variant: str) -> str:
-    walton, hooke = MODELS["walton"][0], MODELS["hooke"][0]
+    walton, hooke, nofx = MODELS["walton"][0], MODELS["hooke"][0], MODELS["walton_nofx"][0]
     out = ["| grains | check | target | measured | met |", "|---|---|---|---|---|"]
     sizes = sorted({r["size"] for r in rows if r["variant"] == variant})
 
@@ -69,6 +70,13 @@ def targets(rows: list[dict], variant: str) -> str:
             if w and y:
                 v = w["pts_per_s"] / y["pts_per_s"]
                 line(size, f"plugin / YADE, {ranks} rank(s) vs {ranks} thread(s)", ">= 7", f"{v:.2f}", v >= 7)
+            n = _get(rows, variant, size, nofx, ranks)
+            if n and y:   # like for like: YADE's script has no feed exclusion
+                v = n["pts_per_s"] / y["pts_per_s"]
+                line(size, f"plugin without feed exclusion / YADE, {ranks} rank(s)", "(>= 7)", f"{v:.2f}", v >= 7)
+            if n and w:
+                v = w["pts_per_s"] / n["pts_per_s"]
+                line(size, f"feed exclusion speed-up, {ranks} rank(s)", "(info)", f"{v:.2f}", v >= 1)
         w2 = _get(rows, variant, size, walton, 2)
         if w2 and w2.get("parallel_efficiency") is not None and math.isfinite(w2["parallel_efficiency"]):
             v = w2["parallel_efficiency"]
