@@ -186,6 +186,6 @@ def test_feed_exclusion_off_renders_the_plain_deck(sample, tmp_path):
     on = scenes.render_cannon(_cannon(sample), tmp_path / "on").read_text()
     off = scenes.render_cannon(_cannon(sample, cannon={"feed_exclusion": False}), tmp_path / "off").read_text()
     assert "group active region active_zone" in on and "jump SELF feed_chunk" in on
-    assert "first active" in on and "fix grav active gravity" in on
+    assert "first active" in on and "fix grav active gravity" in on and "vel yes group active" in on
     assert "active" not in off and "fix grav all gravity" in off
     assert len([l for l in off.splitlines() if l.startswith("run ")]) == 1
