@@ -61,11 +61,18 @@ def cannon_rows(results: list[dict], ref: dict) -> list[dict]:
                             None, "full_flume_simulation.Fr_and_Cd.centre_numerical",
                             f"same U, Phi, h (Fr {imp44.get('Fr', float('nan')):.3f} vs 5.850)", "-"))
     tall = by.get("tall", {}).get("summary", {})
-    rows.append(compare_row("cannon tall 4w x 12h: F_palier", ff * (1 + cv["tall_obstacle_4w_12h"]["vs_full_flume"]),
-                            tall.get("F_palier_N"), 0.10,
+    # Not a pass/fail row: the digest gives only the tall cannon's +6.1 % over
+    # the study's full flume with the same (tall, not overtopped) obstacle, whose
+    # force it does not give; the r44 flume force is a stand-in, not a reference.
+    rows.append(compare_row("cannon tall 4w x 12h: F_palier vs a stand-in (r44 flume force x 1.061)",
+                            ff * (1 + cv["tall_obstacle_4w_12h"]["vs_full_flume"]),
+                            tall.get("F_palier_N"), None,
                             "full_flume force_plateau x (1 + tall vs_full_flume)",
-                            "reference assumes the study's full-flume force on the tall obstacle equals "
-                            "its r44 value (the digest gives only the +6.1 % excess)", "N"))
+                            "stand-in: the digest has no full-flume force on the tall obstacle, which is "
+                            "not overtopped and takes more than r44", "N"))
+    if tall.get("F_palier_N") and F44:
+        rows.append(compare_row("cannon tall / r44 force ratio", None, tall["F_palier_N"] / F44, None, "",
+                                "the tall obstacle holds back the overflow that passes over r44", "-"))
     wide = by.get("wide", {}).get("summary", {})
     Fw = wide.get("F_palier_N")
     rows.append(compare_row("cannon wide 10w x 4h: F_palier", None, Fw, None, "",
