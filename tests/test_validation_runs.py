@@ -80,3 +80,13 @@ def test_guards_stop_the_unsafe_step(lattice_sample, tmp_path):
                 overrides=scenes.merge(spec["overrides"], {"cannon": {"duration": 0.002}}))
     code, res = _run(spec, tmp_path / "ok", lattice_sample, "--instrument")
     assert code == 0 and res["status"] == "ok", res["message"]
+
+
+def test_ledger_goes_before_the_flow_run_and_gives_gravity_back():
+    chunked = "fix grav active gravity 9.81 vector 1 0 0\n# flow run\nlabel feed_chunk\nrun ${target} upto\n"
+    out = validate_run.insert_before_last_run(validate_run.gravity_on_all(chunked), "LEDGER\n")
+    assert out.index("LEDGER") < out.index("# flow run") and "fix grav all gravity" in out
+    plain = "run 100 pre no post no\nrun 500 upto\n"
+    assert validate_run.insert_before_last_run(plain, "L\n") == "run 100 pre no post no\nL\nrun 500 upto\n"
+    with pytest.raises(ValueError):
+        validate_run.insert_before_last_run("no run\n", "L\n")

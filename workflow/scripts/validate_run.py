@@ -75,10 +75,21 @@ def ledger_lines(params: dict, every: int) -> str:
 
 
 def insert_before_last_run(deck: str, lines: str) -> str:
-    idx = [m.start() for m in re.finditer(r"^run \d+", deck, re.M)]
+    """``lines`` before the flow run: the cannon's '# flow run' marker (its run
+    may be a loop of chunks), else the last 'run N' line."""
+    idx = [m.start() for m in re.finditer(r"^# flow run$", deck, re.M)] or \
+        [m.start() for m in re.finditer(r"^run \d+", deck, re.M)]
     if not idx:
         raise ValueError("deck: no run command")
     return deck[:idx[-1]] + lines + deck[idx[-1]:]
+
+
+def gravity_on_all(deck: str) -> str:
+    """The energy ledger counts the potential energy of every grain and the
+    feeding zone's constraint work; with the feed exclusion, idle grains feel
+    no gravity, so the ledger's deck gives it back to all (setforce cancels it
+    there, as before the exclusion: the same motion)."""
+    return re.sub(r"^fix grav active gravity", "fix grav all gravity", deck, flags=re.M)
 
 
 def scale_timestep(deck: str, factor: float) -> tuple[str, float, float]:
@@ -227,7 +238,7 @@ def main(argv=None) -> int:
     text = deck.read_text()
     p = yaml.safe_load((a.outdir / "params.yaml").read_text())
     if a.instrument:
-        text = insert_before_last_run(text, ledger_lines(p, a.ledger_every))
+        text = insert_before_last_run(gravity_on_all(text), ledger_lines(p, a.ledger_every))
     factor = float(spec.get("timestep_factor", 1.0))
     if expect == "liggghts_guard":
         text, old, new = scale_timestep(text, factor)
