@@ -208,6 +208,24 @@ def test_slow_drag_obstacle_keeps_its_speed(deposit, tmp_path):
     assert all(len(d["id"]) == len(snaps[0][0]["id"]) for d, _ in snaps)
 
 
+def test_full_flume_fill_that_loses_grains_stops_with_a_clear_error(tmp_path):
+    """A reservoir that does not hold its fill (grains over or through the gate)
+    must stop the run before the gate opens: simulated by deleting a few grains
+    during the fill."""
+    from decks.run import LiggghtsError, run_deck
+    p = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05},
+         "rest": {"min_time": 0.005, "ke_per_mass": 1.0e3}, "flow": {"duration": 0.01}}
+    deck = scenes.render_scene("full_flume", p, tmp_path).read_text()
+    marker = "# the reservoir must hold its fill"
+    assert marker in deck
+    par = yaml.safe_load((tmp_path / "params.yaml").read_text())
+    xu = par["reservoir"]["x_upper"]
+    loss = f"region lossbox block {xu} {xu + 0.02} INF INF INF INF units box\ndelete_atoms region lossbox\n"
+    with pytest.raises(LiggghtsError, match="the fill lost grains"):
+        run_deck(deck.replace(marker, loss + marker), tmp_path, np=1)
+    assert not (tmp_path / "fill.data").exists()
+
+
 def test_full_flume_reduced(tmp_path):
     p = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05},
          "flow": {"duration": 0.12}, "output": {"dump_every_s": 0.04}}
