@@ -109,10 +109,14 @@ full_flume:
     fill_factor: 1.8               # lattice column height / reservoir height (lattice Phi ~0.42)
     lattice_gap: 0.05
     initial_speed: 1.0             # m/s toward the base
+    # gravity during the fill: "normal" = normal to the base (-y), switched to the
+    # flume's 43 deg at the gate opening (README: a departure); "inclined" = 43 deg
+    # all along, as the lab, but a 1 m reservoir then slides onto its gate and
+    # pours over it (the deck stops with an error when the fill loses grains)
+    gravity: normal
   rest:
-    # a 43 deg reservoir does not settle to 1e-4 J/kg (its surface keeps
-    # creeping toward the gate: 0.04-0.06 J/kg at 0.46 s, validation runs), so
-    # the fill stops once below 0.1 J/kg after 0.4 s; the excess is then removed
+    # the fill stops once below 0.1 J/kg after 0.4 s (with "inclined" gravity
+    # a 43 deg reservoir never settles further); the excess is then removed
     ke_per_mass: 0.1
     min_time: 0.4
     check_every_s: 0.005

@@ -931,6 +931,8 @@ def validate_full_flume(params: dict) -> dict:
     _num(p, "fill.fill_factor", 1.0, 3.0)
     _num(p, "fill.lattice_gap", 0.02, 1.0)
     _num(p, "fill.initial_speed", 0.0)
+    if p["fill"].get("gravity", "normal") not in ("normal", "inclined"):
+        raise ParameterError(f"fill.gravity = {p['fill'].get('gravity')!r}: must be 'normal' or 'inclined'")
     _pos(p, "rest.ke_per_mass")
     _pos(p, "rest.check_every_s")
     _num(p, "rest.min_time", 0.0)
@@ -985,6 +987,7 @@ def render_full_flume(params: dict, outdir) -> Path:
     nvec /= np.linalg.norm(nvec)
     d.update({
         "box": box, "gvec": _gravity_vector(p), "obst": ob, "width": W, "x_upper": xu,
+        "fill_gvec": [0.0, -1.0, 0.0] if p["fill"].get("gravity", "normal") == "normal" else _gravity_vector(p),
         "x_gate": xg, "excess_point": [xu, hu, 0.0], "excess_normal": nvec.tolist(),
         "check_every": _steps(float(p["rest"]["check_every_s"]), dt),
         "min_checks": int(math.ceil(float(p["rest"]["min_time"]) / float(p["rest"]["check_every_s"]))),

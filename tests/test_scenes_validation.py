@@ -189,3 +189,21 @@ def test_feed_exclusion_off_renders_the_plain_deck(sample, tmp_path):
     assert "first active" in on and "fix grav active gravity" in on and "vel yes group active" in on
     assert "active" not in off and "fix grav all gravity" in off
     assert len([l for l in off.splitlines() if l.startswith("run ")]) == 1
+
+
+def test_full_flume_fill_gravity(tmp_path):
+    """The fill settles under gravity normal to the base by default, and the
+    flume's inclined gravity replaces it at the gate opening; "inclined" keeps
+    the flume's gravity throughout; anything else is refused."""
+    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05}}
+    normal = scenes.render_scene("full_flume", small, tmp_path / "n").read_text()
+    grav = [l for l in normal.splitlines() if l.startswith("fix grav")]
+    assert grav[0].endswith("vector 0 -1 0.0") and "vector 0.6819983601 -0.7313537016" in grav[1]
+    assert normal.index("unfix grav") > normal.index("delete_atoms region excess")
+    assert normal.index("unfix grav") < normal.index("unfix gate")
+    inclined = scenes.render_scene("full_flume", scenes.merge(small, {"fill": {"gravity": "inclined"}}),
+                                   tmp_path / "i").read_text()
+    assert "unfix grav" not in inclined
+    assert [l for l in inclined.splitlines() if l.startswith("fix grav")] == [grav[1]]
+    with pytest.raises(scenes.ParameterError, match=r"fill\.gravity"):
+        scenes.render_scene("full_flume", scenes.merge(small, {"fill": {"gravity": "up"}}), tmp_path / "x")
