@@ -15,8 +15,10 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def snakemake(*args, timeout=900):
-    p = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=ROOT, capture_output=True,
-                       text=True, timeout=timeout)
+    # --drop-metadata: these runs write into a temporary results folder; their
+    # provenance records must not land in the checkout's .snakemake/
+    p = subprocess.run([sys.executable, "-m", "snakemake", "--drop-metadata", *args], cwd=ROOT,
+                       capture_output=True, text=True, timeout=timeout)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     return p.stdout + p.stderr
 
