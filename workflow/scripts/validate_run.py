@@ -305,14 +305,15 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
             at[f"{float(D):g}"] = {k: s2.get(k) for k in ("h_m", "U_m_s", "U_wall_m_s", "Phi", "Fr",
                                                             "Fr_wall")}
         res["at_D_o"] = at
-    if scene == "cannon":
-        res["leaks"] = leaks_from_dumps(a.outdir, float(p["flume"]["width"]))
     if a.instrument:
         try:
             res["stability"] = stability_checks(a.outdir, p)
         except Exception as exc:
             res.update(status="failed", message=f"stability checks failed: {type(exc).__name__}: {exc}")
             return finish(1)
+    if scene == "cannon":   # the stability checks have already read every dump for them
+        res["leaks"] = res["stability"]["leaks"] if a.instrument else \
+            leaks_from_dumps(a.outdir, float(p["flume"]["width"]))
     res.update(status="ok", message="ran to the end")
     return finish(0)
 
