@@ -3,6 +3,7 @@ the energy ledger closes, nothing is lost, and both time-step guards stop
 an unsafe step with their messages.  About 20 s."""
 import json
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -90,3 +91,46 @@ def test_ledger_goes_before_the_flow_run_and_gives_gravity_back():
     assert validate_run.insert_before_last_run(plain, "L\n") == "run 100 pre no post no\nL\nrun 500 upto\n"
     with pytest.raises(ValueError):
         validate_run.insert_before_last_run("no run\n", "L\n")
+
+
+def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_path):
+    """A plain validation run that was killed (its wall-time segment left open)
+    continues from its restart files; a finished run asked again, or a
+    changed deck, starts afresh."""
+    over = scenes.merge(BASE, {"output": {"restart_every_s": 0.01}})
+    spec = {"group": "cannon", "scene": "cannon", "case": "r", "overrides": over, "expect": "ok"}
+    window = ["--postproc", json.dumps({"plateau": [0.02, 0.04]})]    # the flow past the obstacle
+    code, first = _run(spec, tmp_path, lattice_sample, *window)
+    assert code == 0 and first["status"] == "ok", first["message"]
+    assert first["resumed_from"] is None and len(first["wall_time_segments"]) == 1
+    assert len(list((tmp_path / "restart").glob("flow.*.restart"))) == 2
+    # what open_segment leaves behind when the run is killed
+    validate_run.open_segment(tmp_path, time.time())
+    code, res = _run(spec, tmp_path, lattice_sample, *window)
+    assert code == 0 and res["status"] == "ok", res["message"]
+    assert res["resumed_from"] in ("flow.a.restart", "flow.b.restart")
+    segs = res["wall_time_segments"]
+    assert [s["ended"].split()[0] for s in segs] == ["finished", "killed", "finished"]
+    assert res["wall_time_total_s"] == pytest.approx(sum(s["wall_s"] for s in segs))
+    assert res["steps"] < first["steps"]                     # only the part after the restart ran
+    assert res["summary"]["F_palier_N"] == pytest.approx(first["summary"]["F_palier_N"], rel=0.05)
+    # asked again after finishing: a fresh run, one segment
+    code, res = _run(spec, tmp_path, lattice_sample, *window)
+    assert code == 0 and res["resumed_from"] is None and len(res["wall_time_segments"]) == 1
+    assert res["steps"] == first["steps"]
+    # killed, but the deck changed meanwhile: not resumed from the other deck's restarts
+    validate_run.open_segment(tmp_path, time.time())
+    spec2 = dict(spec, overrides=scenes.merge(over, {"cannon": {"V_i": 2.5}}))
+    code, res = _run(spec2, tmp_path, lattice_sample, *window)
+    assert code == 0 and res["resumed_from"] is None and len(res["wall_time_segments"]) == 1
+
+
+def test_wall_time_text_sums_segments():
+    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+    import validate_table
+    one = {"wall_time_s": 12.0, "wall_time_segments": [{"wall_s": 12.0}]}
+    assert validate_table.wall_time_text(one) == "12 s wall"
+    three = {"wall_time_s": 3600.0, "resumed_from": "flow.b.restart",
+             "wall_time_segments": [{"wall_s": 3000.0}, {"wall_s": 600.0}, {"wall_s": 3600.0}]}
+    text = validate_table.wall_time_text(three)
+    assert text.startswith("7200 s wall in 3 segments (2.00 h") and "flow.b.restart" in text

@@ -11,6 +11,10 @@ run folder, and its result.json.
   run LIGGGHTS holding the CPU lock (the wall time counts from when it is
   held), reduce with postproc.reduce_run (+ the imposed Fr, Cd of the cannon)
   and, when instrumented, the stability checks (postproc.compare).
+  A plain run of a restartable scene (cannon, full flume) that was killed
+  continues from its restart files (decks.scenes.run_scene) when asked
+  again; ``wall_segments.json`` (written before each run starts) keeps the
+  wall time of every segment, a killed one ending at its last file write.
 - ``expect: python_guard``: the scene's Python validation must refuse the
   time step; result.json records its message.
 - ``expect: liggghts_guard``: the deck is rendered at an accepted step, then
@@ -230,6 +234,9 @@ def main(argv=None) -> int:
         p = yaml.safe_load((a.outdir / "params.yaml").read_text())
         log = (a.outdir / "stdout.txt").read_text()
         return _reduce(a, spec, scene, p, res, log, finish)
+    old_hash = None
+    if (a.outdir / "params.yaml").exists():
+        old_hash = (yaml.safe_load((a.outdir / "params.yaml").read_text()) or {}).get("deck_sha256")
     try:
         deck = scenes.render_scene(scene, params, a.outdir)
     except ParameterError as exc:
@@ -244,16 +251,34 @@ def main(argv=None) -> int:
         text, old, new = scale_timestep(text, factor)
         res["timestep"] = {"accepted_s": old, "run_s": new, "factor": factor,
                            "safe_step_s": p["time_step_info"]["safe_step"]}
+    # a plain (not instrumented) run of a scene with restart files continues an
+    # interrupted run of the same deck (scenes.run_scene); its wall time is kept per segment
+    resumable = not a.instrument and expect == "ok" and scene in scenes.RESTARTABLE
+    if resumable and (old_hash != p.get("deck_sha256") or not interrupted(a.outdir)):
+        # another deck's restart files, or a finished run asked again: start afresh
+        for f in list((a.outdir / "restart").glob("flow.*.restart")) + [a.outdir / SEGMENTS_FILE]:
+            f.unlink(missing_ok=True)
     t_wait = time.time()
     with cpu_lock(a.lock):
         t0 = time.time()
+        segments = open_segment(a.outdir, t0) if resumable else None
+        (a.outdir / "resumed_from.txt").unlink(missing_ok=True)    # run_scene writes it anew
         try:
-            run = run_deck(text, a.outdir, np=a.np, timeout_s=a.timeout_s)
+            if resumable:
+                run = scenes.run_scene(scene, params, a.outdir, np=a.np, timeout_s=a.timeout_s)
+            else:
+                run = run_deck(text, a.outdir, np=a.np, timeout_s=a.timeout_s)
             err = None
         except LiggghtsError as exc:
             err = str(exc)
         res["wall_time_s"] = time.time() - t0
     res["lock_wait_s"] = t0 - t_wait
+    if segments is not None:
+        segments = close_segment(a.outdir, segments, time.time())
+        res["wall_time_segments"] = segments
+        res["wall_time_total_s"] = sum(s["wall_s"] for s in segments)
+        rf = a.outdir / "resumed_from.txt"
+        res["resumed_from"] = rf.read_text().strip() if rf.exists() else None
     if expect == "liggghts_guard":
         if err and "exceeds the safe step" in err:
             res.update(status="guard_stopped", message=err.split(": ", 1)[-1], stopped_by="liggghts")
@@ -264,6 +289,48 @@ def main(argv=None) -> int:
         res["message"] = err
         return finish(1)
     return _reduce(a, spec, scene, p, res, run.log, finish)
+
+
+SEGMENTS_FILE = "wall_segments.json"
+
+
+def _last_alive(outdir: Path) -> float:
+    """Time of the newest file write in ``outdir`` (and one level below): where a
+    killed run last did something."""
+    files = [f for f in list(outdir.iterdir()) + [g for d in outdir.iterdir() if d.is_dir()
+                                                   for g in d.iterdir()]
+             if f.is_file() and f.name != SEGMENTS_FILE]
+    return max((f.stat().st_mtime for f in files), default=0.0)
+
+
+def interrupted(outdir: Path) -> bool:
+    """Whether ``outdir``'s last run was killed: its ledger's last segment is open."""
+    path = outdir / SEGMENTS_FILE
+    segs = json.loads(path.read_text()) if path.exists() else []
+    return bool(segs) and segs[-1].get("end") is None
+
+
+def open_segment(outdir: Path, t_start: float) -> list[dict]:
+    """Append a segment starting at ``t_start`` (unix s) to ``outdir``'s wall-time
+    ledger; an earlier segment left open (its run was killed) is closed at the
+    last write it made.  The ledger is written before the run, so it outlives a kill."""
+    path = outdir / SEGMENTS_FILE
+    segs = json.loads(path.read_text()) if path.exists() else []
+    for s in segs:
+        if s.get("end") is None:
+            s["end"] = max(s["start"], _last_alive(outdir))
+            s["wall_s"] = s["end"] - s["start"]
+            s["ended"] = "killed (end = last file write)"
+    segs.append({"start": t_start, "end": None, "wall_s": None})
+    path.write_text(json.dumps(segs, indent=1))
+    return segs
+
+
+def close_segment(outdir: Path, segs: list[dict], t_end: float) -> list[dict]:
+    """Close the last (this run's) segment at ``t_end`` and write the ledger."""
+    segs[-1].update(end=t_end, wall_s=t_end - segs[-1]["start"], ended="finished")
+    (outdir / SEGMENTS_FILE).write_text(json.dumps(segs, indent=1))
+    return segs
 
 
 def _reduce(a, spec, scene, p, res, log, finish) -> int:

@@ -190,6 +190,17 @@ def plot_profiles(flumes: dict, exp_flow: pd.DataFrame, out: Path):
     plt.close(fig)
 
 
+def wall_time_text(res: dict) -> str:
+    """A run's wall time (s); a run resumed from restarts gives its total over
+    segments, counting the time a killed segment spent past its last restart."""
+    segs = res.get("wall_time_segments") or []
+    if len(segs) > 1:
+        total = sum(float(s["wall_s"]) for s in segs)
+        return (f"{fmt(total, 4)} s wall in {len(segs)} segments ({total / 3600:.2f} h; "
+                f"this segment {fmt(res.get('wall_time_s'), 4)} s, resumed from {res.get('resumed_from')})")
+    return f"{fmt(res.get('wall_time_s'), 3)} s wall"
+
+
 def md(df: pd.DataFrame, runs: dict) -> str:
     lines = ["## Validation against the reference study and the experiments", "",
              "Untuned: the study's parameters (parameters.yaml), nothing adjusted to a target. "
@@ -207,7 +218,7 @@ def md(df: pd.DataFrame, runs: dict) -> str:
     lines += ["", "Runs (wall time on this machine, 2 cores shared):", ""]
     for name, res in runs.items():
         if res:
-            lines.append(f"- `{name}`: {res.get('status')}, {fmt(res.get('wall_time_s'), 3)} s wall, "
+            lines.append(f"- `{name}`: {res.get('status')}, {wall_time_text(res)}, "
                          f"{res.get('ranks')} ranks, {res.get('steps')} steps")
         else:
             lines.append(f"- `{name}`: not run")
