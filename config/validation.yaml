@@ -49,7 +49,7 @@ full_flume:
   full:
     rest: {ke_per_mass: 0.1, min_time: 0.4}
     output: {dump_every_s: 0.05}  # 140 000 grains: about 20 MB a snapshot
-  full_ranks: 1                   # long background run: 1 rank, no CPU lock (shared machine rule)
+  full_ranks: 2                   # MPI ranks, at most --cores; no CPU lock (a run of hours)
 
 # 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
 # Phi 0.5, D_tir 15 cm, r44) in a 10 cm channel; each knob varied alone.

@@ -4,7 +4,7 @@
 #   snakemake --cores 2 validation              results/validation.csv, validation.md
 #   snakemake --cores 2 speed_vs_error          results/speed_vs_error.csv + plot
 #   snakemake --cores 2 stability               results/stability.csv
-#   snakemake --cores 1 full_flume_validation   the full-size flume (hours, 1 rank, no CPU lock)
+#   snakemake --cores 2 full_flume_validation   the full-size flume (hours; ranks = min(full_ranks, cores))
 # Every LIGGGHTS run holds the CPU lock (cpu_lock, fcntl) while it runs.
 import yaml as _vyaml
 
@@ -76,8 +76,8 @@ rule vrun:
         "--np {threads} --lock '{VLOCK}' --postproc {params.postproc} {params.instrument} > {log} 2>&1"
 
 
-# The full-size flume: 1 rank and no CPU lock (a run of hours must not hold
-# the shared lock), started only on request.
+# The full-size flume: no CPU lock (a run of hours must not hold the shared
+# lock), started only on request; a killed run resumes from its restarts.
 rule vrun_flume_full:
     output:
         f"{VWORK}/runs/flume_full/result.json",
@@ -86,12 +86,13 @@ rule vrun_flume_full:
         outdir=f"{VWORK}/runs/flume_full",
         postproc=lambda w: as_json({**VCONF.get("postproc", {}),
                                     **(VCONF.get("full_flume") or {}).get("postproc", {})}),
-        ranks=int((VCONF.get("full_flume") or {}).get("full_ranks", 1)),
-    threads: 1
+    # MPI ranks = threads: capped by --cores, changed with --set-threads vrun_flume_full=N;
+    # not a param, so a finished run is not redone for another rank count (same deck hash)
+    threads: int((VCONF.get("full_flume") or {}).get("full_ranks", 2))
     log:
         f"{VWORK}/logs/run_flume_full.log",
     shell:
-        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} --np {params.ranks} "
+        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} --np {threads} "
         "--lock '' --postproc {params.postproc} > {log} 2>&1"
 
 
