@@ -114,6 +114,13 @@ def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_pa
     assert res["wall_time_total_s"] == pytest.approx(sum(s["wall_s"] for s in segs))
     assert res["steps"] < first["steps"]                     # only the part after the restart ran
     assert res["summary"]["F_palier_N"] == pytest.approx(first["summary"]["F_palier_N"], rel=0.05)
+    # the reduction alone again, its result.json gone (Snakemake removes a failed job's output):
+    # the times come from the ledger
+    (tmp_path / "result.json").unlink()
+    code, red = _run(spec, tmp_path, lattice_sample, *window, "--reduce-only")
+    assert code == 0 and red["summary"]["F_palier_N"] == res["summary"]["F_palier_N"]
+    assert red["wall_time_total_s"] == pytest.approx(res["wall_time_total_s"])
+    assert red["resumed_from"] == res["resumed_from"]
     # asked again after finishing: a fresh run, one segment
     code, res = _run(spec, tmp_path, lattice_sample, *window)
     assert code == 0 and res["resumed_from"] is None and len(res["wall_time_segments"]) == 1

@@ -228,9 +228,18 @@ def main(argv=None) -> int:
         return finish(1)
 
     if a.reduce_only:
-        old_res = json.loads((a.outdir / "result.json").read_text())
-        for k in ("wall_time_s", "lock_wait_s"):
+        # the run's times: from its result.json, or (Snakemake removes a failed job's
+        # output) from the wall-time ledger
+        rpath, spath = a.outdir / "result.json", a.outdir / SEGMENTS_FILE
+        old_res = json.loads(rpath.read_text()) if rpath.exists() else {}
+        for k in ("wall_time_s", "lock_wait_s", "wall_time_segments", "wall_time_total_s", "resumed_from"):
             res[k] = old_res.get(k)
+        if res["wall_time_s"] is None and spath.exists():
+            segs = json.loads(spath.read_text())
+            res.update(wall_time_segments=segs, wall_time_s=segs[-1].get("wall_s"),
+                       wall_time_total_s=sum(float(x.get("wall_s") or 0.0) for x in segs))
+            rf = a.outdir / "resumed_from.txt"
+            res["resumed_from"] = rf.read_text().strip() if rf.exists() else None
         p = yaml.safe_load((a.outdir / "params.yaml").read_text())
         log = (a.outdir / "stdout.txt").read_text()
         return _reduce(a, spec, scene, p, res, log, finish)
