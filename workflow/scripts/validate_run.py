@@ -243,6 +243,9 @@ def main(argv=None) -> int:
         p = yaml.safe_load((a.outdir / "params.yaml").read_text())
         log = (a.outdir / "stdout.txt").read_text()
         return _reduce(a, spec, scene, p, res, log, finish)
+    resumable = not a.instrument and expect == "ok" and scene in scenes.RESTARTABLE
+    # a killed run's segment ends at its last write: close it before the deck is rendered again
+    was_cut = resumable and close_killed_segment(a.outdir)
     old_hash = None
     if (a.outdir / "params.yaml").exists():
         old_hash = (yaml.safe_load((a.outdir / "params.yaml").read_text()) or {}).get("deck_sha256")
@@ -262,9 +265,8 @@ def main(argv=None) -> int:
                            "safe_step_s": p["time_step_info"]["safe_step"]}
     # a plain (not instrumented) run of a scene with restart files continues an
     # interrupted run of the same deck (scenes.run_scene); its wall time is kept per segment
-    resumable = not a.instrument and expect == "ok" and scene in scenes.RESTARTABLE
-    if resumable and (old_hash != p.get("deck_sha256") or not interrupted(a.outdir)):
-        # another deck's restart files, or a finished run asked again: start afresh
+    if resumable and (old_hash != p.get("deck_sha256") or not was_cut):
+        # another deck's restart files, or a run that finished asked again: start afresh
         for f in list((a.outdir / "restart").glob("flow.*.restart")) + [a.outdir / SEGMENTS_FILE]:
             f.unlink(missing_ok=True)
     t_wait = time.time()
@@ -283,7 +285,8 @@ def main(argv=None) -> int:
         res["wall_time_s"] = time.time() - t0
     res["lock_wait_s"] = t0 - t_wait
     if segments is not None:
-        segments = close_segment(a.outdir, segments, time.time())
+        segments = close_segment(a.outdir, segments, time.time(),
+                                 "finished" if err is None else f"failed: {err[:200]}")
         res["wall_time_segments"] = segments
         res["wall_time_total_s"] = sum(s["wall_s"] for s in segments)
         rf = a.outdir / "resumed_from.txt"
@@ -312,32 +315,37 @@ def _last_alive(outdir: Path) -> float:
     return max((f.stat().st_mtime for f in files), default=0.0)
 
 
-def interrupted(outdir: Path) -> bool:
-    """Whether ``outdir``'s last run was killed: its ledger's last segment is open."""
+def close_killed_segment(outdir: Path) -> bool:
+    """Close the ledger's open segment (its run was killed) at the last file
+    write in ``outdir``; call it before anything is written there again.
+    Returns whether the last run was cut short: killed, or failed (a timeout)."""
     path = outdir / SEGMENTS_FILE
     segs = json.loads(path.read_text()) if path.exists() else []
-    return bool(segs) and segs[-1].get("end") is None
+    if not segs:
+        return False
+    if segs[-1].get("end") is not None:
+        return segs[-1].get("ended") != "finished"
+    s = segs[-1]
+    s["end"] = max(s["start"], _last_alive(outdir))
+    s.update(wall_s=s["end"] - s["start"], ended="killed (end = last file write)")
+    path.write_text(json.dumps(segs, indent=1))
+    return True
 
 
 def open_segment(outdir: Path, t_start: float) -> list[dict]:
     """Append a segment starting at ``t_start`` (unix s) to ``outdir``'s wall-time
-    ledger; an earlier segment left open (its run was killed) is closed at the
-    last write it made.  The ledger is written before the run, so it outlives a kill."""
+    ledger.  The ledger is written before the run, so it outlives a kill."""
+    close_killed_segment(outdir)
     path = outdir / SEGMENTS_FILE
     segs = json.loads(path.read_text()) if path.exists() else []
-    for s in segs:
-        if s.get("end") is None:
-            s["end"] = max(s["start"], _last_alive(outdir))
-            s["wall_s"] = s["end"] - s["start"]
-            s["ended"] = "killed (end = last file write)"
     segs.append({"start": t_start, "end": None, "wall_s": None})
     path.write_text(json.dumps(segs, indent=1))
     return segs
 
 
-def close_segment(outdir: Path, segs: list[dict], t_end: float) -> list[dict]:
+def close_segment(outdir: Path, segs: list[dict], t_end: float, ended: str = "finished") -> list[dict]:
     """Close the last (this run's) segment at ``t_end`` and write the ledger."""
-    segs[-1].update(end=t_end, wall_s=t_end - segs[-1]["start"], ended="finished")
+    segs[-1].update(end=t_end, wall_s=t_end - segs[-1]["start"], ended=ended)
     (outdir / SEGMENTS_FILE).write_text(json.dumps(segs, indent=1))
     return segs
 
