@@ -19,6 +19,7 @@ __all__ = [
     "detect_plateau",
     "block_average",
     "plateau_force",
+    "hydrograph",
 ]
 
 
@@ -305,3 +306,21 @@ def plateau_force(t_s, fx_N, dt_s: float, rel_band: float = 0.10,
         "plateau_detected": plateau is None,
         "smoothed": s,
     }
+
+
+def hydrograph(t_s, fx_N, dt_s: float, frac: float = 0.1) -> dict:
+    """The shape of a force history (a surge against a steady plateau): the
+    peak of the force smoothed over ``dt_s`` (s), its time, and the first and
+    last times the smoothed force is at least ``frac`` x the peak; ``duration_s``
+    is the time between them.  Forces in N, times in s."""
+    t, y = _as_time_series(t_s, fx_N)
+    if t.size == 0:
+        raise ValueError("empty force series")
+    if not 0.0 < frac < 1.0:
+        raise ValueError(f"frac = {frac}, allowed 0 < frac < 1")
+    sm = moving_average_centered(t, y, dt_s)
+    i = int(np.argmax(sm))
+    above = np.flatnonzero(sm >= frac * sm[i])
+    return {"peak_N": float(sm[i]), "t_peak_s": float(t[i]), "t_rise_s": float(t[above[0]]),
+            "t_fall_s": float(t[above[-1]]), "duration_s": float(t[above[-1]] - t[above[0]]),
+            "frac": frac, "dt_s": dt_s}

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from postproc.forces import (block_average, detect_plateau, moving_average_centered,
+from postproc.forces import (block_average, detect_plateau, hydrograph, moving_average_centered,
                              plateau_force, sigma_about_smoothed)
 
 
@@ -96,3 +96,18 @@ def test_detect_plateau_on_clean_signal_and_imposed_window():
 def test_sigma_about_smoothed():
     assert sigma_about_smoothed([1, 3, 1, 3], [2, 2, 2, 2]) == pytest.approx(1.0)
     assert sigma_about_smoothed([1, 3, 5], [2, 2, 2], mask=[True, True, False]) == pytest.approx(1.0)
+
+
+def test_hydrograph_of_a_triangular_surge():
+    """A triangle 0 -> 20 N over [0.5, 0.7] s, back to 0 at 1.1 s: its peak,
+    and the times at 10 % of it (the smoothing is short against the ramps)."""
+    t = np.arange(0, 2.0, 1e-4)
+    f = np.interp(t, [0, 0.5, 0.7, 1.1, 2.0], [0, 0, 20, 0, 0])
+    h = hydrograph(t, f, dt_s=0.01, frac=0.1)
+    assert h["peak_N"] == pytest.approx(20.0, rel=0.01)
+    assert h["t_peak_s"] == pytest.approx(0.7, abs=2e-3)
+    assert h["t_rise_s"] == pytest.approx(0.52, abs=2e-3)
+    assert h["t_fall_s"] == pytest.approx(1.06, abs=2e-3)
+    assert h["duration_s"] == pytest.approx(0.54, abs=4e-3)
+    with pytest.raises(ValueError, match="frac"):
+        hydrograph(t, f, dt_s=0.01, frac=1.5)

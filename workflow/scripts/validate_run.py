@@ -46,7 +46,8 @@ from decks.materials import ParameterError  # noqa: E402
 from decks.run import LiggghtsError, run_deck  # noqa: E402
 from cpulock import cpu_lock  # noqa: E402
 from postproc import compare  # noqa: E402
-from postproc.dumpio import find_dump_files, iter_dump  # noqa: E402
+from postproc.dumpio import find_dump_files, iter_dump, iter_dump_series, read_force_series  # noqa: E402
+from postproc.forces import hydrograph  # noqa: E402
 from postproc.run import reduce_run  # noqa: E402
 
 LEDGER_COLUMNS = "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"
@@ -350,6 +351,29 @@ def close_segment(outdir: Path, segs: list[dict], t_end: float, ended: str = "fi
     return segs
 
 
+def reservoir_discharge(outdir: Path, p: dict) -> dict:
+    """Mass (kg) still upstream of the gate, and in the whole flume, at each
+    particle snapshot of a full-flume run (t = 0 at the opening), and the
+    times the reservoir is half and 90 % empty: how fast it discharges."""
+    x_gate = float(p["reservoir"]["x_gate"])
+    rho = float(p["grain"]["density"])
+    dt = float(p["time_step"])
+    t, m_res, m_all = [], [], []
+    for snap in iter_dump_series(find_dump_files(outdir / "dump", "particles"), required=("x", "radius")):
+        x, r = snap["x"], snap["radius"]
+        m = rho * 4.0 / 3.0 * math.pi * r ** 3
+        t.append(snap.time_s(dt))
+        m_res.append(float(m[x < x_gate].sum()))
+        m_all.append(float(m.sum()))
+    out = {"time_s": t, "mass_upstream_of_gate_kg": m_res, "mass_in_flume_kg": m_all}
+    if m_res and m_res[0] > 0:
+        frac = np.asarray(m_res) / m_res[0]
+        for name, level in (("t_half_empty_s", 0.5), ("t_90pc_empty_s", 0.1)):
+            below = np.flatnonzero(frac <= level)
+            out[name] = float(t[below[0]]) if below.size else None
+    return out
+
+
 def _reduce(a, spec, scene, p, res, log, finish) -> int:
     loops = re.findall(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", log, re.M)
     res["loop_time_s"] = sum(float(x[0]) for x in loops)
@@ -389,6 +413,14 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
             at[f"{float(D):g}"] = {k: s2.get(k) for k in ("h_m", "U_m_s", "U_wall_m_s", "Phi", "Fr",
                                                             "Fr_wall")}
         res["at_D_o"] = at
+    if scene == "full_flume":
+        # the surge's shape: a reservoir that empties faster gives a higher, shorter force
+        fs = read_force_series(a.outdir / p["output"]["force_file"])
+        res["hydrograph"] = hydrograph(fs["time_s"].to_numpy(), fs["fx_N"].to_numpy(),
+                                       float(pp.get("dt_s", 0.1)))
+        res["fill"] = yaml.safe_load((a.outdir / "fill.yaml").read_text()) \
+            if (a.outdir / "fill.yaml").exists() else None
+        res["reservoir_discharge"] = reservoir_discharge(a.outdir, p)
     if a.instrument:
         try:
             res["stability"] = stability_checks(a.outdir, p)

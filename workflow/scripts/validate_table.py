@@ -93,7 +93,9 @@ def cannon_rows(results: list[dict], ref: dict) -> list[dict]:
     return rows
 
 
-def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataFrame, label: str) -> list[dict]:
+def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataFrame, label: str,
+               params: dict) -> list[dict]:
+    """Rows of one flume run; ``params``: the reference parameters.yaml."""
     rows = []
     if not res or res.get("status") != "ok":
         msg = "not run" if not res else f"{res.get('status')}: {res.get('message', '')[:200]}"
@@ -121,6 +123,24 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
         k = {"h": "h_m", "U": "U_m_s", "Phi": "Phi"}[q]
         rows.append(compare_row(f"full flume ({label}): {q} {where}", at[key], src.get(k), 0.10,
                                 f"full_flume_simulation.at_D_c.{key}", "", unit))
+    # mass flux through the centre section at D_c (rho_s Phi h U w): the reservoir's discharge
+    rho, w = float(params["grains"]["density"]), float(params["flume"]["width"])
+    q_ref = rho * at["Phi_c"] * at["h_c"] * at["U_c"] * w
+    q = (rho * src["Phi"] * src["h_m"] * src["U_m_s"] * w) if all(src.get(k) for k in ("Phi", "h_m", "U_m_s")) \
+        else None
+    rows.append(compare_row(f"full flume ({label}): mass flux {where} (rho_s Phi h U w)", q_ref, q, None,
+                            "from full_flume_simulation.at_D_c", "centre values over the channel width", "kg/s"))
+    hg = res.get("hydrograph") or {}
+    if hg:
+        rows.append(compare_row(f"full flume ({label}): force duration (smoothed F >= 10 % of its peak)", None,
+                                hg["duration_s"], None, "",
+                                f"peak {hg['peak_N']:.3g} N at {hg['t_peak_s']:.3g} s; the study's run: "
+                                "a steady plateau, 1.5-2 s in all (scenes.md)", "s"))
+    rd = res.get("reservoir_discharge") or {}
+    if rd.get("t_half_empty_s") is not None:
+        rows.append(compare_row(f"full flume ({label}): reservoir half empty at", None, rd["t_half_empty_s"], None,
+                                "", f"90 % empty at {fmt(rd.get('t_90pc_empty_s'), 3)} s (mass upstream of the "
+                                "gate, particle snapshots)", "s"))
     cw = ffs["Fr_and_Cd"]
     rows.append(compare_row(f"full flume ({label}): Fr centre", cw["centre_numerical"]["Fr"], s.get("Fr"), None,
                             "Fr_and_Cd.centre_numerical", "at our D_c", "-"))
@@ -157,6 +177,10 @@ def deviation_rows(red: dict, full: dict) -> list[dict]:
                     ("Fr", "-"), ("Cd", "-")):
         rows.append(compare_row(f"reduced vs full-size flume: {k}", full["summary"].get(k),
                                 red["summary"].get(k), None, "our full-size run", "", unit))
+    if red.get("hydrograph") and full.get("hydrograph"):
+        rows.append(compare_row("reduced vs full-size flume: force duration", full["hydrograph"]["duration_s"],
+                                red["hydrograph"]["duration_s"], None, "our full-size run",
+                                "smoothed F >= 10 % of its peak", "s"))
     return rows
 
 
@@ -236,6 +260,7 @@ def main(argv=None) -> int:
     ap.add_argument("--flume-full")
     a = ap.parse_args(argv)
     ref = yaml.safe_load((a.reference / "numerical_results.yaml").read_text())
+    params = yaml.safe_load((a.reference / "parameters.yaml").read_text())
     exp_flow = pd.read_csv(a.reference / "experiments_flow.csv")
     exp_force = pd.read_csv(a.reference / "experiments_force.csv")
     cannons = [load(p) for p in a.cannon]
@@ -243,8 +268,8 @@ def main(argv=None) -> int:
     full = load(a.flume_full) if a.flume_full else None
     rows = cannon_rows(cannons, ref)
     if full:
-        rows += flume_rows(full, ref, exp_flow, exp_force, "full size")
-    rows += flume_rows(red, ref, exp_flow, exp_force, "reduced")
+        rows += flume_rows(full, ref, exp_flow, exp_force, "full size", params)
+    rows += flume_rows(red, ref, exp_flow, exp_force, "reduced", params)
     rows += deviation_rows(red, full)
     F_ours_flume = (full or red or {}).get("summary", {}).get("F_palier_N") if (full or red) else None
     by = {r["spec"]["obstacle"]: r for r in cannons if r and r.get("status") == "ok"}
