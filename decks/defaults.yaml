@@ -114,6 +114,17 @@ full_flume:
     # all along, as the lab, but a 1 m reservoir then slides onto its gate and
     # pours over it (the deck stops with an error when the fill loses grains)
     gravity: normal
+    # a fill.data written by an earlier run with the same reservoir: the flow starts
+    # from it, the fill is skipped (contact history is not in a data file: it starts
+    # from zero at the opening); null = fill here
+    from_data: null
+  gate:
+    # "instant": removed at t = 0 (the study); "lift": moved normal to the base at
+    # lift_speed, the opening growing from the base, and removed once lifted by
+    # lift_height (a departure, to measure how the discharge depends on the gate)
+    opening: instant
+    lift_speed: 1.0                # m/s
+    lift_height: 0.2               # m
   rest:
     # the fill stops once below 0.1 J/kg after 0.4 s (with "inclined" gravity
     # a 43 deg reservoir never settles further); the excess is then removed

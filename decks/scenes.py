@@ -79,6 +79,7 @@ Choices where the reference is silent (also in each template's header):
 from __future__ import annotations
 
 import copy
+import hashlib
 import math
 from pathlib import Path
 
@@ -933,6 +934,17 @@ def validate_full_flume(params: dict) -> dict:
     _num(p, "fill.initial_speed", 0.0)
     if p["fill"].get("gravity", "normal") not in ("normal", "inclined"):
         raise ParameterError(f"fill.gravity = {p['fill'].get('gravity')!r}: must be 'normal' or 'inclined'")
+    src = p["fill"].get("from_data")
+    if src is not None and not Path(src).is_file():
+        raise ParameterError(f"fill.from_data = {src!r}: no such file (a fill.data of a full-flume run)")
+    gate = p.setdefault("gate", {})
+    if gate.get("opening", "instant") not in ("instant", "lift"):
+        raise ParameterError(f"gate.opening = {gate.get('opening')!r}: must be 'instant' or 'lift'")
+    if gate.get("opening") == "lift":
+        t_lift = _pos(p, "gate.lift_height") / _pos(p, "gate.lift_speed")
+        if t_lift >= float(p["flow"]["duration"]):
+            raise ParameterError(f"gate.lift_height / gate.lift_speed = {t_lift:g} s: the lift must end "
+                                 f"before flow.duration ({float(p['flow']['duration']):g} s)")
     _pos(p, "rest.ke_per_mass")
     _pos(p, "rest.check_every_s")
     _num(p, "rest.min_time", 0.0)
@@ -979,8 +991,16 @@ def render_full_flume(params: dict, outdir) -> Path:
     box = [[xu - 0.01, Lf + 0.01], [-0.01, max(float(p["flow"]["roi_height"]), gate_h + 0.01)],
            [-0.005, W + 0.005]]
     v0 = float(p["fill"]["initial_speed"])
-    write_atoms_data(outdir / "init.data", radii, d["density"], pts, box, vel=[0.0, -v0, 0.0],
-                     title="full flume reservoir lattice")
+    fill_from = p["fill"].get("from_data")
+    if fill_from:
+        # the flow starts from an earlier run's fill: its grains, not a new lattice
+        data = Path(fill_from).read_bytes()
+        if Path(fill_from).resolve() != (outdir / "fill.data").resolve():
+            (outdir / "fill.data").write_bytes(data)
+        fill_sha = hashlib.sha256(data).hexdigest()
+    else:
+        write_atoms_data(outdir / "init.data", radii, d["density"], pts, box, vel=[0.0, -v0, 0.0],
+                         title="full flume reservoir lattice")
     dt = d["time_step"]
     # plane of the reservoir's top: through (xu, hu) and (xg, hg); normal pointing up
     nvec = np.array([-(hg - hu) / (xg - xu), 1.0, 0.0])
@@ -995,8 +1015,14 @@ def render_full_flume(params: dict, outdir) -> Path:
         "ke_threshold": float(p["rest"]["ke_per_mass"]),
         "n_steps": _steps(float(p["flow"]["duration"]), dt),
     })
+    gate = p["gate"]
+    d["fill_from"] = bool(fill_from)
+    if gate.get("opening") == "lift":
+        d["gate_lift_steps"] = _steps(float(gate["lift_height"]) / float(gate["lift_speed"]), dt)
     d["record"] = {"n_grains_initial": int(len(pts)), "box": box, "gate_height": gate_h,
                    "n_steps_flow": d["n_steps"], "obstacle_projected_area": ob["projected_area"]}
+    if fill_from:
+        d["record"]["fill_from_sha256"] = fill_sha      # the deck names the copy; its content is here
     return _finish("full_flume", "full_flume.j2", p, d, outdir)
 
 

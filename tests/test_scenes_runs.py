@@ -248,6 +248,26 @@ def test_full_flume_reduced(tmp_path):
     assert d1["vx"].mean() > 0.3 * G * (math.sin(A43) - math.tan(math.radians(30)) * math.cos(A43)) * t1
     assert "1 by 1 by 2 MPI processor grid" in res.log
 
+    # the same fill again (fill.from_data), the gate lifted at 0.5 m/s instead of removed:
+    # no new fill, the same grains at t = 0, and the opening holds the front back
+    lift = scenes.merge(p, {"fill": {"from_data": str(tmp_path / "fill.data")},
+                            "gate": {"opening": "lift", "lift_speed": 0.5, "lift_height": 0.03},
+                            "flow": {"duration": 0.08}})
+    run2 = tmp_path / "lift"
+    scenes.run_scene("full_flume", lift, run2, np=NP)
+    deck = (run2 / "in.deck").read_text()
+    assert "rest_loop" not in deck and "write_data" not in deck and not (run2 / "init.data").exists()
+    assert deck.index("move/mesh mesh gate") < deck.index("\nrestart ")   # no restart with the gate up
+    par2 = yaml.safe_load((run2 / "params.yaml").read_text())
+    assert len(par2["derived"]["fill_from_sha256"]) == 64
+    snaps2 = dumps(run2)
+    e0, _ = snaps2[0]
+    assert np.array_equal(np.sort(e0["id"]), np.sort(d0["id"]))
+    past = lambda d: int((d["x"] > xg).sum())
+    d_inst = next(d for d, st in snaps if st * par["time_step"] == pytest.approx(0.04, abs=1e-4))
+    d_lift = next(d for d, st in snaps2 if st * par2["time_step"] == pytest.approx(0.04, abs=1e-4))
+    assert past(d_lift) < 0.7 * past(d_inst)
+
 
 def test_interrupted_cannon_resumes_from_restart(deposit, tmp_path):
     """A cannon run killed mid-flow continues from its restart files: the

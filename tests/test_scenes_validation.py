@@ -207,3 +207,19 @@ def test_full_flume_fill_gravity(tmp_path):
     assert [l for l in inclined.splitlines() if l.startswith("fix grav")] == [grav[1]]
     with pytest.raises(scenes.ParameterError, match=r"fill\.gravity"):
         scenes.render_scene("full_flume", scenes.merge(small, {"fill": {"gravity": "up"}}), tmp_path / "x")
+
+
+def test_full_flume_gate_and_fill_source_errors(tmp_path):
+    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05}}
+    with pytest.raises(ParameterError, match="gate.opening"):
+        scenes.validate_full_flume(scenes.merge(small, {"gate": {"opening": "swing"}}))
+    with pytest.raises(ParameterError, match="gate.lift_speed"):
+        scenes.validate_full_flume(scenes.merge(small, {"gate": {"opening": "lift", "lift_speed": 0.0}}))
+    with pytest.raises(ParameterError, match="the lift must end before flow.duration"):
+        scenes.validate_full_flume(scenes.merge(small, {"gate": {"opening": "lift", "lift_height": 0.2,
+                                                                 "lift_speed": 0.1}}))
+    with pytest.raises(ParameterError, match="fill.from_data"):
+        scenes.validate_full_flume(scenes.merge(small, {"fill": {"from_data": str(tmp_path / "none.data")}}))
+    # the default: the gate removed at once, no lift in the deck
+    deck = scenes.render_scene("full_flume", small, tmp_path / "d").read_text()
+    assert "move/mesh" not in deck and "unfix gate" in deck
