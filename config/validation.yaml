@@ -50,6 +50,10 @@ full_flume:
     rest: {ke_per_mass: 0.1, min_time: 0.4}
     output: {dump_every_s: 0.05}  # 140 000 grains: about 20 MB a snapshot
   full_ranks: 2                   # MPI ranks, at most --cores; no CPU lock (a run of hours)
+  # variants of the full-size run, each from its fill (snakemake full_flume_sensitivity):
+  # departures that test what sets the reservoir's discharge, not tuned values
+  sensitivity:
+    gate_lift_025: {gate: {opening: lift, lift_speed: 0.25, lift_height: 0.10}}
 
 # 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
 # Phi 0.5, D_tir 15 cm, r44) in a 10 cm channel; each knob varied alone.

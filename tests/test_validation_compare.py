@@ -136,6 +136,26 @@ def test_validation_config_expands():
     # runs_of skips the duplicates
     names = validate_specs.runs_of(runs, "sve")
     assert len(names) < len(sve) and all(runs[n]["same_as"] == n for n in names)
+    # full-flume variants: the full run's overrides plus the variant's own
+    gl = runs["flume_full_gate_lift_025"]
+    assert gl["group"] == "flume_sensitivity" and gl["overrides"]["gate"]["opening"] == "lift"
+    assert gl["overrides"]["rest"] == runs["flume_full"]["overrides"]["rest"]
+
+
+def test_flume_sensitivity_rows():
+    import validate_flume_sensitivity as vfs
+    base = {"run": "flume_full", "status": "ok", "summary": {"F_palier_N": 20.0, "Cd": 2.0},
+            "at_D_o": {"0.15": {"h_m": 0.06, "U_m_s": 3.0, "Phi": 0.5}},
+            "hydrograph": {"peak_N": 24.0, "duration_s": 0.6}, "reservoir_discharge": {"t_half_empty_s": 0.5}}
+    var = {**base, "run": "flume_full_x", "summary": {"F_palier_N": 15.0, "Cd": 2.0},
+           "at_D_o": {"0.15": {"h_m": 0.03, "U_m_s": 3.0, "Phi": 0.5}},
+           "spec": {"overrides": {"gate": {"opening": "lift"}, "rest": {}}}}
+    m = vfs.flume_measures(base)
+    assert m[("mass flux at D_o = 15 cm", "kg/s")] == pytest.approx(2500 * 0.5 * 0.06 * 3.0 * 0.2)
+    rows = {r["quantity"]: r for r in vfs.sensitivity_rows(base, [var, {"run": "bad", "status": "failed"}])}
+    assert rows["F_palier"]["rel_diff"] == pytest.approx(-0.25)
+    assert rows["mass flux at D_o = 15 cm"]["rel_diff"] == pytest.approx(-0.5)
+    assert '"opening": "lift"' in rows["F_palier"]["note"] and rows["run"]["ours"] is None
 
 
 def test_value_tag_and_set_key():

@@ -5,6 +5,7 @@
 #   snakemake --cores 2 speed_vs_error          results/speed_vs_error.csv + plot
 #   snakemake --cores 2 stability               results/stability.csv
 #   snakemake --cores 2 full_flume_validation   the full-size flume (hours; ranks = min(full_ranks, cores))
+#   snakemake --cores 2 full_flume_sensitivity  variants of it from its fill (full_flume.sensitivity)
 # Every LIGGGHTS run holds the CPU lock (cpu_lock, fcntl) while it runs.
 import yaml as _vyaml
 
@@ -96,6 +97,48 @@ rule vrun_flume_full:
         "--lock '' --postproc {params.postproc} > {log} 2>&1"
 
 
+def _vflume_variant_json(w):
+    # the variant starts from the full-size run's fill
+    spec = dict(VRUNS[f"flume_full_{w.variant}"])
+    spec["overrides"] = {**spec["overrides"],
+                         "fill": {**spec["overrides"].get("fill", {}),
+                                  "from_data": f"{VWORK}/runs/flume_full/fill.data"}}
+    return as_json(spec)
+
+
+rule vrun_flume_variant:
+    input:
+        f"{VWORK}/runs/flume_full/result.json",
+    output:
+        f"{VWORK}/runs/flume_full_{{variant}}/result.json",
+    params:
+        spec=_vflume_variant_json,
+        outdir=lambda w: f"{VWORK}/runs/flume_full_{w.variant}",
+        postproc=lambda w: as_json({**VCONF.get("postproc", {}),
+                                    **(VCONF.get("full_flume") or {}).get("postproc", {})}),
+    threads: int((VCONF.get("full_flume") or {}).get("full_ranks", 2))
+    log:
+        f"{VWORK}/logs/run_flume_full_{{variant}}.log",
+    shell:
+        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} --np {threads} "
+        "--lock '' --postproc {params.postproc} > {log} 2>&1"
+
+
+rule full_flume_sensitivity:
+    input:
+        full=f"{VWORK}/runs/flume_full/result.json",
+        variants=lambda w: _vresults("flume_sensitivity"),
+    output:
+        table=f"{VRES}/flume_sensitivity.csv",
+        md=f"{VRES}/flume_sensitivity.md",
+    shell:
+        "{PY} workflow/scripts/validate_flume_sensitivity.py {output.table} --md {output.md} "
+        "--base {input.full} --variants {input.variants} && "
+        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
+        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md "
+        "{VRES}/stability.md 2>/dev/null)"
+
+
 def _vresults(group):
     return [f"{VWORK}/runs/{r}/result.json" for r in validate_specs.runs_of(VRUNS, group)]
 
@@ -144,7 +187,7 @@ rule validation:
         f"{VRES}/validation_table.md",
     shell:
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
 
 
 rule speed_vs_error:
@@ -153,7 +196,7 @@ rule speed_vs_error:
         f"{VRES}/speed_vs_error.md",
     shell:
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
 
 
 rule stability:
@@ -162,7 +205,7 @@ rule stability:
         f"{VRES}/stability.md",
     shell:
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
 
 
 rule full_flume_validation:
@@ -175,4 +218,4 @@ rule full_flume_validation:
         "--plot {VRES}/plots/validation_profiles.png --reference {VREF} "
         "--cannon {input.cannon} --flume {input.flume} --flume-full {input.full} && "
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"

@@ -15,7 +15,8 @@ def main(argv=None) -> int:
     text = ["# Validation, speed against error, stability", "",
             "Regenerate: `snakemake --cores 2 validation`, `snakemake --cores 2 speed_vs_error`, "
             "`snakemake --cores 2 stability` (config/validation.yaml); the full-size flume: "
-            "`snakemake --cores 1 full_flume_validation`.", ""]
+            "`snakemake --cores 2 full_flume_validation`, its variants "
+            "`snakemake --cores 2 full_flume_sensitivity`.", ""]
     for p in parts:
         if p.exists():
             text.append(p.read_text())

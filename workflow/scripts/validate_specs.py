@@ -4,7 +4,8 @@
 Every run is ``{"group", "scene", "sample", "overrides", ...}``:
 
 - group ``cannon``: the cannon with the validation inputs, one per obstacle;
-- group ``flume``: the full flume, ``reduced`` and ``full``;
+- group ``flume``: the full flume, ``reduced`` and ``full``; group ``flume_sensitivity``:
+  variants of the full one (``full_flume.sensitivity``), started from its fill;
 - group ``sve``: speed against error, ``knob`` and ``value`` (one knob varied
   around ``speed_vs_error.base``), ``is_reference`` for the knob's most
   faithful value;
@@ -66,6 +67,13 @@ def expand(vc: dict) -> tuple[dict, dict]:
                                             "variant": variant, "overrides": dict(ff[variant] or {}),
                                             "D_o_list": list(ff.get("D_o_experiments", [])),
                                             "expect": "ok"}
+        # variants of the full-size run, each started from its fill (fill.from_data, set by the rule)
+        for name, ov in (ff.get("sensitivity") or {}).items():
+            runs[f"flume_full_{name}"] = {"group": "flume_sensitivity", "scene": "full_flume", "sample": None,
+                                          "variant": f"full_{name}",
+                                          "overrides": deep_merge(dict(ff.get("full") or {}), ov or {}),
+                                          "D_o_list": list(ff.get("D_o_experiments", [])),
+                                          "expect": "ok"}
     sv = vc.get("speed_vs_error")
     if sv:
         base = sv.get("base", {})

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""Variants of the full-size flume (config full_flume.sensitivity, each
+started from the full run's fill) against the full run itself: how much the
+discharge and the obstacle force depend on what each variant changes.
+
+    validate_flume_sensitivity.py OUT.csv --md OUT.md --base FULL.json --variants V.json...
+
+Rows: variant, quantity, unit, base (the full run), variant value, rel_diff.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+import pandas as pd  # noqa: E402
+
+from postproc.compare import compare_row  # noqa: E402
+
+
+def flume_measures(res: dict, rho_kg_m3: float = 2500.0, width_m: float = 0.2) -> dict:
+    """The discharge and force measures of one full-flume result.json (SI)."""
+    s = res.get("summary") or {}
+    a15 = (res.get("at_D_o") or {}).get("0.15") or {}
+    hg = res.get("hydrograph") or {}
+    rd = res.get("reservoir_discharge") or {}
+    q = None
+    if all(a15.get(k) for k in ("Phi", "h_m", "U_m_s")):
+        q = rho_kg_m3 * a15["Phi"] * a15["h_m"] * a15["U_m_s"] * width_m
+    return {
+        ("F_palier", "N"): s.get("F_palier_N"),
+        ("peak of the smoothed force", "N"): hg.get("peak_N"),
+        ("force duration (>= 10 % of the peak)", "s"): hg.get("duration_s"),
+        ("reservoir half empty at", "s"): rd.get("t_half_empty_s"),
+        ("h at D_o = 15 cm", "m"): a15.get("h_m"),
+        ("U at D_o = 15 cm", "m/s"): a15.get("U_m_s"),
+        ("Phi at D_o = 15 cm", "-"): a15.get("Phi"),
+        ("mass flux at D_o = 15 cm", "kg/s"): q,
+        ("Cd centre", "-"): s.get("Cd"),
+    }
+
+
+def sensitivity_rows(base: dict, variants: list[dict]) -> list[dict]:
+    mb = flume_measures(base)
+    rows = []
+    for v in variants:
+        name = v.get("run", "?")
+        if v.get("status") != "ok":
+            rows.append({"variant": name, **compare_row("run", None, None, None, "",
+                                                        f"{v.get('status')}: {v.get('message', '')[:200]}")})
+            continue
+        over = (v.get("spec") or {}).get("overrides", {})
+        what = json.dumps({k: over[k] for k in ("gate", "fill") if k in over}, sort_keys=True)
+        for (q, unit), val in flume_measures(v).items():
+            rows.append({"variant": name, **compare_row(q, mb[(q, unit)], val, None, "the full-size run",
+                                                        what, unit)})
+    return rows
+
+
+def md(df: pd.DataFrame) -> str:
+    lines = ["## Full-size flume: sensitivity of the discharge", "",
+             "Each variant starts from the full-size run's fill (`fill.from_data`) and changes one "
+             "thing; rel. diff against the full-size run. Departures that test a cause, not tuned values.", "",
+             "| variant | quantity | full-size run | variant | rel. diff | what changes |",
+             "|---|---|---|---|---|---|"]
+    for _, r in df.iterrows():
+        def f(x):
+            return "–" if x is None or pd.isna(x) else f"{x:.4g}"
+        rd = "–" if pd.isna(r.rel_diff) else f"{r.rel_diff:+.1%}"
+        lines.append(f"| {r.variant} | {r.quantity} [{r.unit}] | {f(r.reference)} | {f(r.ours)} | {rd} | "
+                     f"`{r.note}` |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out", type=Path)
+    ap.add_argument("--md", type=Path, required=True)
+    ap.add_argument("--base", type=Path, required=True)
+    ap.add_argument("--variants", type=Path, nargs="*", default=[])
+    a = ap.parse_args(argv)
+    base = json.loads(a.base.read_text())
+    variants = [json.loads(p.read_text()) for p in a.variants]
+    df = pd.DataFrame(sensitivity_rows(base, variants))
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    df.to_csv(a.out, index=False)
+    a.md.write_text(md(df))
+    print(df[["variant", "quantity", "reference", "ours", "rel_diff"]].to_string())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
