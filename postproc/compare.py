@@ -18,7 +18,7 @@ from typing import Iterable, Optional, Sequence
 
 import numpy as np
 
-__all__ = ["rel_diff", "compare_row", "profile_vs_experiment", "knob_errors", "cheapest_within",
+__all__ = ["rel_diff", "compare_row", "centre_mass_flux", "profile_vs_experiment", "knob_errors", "cheapest_within",
            "energy_ledger", "unexplained_losses", "wall_overlaps", "wall_leaks"]
 
 
@@ -43,6 +43,15 @@ def compare_row(quantity: str, ref, ours, tol: Optional[float], source: str = ""
             "ours": None if ours is None or not math.isfinite(float(ours)) else float(ours),
             "rel_diff": d, "tolerance": None if tol is None else float(tol), "pass": ok,
             "reference_source": source, "note": note}
+
+
+def centre_mass_flux(values: dict, rho_kg_m3: float, width_m: float) -> Optional[float]:
+    """Mass flux (kg/s) of a flow with the centre's ``Phi``, ``h_m`` and
+    ``U_m_s`` over the whole channel width: rho_s Phi h U w.  None if a value
+    is missing."""
+    if not all(values.get(k) for k in ("Phi", "h_m", "U_m_s")):
+        return None
+    return float(rho_kg_m3 * values["Phi"] * values["h_m"] * values["U_m_s"] * width_m)
 
 
 def profile_vs_experiment(D_o_ours: Sequence[float], values: Sequence[float],

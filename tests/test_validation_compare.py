@@ -150,12 +150,14 @@ def test_flume_sensitivity_rows():
     var = {**base, "run": "flume_full_x", "summary": {"F_palier_N": 15.0, "Cd": 2.0},
            "at_D_o": {"0.15": {"h_m": 0.03, "U_m_s": 3.0, "Phi": 0.5}},
            "spec": {"overrides": {"gate": {"opening": "lift"}, "rest": {}}}}
-    m = vfs.flume_measures(base)
+    m = vfs.flume_measures(base, 2500.0, 0.2)
     assert m[("mass flux at D_o = 15 cm", "kg/s")] == pytest.approx(2500 * 0.5 * 0.06 * 3.0 * 0.2)
-    rows = {r["quantity"]: r for r in vfs.sensitivity_rows(base, [var, {"run": "bad", "status": "failed"}])}
+    rows = {r["quantity"]: r for r in vfs.sensitivity_rows(base, [var, {"run": "bad", "status": "failed"}],
+                                                             2500.0, 0.2)}
     assert rows["F_palier"]["rel_diff"] == pytest.approx(-0.25)
     assert rows["mass flux at D_o = 15 cm"]["rel_diff"] == pytest.approx(-0.5)
     assert '"opening": "lift"' in rows["F_palier"]["note"] and rows["run"]["ours"] is None
+    assert compare.centre_mass_flux({"Phi": 0.5, "h_m": 0.03}, 2500.0, 0.2) is None
 
 
 def test_value_tag_and_set_key():

@@ -32,9 +32,13 @@ def _vrun_sample(w):
 
 
 def _vpostproc(w):
-    r = VRUNS[w.run]
+    return _vpostproc_of(w.run)
+
+
+def _vpostproc_of(run):
+    r = VRUNS[run]
     pp = dict(VCONF.get("postproc", {}))
-    if r["group"] == "flume":
+    if r["group"] in ("flume", "flume_sensitivity"):
         pp.update((VCONF.get("full_flume") or {}).get("postproc", {}))
     if r["group"] == "sve":
         pp.update((VCONF.get("speed_vs_error") or {}).get("postproc", {}))
@@ -77,6 +81,9 @@ rule vrun:
         "--np {threads} --lock '{VLOCK}' --postproc {params.postproc} {params.instrument} > {log} 2>&1"
 
 
+VFULL_RANKS = int((VCONF.get("full_flume") or {}).get("full_ranks", 2))
+
+
 # The full-size flume: no CPU lock (a run of hours must not hold the shared
 # lock), started only on request; a killed run resumes from its restarts.
 rule vrun_flume_full:
@@ -85,11 +92,10 @@ rule vrun_flume_full:
     params:
         spec=lambda w: _vrun_json("flume_full"),
         outdir=f"{VWORK}/runs/flume_full",
-        postproc=lambda w: as_json({**VCONF.get("postproc", {}),
-                                    **(VCONF.get("full_flume") or {}).get("postproc", {})}),
+        postproc=lambda w: _vpostproc_of("flume_full"),
     # MPI ranks = threads: capped by --cores, changed with --set-threads vrun_flume_full=N;
     # not a param, so a finished run is not redone for another rank count (same deck hash)
-    threads: int((VCONF.get("full_flume") or {}).get("full_ranks", 2))
+    threads: VFULL_RANKS
     log:
         f"{VWORK}/logs/run_flume_full.log",
     shell:
@@ -114,9 +120,8 @@ rule vrun_flume_variant:
     params:
         spec=_vflume_variant_json,
         outdir=lambda w: f"{VWORK}/runs/flume_full_{w.variant}",
-        postproc=lambda w: as_json({**VCONF.get("postproc", {}),
-                                    **(VCONF.get("full_flume") or {}).get("postproc", {})}),
-    threads: int((VCONF.get("full_flume") or {}).get("full_ranks", 2))
+        postproc=lambda w: _vpostproc_of(f"flume_full_{w.variant}"),
+    threads: VFULL_RANKS
     log:
         f"{VWORK}/logs/run_flume_full_{{variant}}.log",
     shell:

@@ -19,18 +19,19 @@ sys.path.insert(0, str(ROOT))
 
 import pandas as pd  # noqa: E402
 
-from postproc.compare import compare_row  # noqa: E402
+import yaml  # noqa: E402
+
+from postproc.compare import centre_mass_flux, compare_row  # noqa: E402
 
 
-def flume_measures(res: dict, rho_kg_m3: float = 2500.0, width_m: float = 0.2) -> dict:
-    """The discharge and force measures of one full-flume result.json (SI)."""
+def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
+    """The discharge and force measures of one full-flume result.json (SI);
+    grain density and channel width of the run."""
     s = res.get("summary") or {}
     a15 = (res.get("at_D_o") or {}).get("0.15") or {}
     hg = res.get("hydrograph") or {}
     rd = res.get("reservoir_discharge") or {}
-    q = None
-    if all(a15.get(k) for k in ("Phi", "h_m", "U_m_s")):
-        q = rho_kg_m3 * a15["Phi"] * a15["h_m"] * a15["U_m_s"] * width_m
+    q = centre_mass_flux(a15, rho_kg_m3, width_m)
     return {
         ("F_palier", "N"): s.get("F_palier_N"),
         ("peak of the smoothed force", "N"): hg.get("peak_N"),
@@ -44,8 +45,8 @@ def flume_measures(res: dict, rho_kg_m3: float = 2500.0, width_m: float = 0.2) -
     }
 
 
-def sensitivity_rows(base: dict, variants: list[dict]) -> list[dict]:
-    mb = flume_measures(base)
+def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m: float) -> list[dict]:
+    mb = flume_measures(base, rho_kg_m3, width_m)
     rows = []
     for v in variants:
         name = v.get("run", "?")
@@ -55,7 +56,7 @@ def sensitivity_rows(base: dict, variants: list[dict]) -> list[dict]:
             continue
         over = (v.get("spec") or {}).get("overrides", {})
         what = json.dumps({k: over[k] for k in ("gate", "fill") if k in over}, sort_keys=True)
-        for (q, unit), val in flume_measures(v).items():
+        for (q, unit), val in flume_measures(v, rho_kg_m3, width_m).items():
             rows.append({"variant": name, **compare_row(q, mb[(q, unit)], val, None, "the full-size run",
                                                         what, unit)})
     return rows
@@ -85,7 +86,8 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     base = json.loads(a.base.read_text())
     variants = [json.loads(p.read_text()) for p in a.variants]
-    df = pd.DataFrame(sensitivity_rows(base, variants))
+    p = yaml.safe_load((a.base.parent / "params.yaml").read_text())      # the base run's own values
+    df = pd.DataFrame(sensitivity_rows(base, variants, float(p["grain"]["density"]), float(p["flume"]["width"])))
     a.out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(a.out, index=False)
     a.md.write_text(md(df))

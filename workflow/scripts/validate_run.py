@@ -335,8 +335,8 @@ def close_killed_segment(outdir: Path) -> bool:
 
 def open_segment(outdir: Path, t_start: float) -> list[dict]:
     """Append a segment starting at ``t_start`` (unix s) to ``outdir``'s wall-time
-    ledger.  The ledger is written before the run, so it outlives a kill."""
-    close_killed_segment(outdir)
+    ledger (a killed segment before it: closed by close_killed_segment).  The
+    ledger is written before the run, so it outlives a kill."""
     path = outdir / SEGMENTS_FILE
     segs = json.loads(path.read_text()) if path.exists() else []
     segs.append({"start": t_start, "end": None, "wall_s": None})

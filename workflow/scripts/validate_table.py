@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
-from postproc.compare import compare_row, profile_vs_experiment  # noqa: E402
+from postproc.compare import centre_mass_flux, compare_row, profile_vs_experiment  # noqa: E402
 
 
 def load(path):
@@ -125,9 +125,8 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
                                 f"full_flume_simulation.at_D_c.{key}", "", unit))
     # mass flux through the centre section at D_c (rho_s Phi h U w): the reservoir's discharge
     rho, w = float(params["grains"]["density"]), float(params["flume"]["width"])
-    q_ref = rho * at["Phi_c"] * at["h_c"] * at["U_c"] * w
-    q = (rho * src["Phi"] * src["h_m"] * src["U_m_s"] * w) if all(src.get(k) for k in ("Phi", "h_m", "U_m_s")) \
-        else None
+    q_ref = centre_mass_flux({"Phi": at["Phi_c"], "h_m": at["h_c"], "U_m_s": at["U_c"]}, rho, w)
+    q = centre_mass_flux(src, rho, w)
     rows.append(compare_row(f"full flume ({label}): mass flux {where} (rho_s Phi h U w)", q_ref, q, None,
                             "from full_flume_simulation.at_D_c", "centre values over the channel width", "kg/s"))
     hg = res.get("hydrograph") or {}
