@@ -1022,7 +1022,8 @@ def render_full_flume(params: dict, outdir) -> Path:
     d["record"] = {"n_grains_initial": int(len(pts)), "box": box, "gate_height": gate_h,
                    "n_steps_flow": d["n_steps"], "obstacle_projected_area": ob["projected_area"]}
     if fill_from:
-        d["record"]["fill_from_sha256"] = fill_sha      # the deck names the copy; its content is here
+        # no lattice here: the grains are the earlier fill's; the deck names the copy, its content is here
+        d["record"].update(n_grains_initial=None, fill_from_sha256=fill_sha)
     return _finish("full_flume", "full_flume.j2", p, d, outdir)
 
 
