@@ -54,8 +54,10 @@ def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m
             rows.append({"variant": name, **compare_row("run", None, None, None, "",
                                                         f"{v.get('status')}: {v.get('message', '')[:200]}")})
             continue
-        over = (v.get("spec") or {}).get("overrides", {})
-        what = json.dumps({k: over[k] for k in ("gate", "fill") if k in over}, sort_keys=True)
+        over = dict((v.get("spec") or {}).get("overrides", {}))
+        fill = {k: x for k, x in (over.get("fill") or {}).items() if k != "from_data"}   # all share the fill
+        what = json.dumps({**({"gate": over["gate"]} if "gate" in over else {}),
+                           **({"fill": fill} if fill else {})}, sort_keys=True)
         for (q, unit), val in flume_measures(v, rho_kg_m3, width_m).items():
             rows.append({"variant": name, **compare_row(q, mb[(q, unit)], val, None, "the full-size run",
                                                         what, unit)})
@@ -66,14 +68,15 @@ def md(df: pd.DataFrame) -> str:
     lines = ["## Full-size flume: sensitivity of the discharge", "",
              "Each variant starts from the full-size run's fill (`fill.from_data`) and changes one "
              "thing; rel. diff against the full-size run. Departures that test a cause, not tuned values.", "",
-             "| variant | quantity | full-size run | variant | rel. diff | what changes |",
-             "|---|---|---|---|---|---|"]
+             ]
+    for name, what in df.groupby("variant", sort=False)["note"].first().items():
+        lines.append(f"- `{name}`: `{what}`")
+    lines += ["", "| variant | quantity | full-size run | variant | rel. diff |", "|---|---|---|---|---|"]
     for _, r in df.iterrows():
         def f(x):
             return "–" if x is None or pd.isna(x) else f"{x:.4g}"
         rd = "–" if pd.isna(r.rel_diff) else f"{r.rel_diff:+.1%}"
-        lines.append(f"| {r.variant} | {r.quantity} [{r.unit}] | {f(r.reference)} | {f(r.ours)} | {rd} | "
-                     f"`{r.note}` |")
+        lines.append(f"| {r.variant} | {r.quantity} [{r.unit}] | {f(r.reference)} | {f(r.ours)} | {rd} |")
     return "\n".join(lines) + "\n"
 
 
