@@ -54,6 +54,8 @@ full_flume:
   # departures that test what sets the reservoir's discharge, not tuned values
   sensitivity:
     gate_lift_025: {gate: {opening: lift, lift_speed: 0.25, lift_height: 0.10}}
+    # how much the discharge depends on the base and side-wall friction (PVC 19 deg -> 30 deg)
+    wall_friction_30: {materials: {pairs: {grain-wall: {friction_deg: 30.0}}}}
 
 # 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
 # Phi 0.5, D_tir 15 cm, r44) in a 10 cm channel; each knob varied alone.
