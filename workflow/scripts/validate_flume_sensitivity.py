@@ -55,9 +55,10 @@ def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m
                                                         f"{v.get('status')}: {v.get('message', '')[:200]}")})
             continue
         over = dict((v.get("spec") or {}).get("overrides", {}))
-        fill = {k: x for k, x in (over.get("fill") or {}).items() if k != "from_data"}   # all share the fill
-        what = json.dumps({**({"gate": over["gate"]} if "gate" in over else {}),
-                           **({"fill": fill} if fill else {})}, sort_keys=True)
+        base_over = (base.get("spec") or {}).get("overrides", {})
+        fill = {k: x for k, x in (over.pop("fill", None) or {}).items() if k != "from_data"}  # all share it
+        changed = {k: x for k, x in over.items() if x != base_over.get(k)}
+        what = json.dumps({**changed, **({"fill": fill} if fill else {})}, sort_keys=True)
         for (q, unit), val in flume_measures(v, rho_kg_m3, width_m).items():
             rows.append({"variant": name, **compare_row(q, mb[(q, unit)], val, None, "the full-size run",
                                                         what, unit)})
