@@ -3,6 +3,7 @@ a table with finite Cd for every run, fits, plots and the report; and the
 same rules through Snakemake's generic cluster executor with a local submit
 script (the path a SLURM profile takes)."""
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -14,11 +15,11 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def snakemake(*args, timeout=900):
+def snakemake(*args, timeout=900, env=None):
     # --drop-metadata: these runs write into a temporary results folder; their
     # provenance records must not land in the checkout's .snakemake/
     p = subprocess.run([sys.executable, "-m", "snakemake", "--drop-metadata", *args], cwd=ROOT,
-                       capture_output=True, text=True, timeout=timeout)
+                       capture_output=True, text=True, timeout=timeout, env=env)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     return p.stdout + p.stderr
 
@@ -65,7 +66,10 @@ def test_generic_cluster_executor_runs_the_same_rules(tiny_results, tmp_path):
     for f in (out / "runs").glob("*/summary.json"):
         f.unlink()
     (out / "cd_table.csv").unlink()
+    # the submit script's job logs go to the temporary results, not the checkout's results/
+    env = {**os.environ, "SNAKEMAKE_LOCAL_CLUSTER_LOGS": str(out / "logs" / "cluster")}
     text = snakemake("--profile", "workflow/profiles/local-cluster", "--configfile", str(cfg),
-                     "--config", f"results={out}", "ranks=2")
+                     "--config", f"results={out}", "ranks=2", env=env)
     assert "summarize_run" in text
     assert len(pd.read_csv(out / "cd_table.csv")) == 3
+    assert list((out / "logs" / "cluster").glob("snakejob.*.out"))
