@@ -103,7 +103,15 @@ slow_drag:
 full_flume:
   scene: full_flume
   flume: {inclination_deg: 43.0, length: 2.0, width: 0.20, wall_height: 0.15, flow_zone_length: 1.0}
-  reservoir: {length: 1.0, height_upper: 0.10, height_at_gate: 0.05}
+  reservoir:
+    length: 1.0
+    height_upper: 0.10
+    height_at_gate: 0.05
+    # lid: the reservoir closed by a PVC plate through the tops of its end walls
+    # (10 cm at the upper end, 5 cm at the gate), put in r_max above the cut fill
+    # after the excess removal and kept during the flow; false = open reservoir
+    # (the fill's surface free once the gate opens)
+    lid: false
   fill:
     mass_target: 22.0              # kg (information: the fill is the reservoir volume after excess removal)
     fill_factor: 1.8               # lattice column height / reservoir height (lattice Phi ~0.42)

@@ -66,8 +66,10 @@ Choices where the reference is silent (also in each template's header):
   ending at the gate at x = flume.length - flow_zone_length; the fill is
   deposited (lattice up to fill_factor x the reservoir height, 1 m/s toward the
   base, flume gravity) until at rest, then grains above the plane through
-  (x_upper, height_upper) and (x_gate, height_at_gate) are removed, the gate
-  fix is deleted and the clock reset (t = 0 at the gate opening).
+  (x_upper, height_upper) and (x_gate, height_at_gate) are removed, with
+  ``reservoir.lid`` a PVC lid is put r_max above that plane (kept during the
+  flow), the gate fix is deleted and the clock reset (t = 0 at the gate
+  opening).
 - Output files: ``force.csv``, ``dump/particles.<step>.txt`` (one file per
   snapshot, columns id type radius x y z vx vy vz omegax omegay omegaz
   c_ncontact, 10 digits), ``dump/contacts.<step>.txt`` when asked (dump local,
@@ -937,6 +939,8 @@ def validate_full_flume(params: dict) -> dict:
     src = p["fill"].get("from_data")
     if src is not None and not Path(src).is_file():
         raise ParameterError(f"fill.from_data = {src!r}: no such file (a fill.data of a full-flume run)")
+    if not isinstance(p["reservoir"].get("lid", False), bool):
+        raise ParameterError(f"reservoir.lid = {p['reservoir'].get('lid')!r}: must be true or false")
     gate = p.setdefault("gate", {})
     if gate.get("opening", "instant") not in ("instant", "lift"):
         raise ParameterError(f"gate.opening = {gate.get('opening')!r}: must be 'instant' or 'lift'")
@@ -988,6 +992,10 @@ def render_full_flume(params: dict, outdir) -> Path:
     o["x_rear"] = x_front + ob["extent"]
     gate_h = float(pts[:, 1].max() + 2 * rmax)
     meshes.write_stl(outdir / "meshes" / "gate.stl", meshes.gate(xg, W, gate_h))
+    lid = bool(res.get("lid", False))
+    if lid:
+        # r_max above the cut plane: the grains at rest under it touch it only once they move
+        meshes.write_stl(outdir / "meshes" / "lid.stl", meshes.reservoir_lid(xu, hu, xg, hg, W, offset=rmax))
     box = [[xu - 0.01, Lf + 0.01], [-0.01, max(float(p["flow"]["roi_height"]), gate_h + 0.01)],
            [-0.005, W + 0.005]]
     v0 = float(p["fill"]["initial_speed"])
@@ -1017,6 +1025,7 @@ def render_full_flume(params: dict, outdir) -> Path:
     })
     gate = p["gate"]
     d["fill_from"] = bool(fill_from)
+    d["lid"] = ["lid"] if lid else []
     if gate.get("opening") == "lift":
         d["gate_lift_steps"] = _steps(float(gate["lift_height"]) / float(gate["lift_speed"]), dt)
     d["record"] = {"n_grains_initial": int(len(pts)), "box": box, "gate_height": gate_h,

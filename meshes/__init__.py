@@ -237,6 +237,17 @@ def gate(x: float, width: float, height: float) -> np.ndarray:
     return rectangle([x, 0.0, 0.0], [0.0, height, 0.0], [0.0, 0.0, width])
 
 
+def reservoir_lid(x_upper: float, height_upper: float, x_gate: float, height_at_gate: float,
+                  width: float, offset: float = 0.0) -> np.ndarray:
+    """The reservoir's lid: the rectangle through (x_upper, height_upper) and
+    (x_gate, height_at_gate) across the flume (z in [0, width]), moved by
+    ``offset`` along its upward normal (so that no grain of a fill cut at the
+    plane overlaps it)."""
+    n = _unit([-(height_at_gate - height_upper) / (x_gate - x_upper), 1.0, 0.0])
+    o = np.array([x_upper, height_upper, 0.0]) + offset * n
+    return rectangle(o, [x_gate - x_upper, height_at_gate - height_upper, 0.0], [0.0, 0.0, width])
+
+
 def read_stl_triangles(path: str | Path) -> np.ndarray:
     """Triangles (n, 3, 3) of an STL file (tests, checks)."""
     return np.array(stl_mesh.Mesh.from_file(str(path)).vectors, dtype=float)

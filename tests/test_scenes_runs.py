@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from decks import scenes
+import meshes
 
 NP = 2
 G = 9.81
@@ -267,6 +268,28 @@ def test_full_flume_reduced(tmp_path):
     d_inst = next(d for d, st in snaps if st * par["time_step"] == pytest.approx(0.04, abs=1e-4))
     d_lift = next(d for d, st in snaps2 if st * par2["time_step"] == pytest.approx(0.04, abs=1e-4))
     assert past(d_lift) < 0.7 * past(d_inst)
+
+    # the same fill under a lid (reservoir.lid): put in r_max above the cut plane, it
+    # touches no grain at the opening (none is thrown), and it holds the fill below it
+    lidded = scenes.merge(p, {"fill": {"from_data": str(tmp_path / "fill.data")},
+                              "reservoir": {"lid": True}, "flow": {"duration": 0.04},
+                              "output": {"dump_every_s": 0.02}})
+    run3 = tmp_path / "lid"
+    scenes.run_scene("full_flume", lidded, run3, np=NP)
+    deck3 = (run3 / "in.deck").read_text()
+    assert "meshes gate lid obst" in deck3 and "meshes lid obst" in deck3
+    lid_tris = meshes.read_stl_triangles(run3 / "meshes" / "lid.stl")
+    n = np.cross(lid_tris[0, 1] - lid_tris[0, 0], lid_tris[0, 2] - lid_tris[0, 0])
+    n = n / np.linalg.norm(n) * np.sign(n[1])
+    for d, st in dumps(run3):
+        t = st * par2["time_step"]
+        speed = np.sqrt(d["vx"] ** 2 + d["vy"] ** 2 + d["vz"] ** 2)
+        # a released column throws its front at most at the dam-break speed 2 sqrt(g h);
+        # a lid overlapping the fill by up to a radius would throw grains at metres per second
+        assert speed.max() < 2 * math.sqrt(G * 0.05), t
+        inside = d["x"] < xg
+        gap = (np.c_[d["x"], d["y"], d["z"]][inside] - lid_tris[0, 0]) @ n + d["radius"][inside]
+        assert gap.max() < 0.05 * par2["grain"]["mean_radius"], t   # under the lid, overlaps small
 
 
 def test_interrupted_cannon_resumes_from_restart(deposit, tmp_path):

@@ -4,6 +4,7 @@ import pytest
 import yaml
 
 from decks import scenes
+import meshes
 from decks.materials import ParameterError
 
 
@@ -220,6 +221,35 @@ def test_full_flume_gate_and_fill_source_errors(tmp_path):
                                                                  "lift_speed": 0.1}}))
     with pytest.raises(ParameterError, match="fill.from_data"):
         scenes.validate_full_flume(scenes.merge(small, {"fill": {"from_data": str(tmp_path / "none.data")}}))
+    with pytest.raises(ParameterError, match="reservoir.lid"):
+        scenes.validate_full_flume(scenes.merge(small, {"reservoir": {"lid": "yes"}}))
     # the default: the gate removed at once, no lift in the deck
     deck = scenes.render_scene("full_flume", small, tmp_path / "d").read_text()
     assert "move/mesh" not in deck and "unfix gate" in deck
+
+
+def test_full_flume_lid_after_the_cut_and_in_a_resumed_deck(tmp_path):
+    """reservoir.lid: a mesh r_max above the cut plane, joined to the walls only
+    after the excess removal (a lid during the fill would press the lattice),
+    kept after the opening and in a deck resumed from a restart."""
+    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05, "lid": True}}
+    deck = scenes.render_scene("full_flume", small, tmp_path / "l").read_text()
+    assert deck.index("delete_atoms region excess") < deck.index("fix lid all mesh/surface")
+    assert deck.index("meshes gate lid obst") < deck.index("unfix gate\n") < deck.index("meshes lid obst")
+    par = yaml.safe_load((tmp_path / "l" / "params.yaml").read_text())
+    res, rmax = par["reservoir"], par["grain"]["mean_radius"] * (1 + par["grain"]["radius_spread"])
+    tris = meshes.read_stl_triangles(tmp_path / "l" / "meshes" / "lid.stl")
+    # every vertex r_max above the plane through (x_upper, h_upper) and (x_gate, h_gate)
+    n = np.array([-(res["height_at_gate"] - res["height_upper"]) / (res["x_gate"] - res["x_upper"]), 1.0, 0.0])
+    n /= np.linalg.norm(n)
+    dist = (tris.reshape(-1, 3) - [res["x_upper"], res["height_upper"], 0.0]) @ n
+    assert np.allclose(dist, rmax, rtol=0, atol=1e-6)      # STL vertices: float32
+    assert tris[:, :, 0].min() == pytest.approx(res["x_upper"] + rmax * n[0], abs=1e-6)
+    assert tris[:, :, 2].max() == pytest.approx(0.20, abs=1e-6)
+    resumed = scenes.render_scene("full_flume", scenes.merge(small, {"resume_from": "restart/flow.a.restart"}),
+                                  tmp_path / "r").read_text()
+    assert "fix lid all mesh/surface" in resumed and "meshes lid obst" in resumed and "gate.stl" not in resumed
+    # no lid by default
+    plain = scenes.render_scene("full_flume", scenes.merge(small, {"reservoir": {"lid": False}}),
+                                tmp_path / "p").read_text()
+    assert "lid" not in plain and not (tmp_path / "p" / "meshes" / "lid.stl").exists()
