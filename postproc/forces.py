@@ -20,6 +20,7 @@ __all__ = [
     "block_average",
     "plateau_force",
     "hydrograph",
+    "first_time_at_or_below",
 ]
 
 
@@ -324,3 +325,19 @@ def hydrograph(t_s, fx_N, dt_s: float, frac: float = 0.1) -> dict:
     return {"peak_N": float(sm[i]), "t_peak_s": float(t[i]), "t_rise_s": float(t[above[0]]),
             "t_fall_s": float(t[above[-1]]), "duration_s": float(t[above[-1]] - t[above[0]]),
             "frac": frac, "dt_s": dt_s}
+
+
+def first_time_at_or_below(t_s, y, level: float) -> float | None:
+    """The first time (s) a sampled series ``y(t_s)`` comes down to ``level``,
+    linearly interpolated between the two samples around the crossing (the
+    snapshots of a run are coarse: 0.05 s in the full flume); None if it never
+    does.  A series that starts at or below ``level`` gives its first time."""
+    t, v = _as_time_series(t_s, y)
+    below = np.flatnonzero(v <= level)
+    if below.size == 0:
+        return None
+    k = int(below[0])
+    if k == 0:
+        return float(t[0])
+    t0, t1, v0, v1 = t[k - 1], t[k], v[k - 1], v[k]
+    return float(t0 + (t1 - t0) * (v0 - level) / (v0 - v1))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from postproc.forces import (block_average, detect_plateau, hydrograph, moving_average_centered,
+from postproc.forces import (block_average, detect_plateau, first_time_at_or_below, hydrograph, moving_average_centered,
                              plateau_force, sigma_about_smoothed)
 
 
@@ -96,6 +96,17 @@ def test_detect_plateau_on_clean_signal_and_imposed_window():
 def test_sigma_about_smoothed():
     assert sigma_about_smoothed([1, 3, 1, 3], [2, 2, 2, 2]) == pytest.approx(1.0)
     assert sigma_about_smoothed([1, 3, 5], [2, 2, 2], mask=[True, True, False]) == pytest.approx(1.0)
+
+
+def test_first_time_at_or_below_interpolates_between_snapshots():
+    """A reservoir emptying linearly from 1 to 0 over [0.2, 1.2] s, sampled every
+    0.05 s: half empty at 0.7 s, 90 % at 1.1 s, found between the samples."""
+    t = np.arange(0.0, 1.5001, 0.05) + 0.013          # crossings fall between samples
+    frac = np.clip(1.0 - (t - 0.2), 0.0, 1.0)
+    assert first_time_at_or_below(t, frac, 0.5) == pytest.approx(0.7, abs=1e-9)
+    assert first_time_at_or_below(t, frac, 0.1) == pytest.approx(1.1, abs=1e-9)
+    assert first_time_at_or_below(t, frac, -0.1) is None
+    assert first_time_at_or_below(t, frac, 1.0) == pytest.approx(t[0])
 
 
 def test_hydrograph_of_a_triangular_surge():

@@ -47,7 +47,7 @@ from decks.run import LiggghtsError, run_deck  # noqa: E402
 from cpulock import cpu_lock  # noqa: E402
 from postproc import compare  # noqa: E402
 from postproc.dumpio import find_dump_files, iter_dump, iter_dump_series, read_force_series  # noqa: E402
-from postproc.forces import hydrograph  # noqa: E402
+from postproc.forces import first_time_at_or_below, hydrograph  # noqa: E402
 from postproc.run import reduce_run  # noqa: E402
 
 LEDGER_COLUMNS = "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"
@@ -369,8 +369,7 @@ def reservoir_discharge(outdir: Path, p: dict) -> dict:
     if m_res and m_res[0] > 0:
         frac = np.asarray(m_res) / m_res[0]
         for name, level in (("t_half_empty_s", 0.5), ("t_90pc_empty_s", 0.1)):
-            below = np.flatnonzero(frac <= level)
-            out[name] = float(t[below[0]]) if below.size else None
+            out[name] = first_time_at_or_below(t, frac, level)
     return out
 
 
