@@ -56,10 +56,9 @@ full_flume:
     gate_lift_025: {gate: {opening: lift, lift_speed: 0.25, lift_height: 0.10}}
     # how much the discharge depends on the base and side-wall friction (PVC 19 deg -> 30 deg)
     wall_friction_30: {materials: {pairs: {grain-wall: {friction_deg: 30.0}}}}
-    # the reservoir closed by a lid through the tops of its end walls (10 cm at the
-    # upper end, 5 cm at the gate), kept during the flow: scenes.md gives the
-    # reservoir's heights and capacity, not whether it is open
-    reservoir_lid: {reservoir: {lid: true}}
+    # the reservoir open (no lid): scenes.md gives the reservoir's heights and
+    # capacity, not whether it is closed; the default closes it (README)
+    open_reservoir: {reservoir: {lid: false}}
 
 # 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
 # Phi 0.5, D_tir 15 cm, r44) in a 10 cm channel; each knob varied alone.

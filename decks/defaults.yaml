@@ -108,10 +108,10 @@ full_flume:
     height_upper: 0.10
     height_at_gate: 0.05
     # lid: the reservoir closed by a PVC plate through the tops of its end walls
-    # (10 cm at the upper end, 5 cm at the gate), put in r_max above the cut fill
-    # after the excess removal and kept during the flow; false = open reservoir
-    # (the fill's surface free once the gate opens)
-    lid: false
+    # (10 cm at the upper end, 5 cm at the gate: a 15 L box "filled to capacity"),
+    # put in r_max above the cut fill after the excess removal and kept during the
+    # flow; false = open reservoir (the fill's surface free once the gate opens)
+    lid: true
   fill:
     mass_target: 22.0              # kg (information: the fill is the reservoir volume after excess removal)
     fill_factor: 1.8               # lattice column height / reservoir height (lattice Phi ~0.42)

@@ -232,8 +232,8 @@ def test_full_flume_lid_after_the_cut_and_in_a_resumed_deck(tmp_path):
     """reservoir.lid: a mesh r_max above the cut plane, joined to the walls only
     after the excess removal (a lid during the fill would press the lattice),
     kept after the opening and in a deck resumed from a restart."""
-    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05, "lid": True}}
-    deck = scenes.render_scene("full_flume", small, tmp_path / "l").read_text()
+    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05}}
+    deck = scenes.render_scene("full_flume", small, tmp_path / "l").read_text()    # lid: the default
     assert deck.index("delete_atoms region excess") < deck.index("fix lid all mesh/surface")
     assert deck.index("meshes gate lid obst") < deck.index("unfix gate\n") < deck.index("meshes lid obst")
     par = yaml.safe_load((tmp_path / "l" / "params.yaml").read_text())
@@ -249,7 +249,7 @@ def test_full_flume_lid_after_the_cut_and_in_a_resumed_deck(tmp_path):
     resumed = scenes.render_scene("full_flume", scenes.merge(small, {"resume_from": "restart/flow.a.restart"}),
                                   tmp_path / "r").read_text()
     assert "fix lid all mesh/surface" in resumed and "meshes lid obst" in resumed and "gate.stl" not in resumed
-    # no lid by default
+    # an open reservoir: no lid mesh, no lid in any wall
     plain = scenes.render_scene("full_flume", scenes.merge(small, {"reservoir": {"lid": False}}),
                                 tmp_path / "p").read_text()
     assert "lid" not in plain and not (tmp_path / "p" / "meshes" / "lid.stl").exists()
