@@ -54,6 +54,20 @@ def centre_mass_flux(values: dict, rho_kg_m3: float, width_m: float) -> Optional
     return float(rho_kg_m3 * values["Phi"] * values["h_m"] * values["U_m_s"] * width_m)
 
 
+def section_mass_flux(x_m, vx_m_s, radius_m, x_section_m: float, half_depth_m: float,
+                      rho_kg_m3: float) -> float:
+    """Mass flux (kg/s) across the plane x = ``x_section_m``, the whole channel:
+    sum of m_i vx_i over the grains whose centres lie within ``half_depth_m``
+    of it, divided by the slab's depth 2 half_depth (a slab average of the
+    flux density; grains in the slab count whole)."""
+    if half_depth_m <= 0:
+        raise ValueError(f"half_depth_m = {half_depth_m}, must be > 0")
+    x, vx, r = (np.asarray(a, float) for a in (x_m, vx_m_s, radius_m))
+    sel = np.abs(x - x_section_m) <= half_depth_m
+    m = rho_kg_m3 * 4.0 / 3.0 * np.pi * r[sel] ** 3
+    return float((m * vx[sel]).sum() / (2.0 * half_depth_m))
+
+
 def profile_vs_experiment(D_o_ours: Sequence[float], values: Sequence[float],
                           D_o_exp: Sequence[float]) -> np.ndarray:
     """``values`` (a profile along D_o, NaN where not measured) linearly

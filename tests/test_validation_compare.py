@@ -160,6 +160,25 @@ def test_flume_sensitivity_rows():
     assert compare.centre_mass_flux({"Phi": 0.5, "h_m": 0.03}, 2500.0, 0.2) is None
 
 
+def test_section_mass_flux_of_a_uniform_slab():
+    """Grains on a lattice (spacing a, Phi = (4/3 pi r^3) / a^3) moving at U:
+    the flux across a plane is rho Phi U times the section, whatever the slab
+    depth (a whole number of lattice layers), and grains outside it do not count."""
+    a, r, U, rho = 0.005, 0.0024, 3.0, 2500.0
+    g = np.arange(0.0, 0.2, a) + a / 2                    # 40 layers in x, 40 across, 6 deep
+    x, z, y = np.meshgrid(g, g, np.arange(6) * a + a / 2, indexing="ij")
+    x, y, z = x.ravel(), y.ravel(), z.ravel()
+    vx = np.full(x.size, U)
+    vx[x < 0.05] = -U                                     # far from the section: must not count
+    phi = 4 / 3 * np.pi * r ** 3 / a ** 3
+    section = 0.2 * 6 * a
+    for half in (a, 2 * a):
+        q = compare.section_mass_flux(x, vx, np.full(x.size, r), 0.1, half - 1e-9, rho)
+        assert q == pytest.approx(rho * phi * U * section, rel=1e-6)   # the slab is 1e-9 m short
+    with pytest.raises(ValueError, match="half_depth_m"):
+        compare.section_mass_flux(x, vx, np.full(x.size, r), 0.1, 0.0, rho)
+
+
 def test_value_tag_and_set_key():
     assert validate_specs.value_tag(0.25) == "0p25"
     assert validate_specs.value_tag(2.466e-3) == "0p002466"

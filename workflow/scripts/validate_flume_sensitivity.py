@@ -41,6 +41,7 @@ def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
         ("U at D_o = 15 cm", "m/s"): a15.get("U_m_s"),
         ("Phi at D_o = 15 cm", "-"): a15.get("Phi"),
         ("mass flux at D_o = 15 cm", "kg/s"): q,
+        ("peak mass flux across D_o = 15 cm (whole width)", "kg/s"): rd.get("peak_mass_flux_at_section_kg_s"),
         ("Cd centre", "-"): s.get("Cd"),
     }
 

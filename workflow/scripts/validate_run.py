@@ -351,21 +351,29 @@ def close_segment(outdir: Path, segs: list[dict], t_end: float, ended: str = "fi
     return segs
 
 
-def reservoir_discharge(outdir: Path, p: dict) -> dict:
+def reservoir_discharge(outdir: Path, p: dict, D_o_section: float = 0.15,
+                        section_half_depth: float = 0.01) -> dict:
     """Mass (kg) still upstream of the gate, and in the whole flume, at each
-    particle snapshot of a full-flume run (t = 0 at the opening), and the
-    times the reservoir is half and 90 % empty: how fast it discharges."""
+    particle snapshot of a full-flume run (t = 0 at the opening), the times the
+    reservoir is half and 90 % empty, and the mass flux (kg/s) across the
+    section D_o_section (m) upstream of the obstacle (a slab of
+    2 section_half_depth): how fast it discharges, and what reaches the obstacle."""
     x_gate = float(p["reservoir"]["x_gate"])
+    x_section = float(p["obstacle"]["x_face"]) - D_o_section
     rho = float(p["grain"]["density"])
     dt = float(p["time_step"])
-    t, m_res, m_all = [], [], []
-    for snap in iter_dump_series(find_dump_files(outdir / "dump", "particles"), required=("x", "radius")):
+    t, m_res, m_all, q_sec = [], [], [], []
+    for snap in iter_dump_series(find_dump_files(outdir / "dump", "particles"),
+                                 required=("x", "vx", "radius")):
         x, r = snap["x"], snap["radius"]
         m = rho * 4.0 / 3.0 * math.pi * r ** 3
         t.append(snap.time_s(dt))
         m_res.append(float(m[x < x_gate].sum()))
         m_all.append(float(m.sum()))
-    out = {"time_s": t, "mass_upstream_of_gate_kg": m_res, "mass_in_flume_kg": m_all}
+        q_sec.append(compare.section_mass_flux(x, snap["vx"], r, x_section, section_half_depth, rho))
+    out = {"time_s": t, "mass_upstream_of_gate_kg": m_res, "mass_in_flume_kg": m_all,
+           "section_D_o_m": D_o_section, "mass_flux_at_section_kg_s": q_sec,
+           "peak_mass_flux_at_section_kg_s": max(q_sec) if q_sec else None}
     if m_res and m_res[0] > 0:
         frac = np.asarray(m_res) / m_res[0]
         for name, level in (("t_half_empty_s", 0.5), ("t_90pc_empty_s", 0.1)):
