@@ -146,8 +146,9 @@ def test_flume_sensitivity_rows():
     import validate_flume_sensitivity as vfs
     base = {"run": "flume_full", "status": "ok", "summary": {"F_palier_N": 20.0, "Cd": 2.0},
             "at_D_o": {"0.15": {"h_m": 0.06, "U_m_s": 3.0, "Phi": 0.5}},
-            "hydrograph": {"peak_N": 24.0, "duration_s": 0.6}, "reservoir_discharge": {"t_half_empty_s": 0.5}}
+            "hydrograph": {"peak_N": 24.0, "duration_s": 0.6}, "reservoir_discharge": {"t_half_empty_s": 0.5, "peak_mass_flux_at_section_kg_s": 50.0}}
     var = {**base, "run": "flume_full_x", "summary": {"F_palier_N": 15.0, "Cd": 2.0},
+           "reservoir_discharge": {"t_half_empty_s": 0.6, "peak_mass_flux_at_section_kg_s": 25.0},
            "at_D_o": {"0.15": {"h_m": 0.03, "U_m_s": 3.0, "Phi": 0.5}},
            "spec": {"overrides": {"gate": {"opening": "lift"}, "rest": {}}}}
     m = vfs.flume_measures(base, 2500.0, 0.2)
@@ -156,6 +157,8 @@ def test_flume_sensitivity_rows():
                                                              2500.0, 0.2)}
     assert rows["F_palier"]["rel_diff"] == pytest.approx(-0.25)
     assert rows["mass flux at D_o = 15 cm"]["rel_diff"] == pytest.approx(-0.5)
+    assert rows["peak mass flux across D_o = 15 cm (whole width)"]["rel_diff"] == pytest.approx(-0.5)
+    assert rows["reservoir half empty at"]["rel_diff"] == pytest.approx(0.2)
     assert '"opening": "lift"' in rows["F_palier"]["note"] and rows["run"]["ours"] is None
     assert compare.centre_mass_flux({"Phi": 0.5, "h_m": 0.03}, 2500.0, 0.2) is None
 

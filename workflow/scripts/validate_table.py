@@ -129,13 +129,18 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
     q = centre_mass_flux(src, rho, w)
     rows.append(compare_row(f"full flume ({label}): mass flux {where} (rho_s Phi h U w)", q_ref, q, None,
                             "from full_flume_simulation.at_D_c", "centre values over the channel width", "kg/s"))
+    rd = res.get("reservoir_discharge") or {}
+    if rd.get("peak_mass_flux_at_section_kg_s") is not None:
+        rows.append(compare_row(f"full flume ({label}): peak mass flux across D_o = "
+                                f"{100 * rd['section_D_o_m']:.3g} cm (whole width)", q_ref,
+                                rd["peak_mass_flux_at_section_kg_s"], None, "from full_flume_simulation.at_D_c",
+                                "sum of m vx in a 2 cm slab / 2 cm, particle snapshots", "kg/s"))
     hg = res.get("hydrograph") or {}
     if hg:
         rows.append(compare_row(f"full flume ({label}): force duration (smoothed F >= 10 % of its peak)", None,
                                 hg["duration_s"], None, "",
                                 f"peak {hg['peak_N']:.3g} N at {hg['t_peak_s']:.3g} s; the study's run: "
                                 "a steady plateau, 1.5-2 s in all (scenes.md)", "s"))
-    rd = res.get("reservoir_discharge") or {}
     if rd.get("t_half_empty_s") is not None:
         rows.append(compare_row(f"full flume ({label}): reservoir half empty at", None, rd["t_half_empty_s"], None,
                                 "", f"90 % empty at {fmt(rd.get('t_90pc_empty_s'), 3)} s (mass upstream of the "
