@@ -939,8 +939,8 @@ def validate_full_flume(params: dict) -> dict:
     src = p["fill"].get("from_data")
     if src is not None and not Path(src).is_file():
         raise ParameterError(f"fill.from_data = {src!r}: no such file (a fill.data of a full-flume run)")
-    if not isinstance(p["reservoir"].get("lid", False), bool):
-        raise ParameterError(f"reservoir.lid = {p['reservoir'].get('lid')!r}: must be true or false")
+    if not isinstance(p["reservoir"]["lid"], bool):
+        raise ParameterError(f"reservoir.lid = {p['reservoir']['lid']!r}: must be true or false")
     gate = p.setdefault("gate", {})
     if gate.get("opening", "instant") not in ("instant", "lift"):
         raise ParameterError(f"gate.opening = {gate.get('opening')!r}: must be 'instant' or 'lift'")
@@ -992,7 +992,7 @@ def render_full_flume(params: dict, outdir) -> Path:
     o["x_rear"] = x_front + ob["extent"]
     gate_h = float(pts[:, 1].max() + 2 * rmax)
     meshes.write_stl(outdir / "meshes" / "gate.stl", meshes.gate(xg, W, gate_h))
-    lid = bool(res.get("lid", False))
+    lid = res["lid"]
     if lid:
         # r_max above the cut plane: the grains at rest under it touch it only once they move
         meshes.write_stl(outdir / "meshes" / "lid.stl", meshes.reservoir_lid(xu, hu, xg, hg, W, offset=rmax))
@@ -1011,8 +1011,7 @@ def render_full_flume(params: dict, outdir) -> Path:
                          title="full flume reservoir lattice")
     dt = d["time_step"]
     # plane of the reservoir's top: through (xu, hu) and (xg, hg); normal pointing up
-    nvec = np.array([-(hg - hu) / (xg - xu), 1.0, 0.0])
-    nvec /= np.linalg.norm(nvec)
+    nvec = meshes.reservoir_top_normal(xu, hu, xg, hg)
     d.update({
         "box": box, "gvec": _gravity_vector(p), "obst": ob, "width": W, "x_upper": xu,
         "fill_gvec": [0.0, -1.0, 0.0] if p["fill"].get("gravity", "normal") == "normal" else _gravity_vector(p),

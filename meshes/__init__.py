@@ -237,13 +237,21 @@ def gate(x: float, width: float, height: float) -> np.ndarray:
     return rectangle([x, 0.0, 0.0], [0.0, height, 0.0], [0.0, 0.0, width])
 
 
+def reservoir_top_normal(x_upper: float, height_upper: float, x_gate: float,
+                         height_at_gate: float) -> np.ndarray:
+    """Upward unit normal of the reservoir's top plane, through (x_upper,
+    height_upper) and (x_gate, height_at_gate): the plane the fill is cut at
+    and the lid lies on."""
+    return _unit([-(height_at_gate - height_upper) / (x_gate - x_upper), 1.0, 0.0])
+
+
 def reservoir_lid(x_upper: float, height_upper: float, x_gate: float, height_at_gate: float,
                   width: float, offset: float = 0.0) -> np.ndarray:
     """The reservoir's lid: the rectangle through (x_upper, height_upper) and
     (x_gate, height_at_gate) across the flume (z in [0, width]), moved by
     ``offset`` along its upward normal (so that no grain of a fill cut at the
     plane overlaps it)."""
-    n = _unit([-(height_at_gate - height_upper) / (x_gate - x_upper), 1.0, 0.0])
+    n = reservoir_top_normal(x_upper, height_upper, x_gate, height_at_gate)
     o = np.array([x_upper, height_upper, 0.0]) + offset * n
     return rectangle(o, [x_gate - x_upper, height_at_gate - height_upper, 0.0], [0.0, 0.0, width])
 
