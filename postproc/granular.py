@@ -42,6 +42,8 @@ __all__ = [
     "coordination_from_counts",
     "basal_velocity_vs_distance",
     "influence_length",
+    "check_influence_rule",
+    "D_C_RULES",
     "dead_zone_volume",
     "dead_zone_length",
     "pick_instants",
@@ -410,41 +412,82 @@ def basal_velocity_vs_distance(pos: np.ndarray, vel: np.ndarray, x_face: float,
     return sums, counts
 
 
-def influence_length(D_o: Sequence[float], u_basal: Sequence[float],
-                     drop_frac: float = 0.05) -> dict:
+D_C_RULES = ("stall", "drop")
+
+
+def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str = "stall",
+                     drop_frac: float = 0.05, stall_tol: float = 0.005) -> dict:
     """Influence length D_c (m) from the basal velocity u_b(D_o).
 
-    Criterion (documented choice for "D_c is chosen in the diffuse part"):
-    let u_max be the largest basal velocity (the stall) and D_peak its D_o.
-    Walking from D_peak toward the obstacle, D_c is the first grid distance
-    where u_b has dropped by at least ``drop_frac`` (default 5 %) below u_max:
-    the upstream edge of the influence zone, where the obstacle's effect has
-    just become measurable. The value is a grid point (so the measurement
-    volumes at D_c are those of the grid). NaN entries (empty volumes) are
-    ignored. If u_b never drops that much, D_c is NaN.
+    scenes.md: walking toward the obstacle, "the basal velocity grows with
+    decreasing D_o, stalls, then drops within the influence zone; D_c is
+    chosen in the diffuse part". Let u_max be the largest basal velocity and
+    D_peak its D_o. Two readings of "the diffuse part" (``rule``):
+
+    * ``"stall"`` (default): the obstacle-side end of the stall. Walking from
+      D_peak toward the obstacle, D_c is the last grid distance whose u_b is
+      still within ``stall_tol`` (0.5 %) of u_max; the next one starts the
+      drop. The tolerance keeps a flat, slightly noisy stall from moving D_c
+      upstream to wherever its noise peaks. On the study's full flume this is
+      the diffuse band 12-16 cm (D_c = 15 cm there).
+    * ``"drop"``: the first grid distance, walking from D_peak toward the
+      obstacle, where u_b has dropped by at least ``drop_frac`` (5 %) below
+      u_max: where the obstacle's effect is already measurable, nearer the
+      strong-influence zone (below 10 cm in the study).
+
+    The value is a grid point (so the measurement volumes at D_c are those of
+    the grid). NaN entries (empty volumes) are ignored. Both candidates are
+    returned (``D_stall_m``, ``D_drop_m``); D_c is the one ``rule`` names.
+    Each is NaN when u_b never leaves the stall (never drops by ``stall_tol``
+    or ``drop_frac`` before the grid's end at the obstacle): then the grid
+    saw no influence zone, and D_c is NaN.
 
     Returns
     -------
-    dict: D_c_m, D_peak_m, u_max_m_s, drop_frac
+    dict: D_c_m, rule, D_peak_m, u_max_m_s, D_stall_m, stall_tol, D_drop_m, drop_frac
     """
+    check_influence_rule(rule, drop_frac, stall_tol)
     D = np.asarray(D_o, dtype=float)
     u = np.asarray(u_basal, dtype=float)
     order = np.argsort(D)
     D, u = D[order], u[order]
     ok = np.isfinite(u)
+    out = {"D_c_m": float("nan"), "rule": rule, "D_peak_m": float("nan"),
+           "u_max_m_s": float("nan"), "D_stall_m": float("nan"), "stall_tol": stall_tol,
+           "D_drop_m": float("nan"), "drop_frac": drop_frac}
     if not ok.any():
-        return {"D_c_m": float("nan"), "D_peak_m": float("nan"),
-                "u_max_m_s": float("nan"), "drop_frac": drop_frac}
+        return out
     ipk = int(np.flatnonzero(ok)[np.argmax(u[ok])])
     umax = float(u[ipk])
-    thr = (1.0 - drop_frac) * umax
-    D_c = float("nan")
+    i_stall, dropped = ipk, False
     for k in range(ipk - 1, -1, -1):
-        if ok[k] and u[k] <= thr:
-            D_c = float(D[k])
+        if not ok[k]:
+            continue
+        if u[k] < (1.0 - stall_tol) * umax:
+            dropped = True
             break
-    return {"D_c_m": D_c, "D_peak_m": float(D[ipk]), "u_max_m_s": umax,
-            "drop_frac": drop_frac}
+        i_stall = k
+    D_drop = float("nan")
+    for k in range(ipk - 1, -1, -1):
+        if ok[k] and u[k] <= (1.0 - drop_frac) * umax:
+            D_drop = float(D[k])
+            break
+    out.update(D_peak_m=float(D[ipk]), u_max_m_s=umax,
+               D_stall_m=float(D[i_stall]) if dropped else float("nan"),
+               D_drop_m=D_drop)
+    out["D_c_m"] = out["D_stall_m"] if rule == "stall" else D_drop
+    return out
+
+
+def check_influence_rule(rule: str, drop_frac: float, stall_tol: float) -> None:
+    """ValueError naming the parameter and its allowed range (postproc.D_c_rule, ...)."""
+    if rule not in D_C_RULES:
+        raise ValueError(f"postproc.D_c_rule = {rule!r}: allowed values are {list(D_C_RULES)}")
+    if not 0.0 < float(drop_frac) < 1.0:
+        raise ValueError(f"postproc.drop_frac = {drop_frac!r}: must be in (0, 1)")
+    if not 0.0 <= float(stall_tol) < float(drop_frac):
+        raise ValueError(f"postproc.stall_tol = {stall_tol!r}: must be in [0, drop_frac = "
+                         f"{drop_frac}) (the stall ends before the drop)")
 
 
 # --------------------------------------------------------------------------- #

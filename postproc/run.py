@@ -34,7 +34,9 @@ Optional:
   ``plateau`` [auto] imposed ``[t_start_s, t_end_s]``;
   ``reference_area`` ["min"] or "max"; ``width_correction`` [false];
   ``D_c`` ["auto"] or a distance (m); ``D_o_grid`` [[0.02, 0.50, 0.02]]
-  (start, stop inclusive, step; m); ``drop_frac`` [0.05] (D_c criterion);
+  (start, stop inclusive, step; m); ``D_c_rule`` ["stall"] or "drop",
+  ``stall_tol`` [0.005], ``drop_frac`` [0.05] (the D_c criterion: see
+  ``granular.influence_length``);
   ``thickness_surface`` ["centre"] or "top"; ``profile_dy`` [0.001] (m);
   ``phi_planes_per_radius`` [15]; ``dead_zone_v_max`` [1.0] (m/s);
   ``phi_i`` [Phi at D_c] (for l_zm); ``dead_zone_instants`` [10];
@@ -74,6 +76,7 @@ from .dumpio import find_dump_files, iter_dump, read_force_series, rename_column
 from .errors import ParamsError
 from .forces import plateau_force
 from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_distance,
+                       check_influence_rule,
                        centre_volume, dead_zone_length, dead_zone_volume, depth_average,
                        flow_thickness, influence_length, mean_over_depth, pick_instants,
                        wall_volume)
@@ -141,7 +144,13 @@ class RunConfig:
             self.D_c = float(self.D_c)
             grid = np.unique(np.round(np.append(grid, self.D_c), 10))
         self.D_o_grid = grid
+        self.D_c_rule = pp.get("D_c_rule", "stall")
         self.drop_frac = float(pp.get("drop_frac", 0.05))
+        self.stall_tol = float(pp.get("stall_tol", 0.005))
+        try:
+            check_influence_rule(self.D_c_rule, self.drop_frac, self.stall_tol)
+        except ValueError as e:
+            raise ParamsError(str(e)) from None
         self.surface = pp.get("thickness_surface", "centre")
         self.profile_dy = float(pp.get("profile_dy", 0.001))
         self.phi_dy = self.R_m / float(pp.get("phi_planes_per_radius", 15))
@@ -309,18 +318,20 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         h_mean = h_sum / h_n
     out["basal_velocity"] = {"D_o_m": grid.tolist(), "u_m_s": u_b.tolist(),
                              "count": ub_n.tolist()}
-    infl = influence_length(grid, u_b, cfg.drop_frac)
+    infl = influence_length(grid, u_b, cfg.D_c_rule, cfg.drop_frac, cfg.stall_tol)
     if cfg.D_c == "auto":
         D_c = infl["D_c_m"]
-        dc_src = f"auto: first drop of {cfg.drop_frac:.0%} below the basal-velocity maximum"
+        dc_src = (f"auto (stall): obstacle-side end of the basal-velocity stall "
+                  f"(within {cfg.stall_tol:.1%} of its maximum)" if cfg.D_c_rule == "stall" else
+                  f"auto (drop): first drop of {cfg.drop_frac:.0%} below the basal-velocity maximum")
     else:
         D_c = cfg.D_c
         dc_src = "imposed by params.postproc.D_c"
     out["influence"] = dict(infl, source=dc_src)
     out["D_c_m"] = D_c
     if not np.isfinite(D_c):
-        warnings.warn(f"{run_dir}: D_c not found (basal velocity never drops "
-                      f"{cfg.drop_frac:.0%}); no Fr/Cd", stacklevel=2)
+        warnings.warn(f"{run_dir}: D_c not found ({dc_src}: no basal velocity or no such "
+                      f"point on the D_o grid); no Fr/Cd", stacklevel=2)
         out["config"] = cfg.as_dict()
         return _jsonable(out)
     k = int(np.argmin(np.abs(grid - D_c)))

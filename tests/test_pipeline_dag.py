@@ -55,6 +55,7 @@ def test_default_config_is_a_real_sweep(tmp_path):
     ({"sweep": {"Fr": [2.0], "alpha_c": [0], "obstacles": [{"name": "r44", "screen": "r99"}]}}, "'r99' is not one of"),
     ({"ranks": 0}, "0 is less than the minimum of 1"),
     ({"reduction": {"postproc": {"reference_area": "mean"}}}, "'mean' is not one of ['min', 'max']"),
+    ({"reduction": {"postproc": {"D_c_rule": "peak"}}}, "'peak' is not one of ['stall', 'drop']"),
 ])
 def test_bad_config_is_rejected_before_anything_runs(tmp_path, bad, message):
     cfg = tmp_path / "bad.yaml"
@@ -81,3 +82,14 @@ def test_sweep_speed_and_method_from_froude():
     assert drag["overrides"]["drag"]["speed"] == pytest.approx(1.0 * math.sqrt(9.81 * 0.05))
     # runs of one method and seed share the sample
     assert {r["sample"] for r in runs.values() if r["scene"] == "cannon"} == {cannon["sample"]}
+
+
+def test_bad_D_c_rule_of_the_validation_config_is_rejected_at_dag_time(tmp_path):
+    vc = yaml.safe_load((ROOT / "config" / "validation.yaml").read_text())
+    vc["full_flume"]["postproc"]["stall_tol"] = 0.5
+    bad = tmp_path / "validation.yaml"
+    bad.write_text(yaml.safe_dump(vc))
+    rc, out = dry_run("full_flume_validation", "--config", f"validation_config={bad}",
+                      f"results={tmp_path}")
+    assert rc != 0
+    assert "postproc.stall_tol = 0.5: must be in [0, drop_frac = 0.05)" in out

@@ -124,20 +124,58 @@ def test_basal_velocity_and_influence_length():
     # mean of a linear function over a window = its value at the centre
     far = grid >= 0.18
     np.testing.assert_allclose(ub[far], 3.0 + 0.5 * (0.6 - grid[far]), rtol=1e-9)
-    res = influence_length(grid, ub, drop_frac=0.05)
+    res = influence_length(grid, ub, rule="drop", drop_frac=0.05)
     # peak 3.21 m/s at 0.18 (the 0.16 window mixes both branches: 3.1775); 5 % below
     # is 3.0495: u_b(0.14) = 3.06 is still above, u_b(0.12) = 2.90 below -> D_c = 0.12
     assert res["D_peak_m"] == pytest.approx(0.18)
     assert res["u_max_m_s"] == pytest.approx(3.21)
     assert ub[grid == 0.14][0] == pytest.approx(3.06) and ub[grid == 0.12][0] == pytest.approx(2.90)
-    assert res["D_c_m"] == pytest.approx(0.12)
-    assert influence_length(grid, ub, drop_frac=0.04)["D_c_m"] == pytest.approx(0.14)
+    assert res["D_c_m"] == pytest.approx(0.12) and res["D_drop_m"] == pytest.approx(0.12)
+    assert influence_length(grid, ub, rule="drop", drop_frac=0.04)["D_c_m"] == pytest.approx(0.14)
+    # stall rule: u_b(0.16) = 3.1775 is 1.0 % below the peak -> outside a 0.5 % stall,
+    # inside a 2 % one; the default rule is the stall
+    stall = influence_length(grid, ub)
+    assert stall["rule"] == "stall" and stall["D_c_m"] == pytest.approx(0.18)
+    assert stall["D_drop_m"] == pytest.approx(0.12)              # both candidates recorded
+    assert ub[grid == 0.16][0] == pytest.approx(3.1775)
+    assert influence_length(grid, ub, stall_tol=0.02)["D_c_m"] == pytest.approx(0.16)
     # flow toward -X (cannon frame): same answer with mirrored positions and velocities
     pos_m = pos.copy()
     pos_m[:, 0] = -x_face + D
     s2, c2 = basal_velocity_vs_distance(pos_m, -vel, -x_face, grid, direction=-1)
     np.testing.assert_allclose(s2 / c2, ub)
+    # no influence zone on the grid (flat u_b): no D_c by either rule
     assert np.isnan(influence_length(grid, np.ones(grid.size))["D_c_m"])
+    assert np.isnan(influence_length(grid, np.ones(grid.size), rule="drop")["D_c_m"])
+
+
+def test_influence_length_stall_on_a_flat_noisy_plateau():
+    """A flat stall with +-0.2 % noise: the argmax wanders, D_c does not.
+
+    u_b = 3 m/s for D_o >= 0.14 m with a noise of 0.2 % (below the 0.5 %
+    tolerance) and drops linearly below 0.14 m. Whatever the noise puts the
+    maximum, the stall's obstacle-side end is 0.14 m.
+    """
+    grid = np.round(np.arange(0.02, 0.501, 0.02), 10)
+    rng = np.random.default_rng(7)
+    peaks = set()
+    for _ in range(20):
+        ub = np.where(grid >= 0.14, 3.0 * (1 + 0.002 * rng.uniform(-1, 1, grid.size)),
+                      3.0 - 5.0 * (0.14 - grid))
+        res = influence_length(grid, ub)
+        peaks.add(res["D_peak_m"])
+        assert res["D_c_m"] == pytest.approx(0.14)
+    assert len(peaks) > 3                           # the maximum itself is not a stable D_c
+
+
+def test_influence_length_rejects_bad_rule_parameters():
+    grid, ub = [0.1, 0.2], [1.0, 2.0]
+    with pytest.raises(ValueError, match=r"postproc.D_c_rule = 'peak'.*\['stall', 'drop'\]"):
+        influence_length(grid, ub, rule="peak")
+    with pytest.raises(ValueError, match=r"postproc.drop_frac = 1.5: must be in \(0, 1\)"):
+        influence_length(grid, ub, drop_frac=1.5)
+    with pytest.raises(ValueError, match=r"postproc.stall_tol = 0.1: must be in \[0, drop_frac"):
+        influence_length(grid, ub, stall_tol=0.1)
 
 
 def test_dead_zone():

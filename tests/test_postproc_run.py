@@ -127,11 +127,16 @@ def test_snapshots_in_plateau_only(summary):
 
 
 def test_influence_length_and_flow_at_D_c(summary):
+    # the window at 0.14 m mixes in the drop (> 0.5 % below the peak): the stall is
+    # the peak's grid point alone; the first 5 % drop is at 0.12 m
     assert summary["influence"]["D_peak_m"] == pytest.approx(0.16)
-    assert summary["D_c_m"] == pytest.approx(0.12)
+    assert summary["influence"]["rule"] == "stall"
+    assert summary["influence"]["D_drop_m"] == pytest.approx(0.12)
+    assert summary["D_c_m"] == pytest.approx(0.16)
     assert summary["h_m"] == pytest.approx(H_TOP, rel=1e-9)
-    # centre volume at D_c: columns D = 0.1025 .. 0.1375 -> mean f = f(0.12); layers y_k/h
-    U = U0 * f_of_D(0.12) * np.mean((R + 2 * R * np.arange(6)) / H_TOP)
+    # centre volume at D_c: columns D = 0.1425 .. 0.1775, where f is linear -> mean
+    # f = f(0.16); layers y_k/h
+    U = U0 * f_of_D(0.16) * np.mean((R + 2 * R * np.arange(6)) / H_TOP)
     assert summary["U_m_s"] == pytest.approx(U, rel=1e-6)
     assert summary["U_wall_m_s"] == pytest.approx(U, rel=1e-6)
     assert summary["Phi"] == pytest.approx(expected_phi_mean(), rel=1e-9)
@@ -176,6 +181,29 @@ def test_summary_is_json(summary):
     assert "F_palier_N" in text and "NaN" not in text
 
 
+def test_drop_rule_moves_D_c_and_the_flow_values(run_dir):
+    p = json.loads(json.dumps(PARAMS))
+    p["postproc"]["D_c_rule"] = "drop"
+    s = reduce_run(run_dir, p)
+    assert s["D_c_m"] == pytest.approx(0.12) and s["influence"]["source"].startswith("auto (drop)")
+    # centre volume D = 0.1025 .. 0.1375: f linear there -> mean f = f(0.12)
+    U = U0 * f_of_D(0.12) * np.mean((R + 2 * R * np.arange(6)) / H_TOP)
+    assert s["U_m_s"] == pytest.approx(U, rel=1e-6)
+
+
+@pytest.mark.parametrize("key, value, msg", [
+    ("D_c_rule", "max", r"postproc.D_c_rule = 'max': allowed values are \['stall', 'drop'\]"),
+    ("stall_tol", 0.2, r"postproc.stall_tol = 0.2: must be in \[0, drop_frac"),
+    ("drop_frac", 0.0, r"postproc.drop_frac = 0.0: must be in \(0, 1\)"),
+])
+def test_bad_D_c_rule_parameters_are_refused_before_reading_dumps(run_dir, key, value, msg):
+    from postproc.errors import ParamsError
+    p = json.loads(json.dumps(PARAMS))
+    p["postproc"][key] = value
+    with pytest.raises(ParamsError, match=msg):
+        reduce_run(run_dir, p)
+
+
 def test_wall_and_max_area_choice(run_dir, tmp_path):
     p = json.loads(json.dumps(PARAMS))
     p["postproc"].update({"reference_area": "max", "width_correction": True, "D_c": 0.12})
@@ -211,7 +239,7 @@ def test_cli_summary_and_plots(run_dir, tmp_path):
                           str(tmp_path / "s.json")], capture_output=True, text=True, cwd=ROOT,
                          timeout=120)
     assert out.returncode == 0, out.stderr
-    assert json.loads(out.stdout)["D_c_m"] == pytest.approx(0.12)
+    assert json.loads(out.stdout)["D_c_m"] == pytest.approx(0.16)
     for cmd in ("plot-force", "plot-profiles"):
         png = tmp_path / f"{cmd}.png"
         r = subprocess.run([env_py, "-m", "postproc", cmd, str(run_dir), "-o", str(png)],

@@ -12,6 +12,7 @@ import yaml as _vyaml
 VCONFIG_FILE = config.get("validation_config", "config/validation.yaml")
 VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
 import validate_specs  # noqa: E402  (workflow/scripts is on sys.path: common.smk)
+from postproc.granular import check_influence_rule  # noqa: E402
 
 VSAMPLES, VRUNS = validate_specs.expand(VCONF)
 VRES = VCONF.get("results", "results")
@@ -36,13 +37,24 @@ def _vpostproc(w):
 
 
 def _vpostproc_of(run):
+    return as_json(_vpostproc_dict(run))
+
+
+def _vpostproc_dict(run):
     r = VRUNS[run]
     pp = dict(VCONF.get("postproc", {}))
     if r["group"] in ("flume", "flume_sensitivity"):
         pp.update((VCONF.get("full_flume") or {}).get("postproc", {}))
     if r["group"] == "sve":
         pp.update((VCONF.get("speed_vs_error") or {}).get("postproc", {}))
-    return as_json(pp)
+    return pp
+
+
+# a bad D_c rule is refused when the DAG is built, not after an hour-long run
+for _run in VRUNS:
+    _pp = _vpostproc_dict(_run)
+    check_influence_rule(_pp.get("D_c_rule", "stall"), _pp.get("drop_frac", 0.05),
+                         _pp.get("stall_tol", 0.005))
 
 
 rule vsample:

@@ -114,7 +114,7 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
     at = ffs["at_D_c"]
     rows.append(compare_row(f"full flume ({label}): D_c", ffs["influence_length_D_c"]["value"], s.get("D_c_m"),
                             0.10, "full_flume_simulation.influence_length_D_c",
-                            "ours: first 5 % drop of the centre basal velocity", "m"))
+                            "ours: " + (s.get("influence") or {}).get("source", "?"), "m"))
     # values at the study's D_c = 15 cm (so that they compare like for like)
     a15 = (res.get("at_D_o") or {}).get("0.15") or {}
     src = a15 if a15 else s
