@@ -1064,7 +1064,8 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     ``resume`` and ``outdir`` holds such files from an interrupted run of the
     same deck (same sha256), the run continues from the newest readable one
     (``run N upto``), appending to force.csv (rows after the restart point are
-    replaced); a changed deck starts afresh.
+    replaced); a changed deck starts afresh, and its ``dump/`` is emptied
+    first (the reductions read every snapshot there).
     """
     outdir = Path(outdir)
     old_hash = None
@@ -1092,6 +1093,10 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     if res is None:
         for f in restarts:
             f.unlink()
+        # a fresh run: an earlier deck's snapshots would be read as this run's
+        for f in (outdir / "dump").glob("*"):
+            if f.is_file():
+                f.unlink()
         res = run_deck(deck.read_text(), outdir, np=np, timeout_s=timeout_s)
     p = _VALIDATE[scene](params)
     if scene == "deposit":

@@ -329,8 +329,13 @@ def test_interrupted_cannon_resumes_from_restart(deposit, tmp_path):
     assert np.allclose(a["time_s"], b["time_s"])
     half = len(a["fx_N"]) // 2
     assert b["fx_N"][half:].mean() == pytest.approx(a["fx_N"][half:].mean(), rel=0.05)
-    # a changed deck does not resume from another run's restart files
+    # the resumed run kept the snapshots written before the kill
+    assert len(list((run / "dump").glob("particles.*"))) == len(list((ref / "dump").glob("particles.*")))
+    # a changed deck does not resume from another run's restart files, nor keeps its snapshots
     p2 = scenes.merge(p, {"cannon": {"V_i": 2.5}})
     (run / "resumed_from.txt").unlink()
+    stale = run / "dump" / "particles.999999999.txt"
+    stale.write_text("ITEM: TIMESTEP\n999999999\n")
     scenes.run_scene("cannon", p2, run, np=NP)
     assert not (run / "resumed_from.txt").exists()
+    assert not stale.exists()
