@@ -199,3 +199,39 @@ def test_wall_leaks():
     r = compare.wall_leaks([a, b, c], 0.1)
     assert r["count"] == 2 and r["first_time_index"] == 1 and r["ids"] == [2, 1]
     assert compare.wall_leaks([a], 0.1)["count"] == 0
+
+
+def _flume_result(D_c_m: float) -> dict:
+    """A full-flume result.json with the study's flow at D_o = 15 cm and at D_c."""
+    at = {"h_m": 0.0305, "U_m_s": 3.2, "Phi": 0.5, "U_wall_m_s": 2.8}
+    return {"status": "ok", "spec": {}, "at_D_o": {"0.15": dict(at)},
+            "summary": {"F_palier_N": 15.1, "D_c_m": D_c_m, "h_m": 0.0305 * 1.2, "U_m_s": 3.2,
+                        "Phi": 0.5, "influence": {"source": "auto (stall): test"}}}
+
+
+def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
+    import pandas as pd
+    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+    import validate_table
+    # the digest's entries flume_rows reads (values of numerical_results.yaml)
+    ref = {"full_flume_simulation": {
+        "force_plateau": {"value": 14.67}, "influence_length_D_c": {"value": 0.15},
+        "at_D_c": {"h_c": 0.0305, "U_c": 3.2, "Phi_c": 0.5},
+        "Fr_and_Cd": {"centre_numerical": {"Fr": 5.85, "Cd": 1.879},
+                      "wall_numerical_and_experimental": {"Fr": 4.997, "Cd": 2.686}}},
+        "experiments": {"force_plateau_r44_B": {"value": 15.1}}}
+    params = {"grains": {"density": 2500.0}, "flume": {"width": 0.20}}
+    exp_flow = pd.DataFrame({"bead_type": ["B"] * 2, "D_o_cm": [10, 40], "h_palier_cm": [3.02, 3.26],
+                             "wall_velocity_depth_mean_m_s": [2.72, 2.21]})
+    exp_force = pd.DataFrame({"bead_type": ["B"], "screen": ["r44"], "F_palier_N": [15.0]})
+    rows = {r["quantity"]: r for r in validate_table.flume_rows(
+        _flume_result(0.14), ref, exp_flow, exp_force, "t", params)}
+    assert rows["full flume (t): h at D_o = 15 cm"]["pass"] is True
+    dc = rows["full flume (t): h at our D_c"]
+    assert dc["rel_diff"] == pytest.approx(0.2) and dc["pass"] is False and "14 cm" in dc["note"]
+    assert rows["full flume (t): U at our D_c"]["pass"] is True
+    assert rows["full flume (t): D_c"]["note"] == "ours: auto (stall): test"
+    # D_c = 15 cm: the rows at 15 cm are the rows at D_c; no duplicates
+    rows15 = [r["quantity"] for r in validate_table.flume_rows(
+        _flume_result(0.15), ref, exp_flow, exp_force, "t", params)]
+    assert not [q for q in rows15 if q.endswith("at our D_c")]

@@ -123,6 +123,13 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
         k = {"h": "h_m", "U": "U_m_s", "Phi": "Phi"}[q]
         rows.append(compare_row(f"full flume ({label}): {q} {where}", at[key], src.get(k), 0.10,
                                 f"full_flume_simulation.at_D_c.{key}", "", unit))
+    # and at our own D_c (the target reads "h, U, Phi at D_c"), when it is not 15 cm
+    if a15 and s.get("D_c_m") is not None and abs(float(s["D_c_m"]) - 0.15) > 1e-9:
+        for q, key, k, unit in (("h", "h_c", "h_m", "m"), ("U", "U_c", "U_m_s", "m/s"),
+                                ("Phi", "Phi_c", "Phi", "-")):
+            rows.append(compare_row(f"full flume ({label}): {q} at our D_c", at[key], s.get(k), 0.10,
+                                    f"full_flume_simulation.at_D_c.{key}",
+                                    f"D_c = {100 * float(s['D_c_m']):.3g} cm", unit))
     # mass flux through the centre section at D_c (rho_s Phi h U w): the reservoir's discharge
     rho, w = float(params["grains"]["density"]), float(params["flume"]["width"])
     q_ref = centre_mass_flux({"Phi": at["Phi_c"], "h_m": at["h_c"], "U_m_s": at["U_c"]}, rho, w)
