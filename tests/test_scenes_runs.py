@@ -118,7 +118,7 @@ def test_cannon_feed_exclusion_is_the_same_flow(cannon, tmp_path):
     walls and runs in chunks; the same scene without it gives the same
     force series (same rows, no step lost or repeated at the chunk joints) and
     the same plateau (chaotic flow: not bit-exact, the atom order differs)."""
-    out, res = cannon
+    out, _ = cannon
     par = yaml.safe_load((out / "params.yaml").read_text())
     deck = (out / "in.deck").read_text()
     plan = par["derived"]["feed_exclusion"]
@@ -126,8 +126,8 @@ def test_cannon_feed_exclusion_is_the_same_flow(cannon, tmp_path):
     assert plan["n_chunks"] > 10 and len(walls) == 4 and all(" active wall/gran" in l for l in walls)
     assert "neigh_modify    include active" in deck and "fix feed all setforce" in deck
     off = tmp_path / "off"
-    res_off = scenes.run_scene("cannon", scenes.merge(CANNON, {"sample": par["sample"],
-                                                               "cannon": {"feed_exclusion": False}}), off, np=NP)
+    scenes.run_scene("cannon", scenes.merge(CANNON, {"sample": par["sample"],
+                                                     "cannon": {"feed_exclusion": False}}), off, np=NP)
     assert "include active" not in (off / "in.deck").read_text()
     a, b = force(out), force(off)
     assert np.array_equal(a["time_s"], b["time_s"])
@@ -135,7 +135,8 @@ def test_cannon_feed_exclusion_is_the_same_flow(cannon, tmp_path):
                                             abs=par["output"]["force_every"] * par["time_step"])
     half = len(a["fx_N"]) // 2
     assert a["fx_N"][half:].mean() == pytest.approx(b["fx_N"][half:].mean(), rel=0.05)
-    assert res.loop_time_s < res_off.loop_time_s * 1.5     # loose: no timing in pass/fail
+    # its speed is measured, not asserted: the feed_exclusion knob of
+    # `snakemake speed_vs_error` (no timing in a pass/fail test)
 
 
 def test_cannon_force_rises_from_zero_to_the_dynamic_pressure_scale(cannon):
