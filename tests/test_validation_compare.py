@@ -161,6 +161,12 @@ def test_flume_sensitivity_rows():
     assert rows["reservoir half empty at"]["rel_diff"] == pytest.approx(0.2)
     assert '"opening": "lift"' in rows["F_palier"]["note"] and rows["run"]["ours"] is None
     assert compare.centre_mass_flux({"Phi": 0.5, "h_m": 0.03}, 2500.0, 0.2) is None
+    # the profile stations of the experiments, in D_o order
+    base["at_D_o"]["0.1"] = {"h_m": 0.034, "U_wall_m_s": 2.85}
+    m = vfs.flume_measures(base, 2500.0, 0.2)
+    keys = [k[0] for k in m if k[0].startswith(("thickness", "wall velocity"))]
+    assert keys == ["thickness at D_o = 10 cm", "wall velocity at D_o = 10 cm"]   # 15 cm: "h at"
+    assert m[("thickness at D_o = 10 cm", "m")] == 0.034
 
 
 def test_section_mass_flux_of_a_uniform_slab():

@@ -32,6 +32,14 @@ def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
     hg = res.get("hydrograph") or {}
     rd = res.get("reservoir_discharge") or {}
     q = centre_mass_flux(a15, rho_kg_m3, width_m)
+    # the experiments' stations (experiments_flow.csv), where the profile targets are
+    stations = {}
+    for D, v in sorted((res.get("at_D_o") or {}).items(), key=lambda kv: float(kv[0])):
+        if D == "0.15":
+            continue                      # the rows "at D_o = 15 cm" above
+        cm = f"{100 * float(D):g}"
+        stations[(f"thickness at D_o = {cm} cm", "m")] = v.get("h_m")
+        stations[(f"wall velocity at D_o = {cm} cm", "m/s")] = v.get("U_wall_m_s")
     return {
         ("F_palier", "N"): s.get("F_palier_N"),
         ("peak of the smoothed force", "N"): hg.get("peak_N"),
@@ -43,6 +51,8 @@ def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
         ("mass flux at D_o = 15 cm", "kg/s"): q,
         ("peak mass flux across D_o = 15 cm (whole width)", "kg/s"): rd.get("peak_mass_flux_at_section_kg_s"),
         ("Cd centre", "-"): s.get("Cd"),
+        ("D_c", "m"): s.get("D_c_m"),
+        **stations,
     }
 
 
