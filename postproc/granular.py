@@ -428,8 +428,8 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
       D_peak toward the obstacle, D_c is the last grid distance whose u_b is
       still within ``stall_tol`` (0.5 %) of u_max; the next one starts the
       drop. The tolerance keeps a flat, slightly noisy stall from moving D_c
-      upstream to wherever its noise peaks. On the study's full flume this is
-      the diffuse band 12-16 cm (D_c = 15 cm there).
+      upstream to wherever its noise peaks. On our full-size flume it gives
+      14 cm, inside the study's diffuse band of 12-16 cm (its D_c: 15 cm).
     * ``"drop"``: the first grid distance, walking from D_peak toward the
       obstacle, where u_b has dropped by at least ``drop_frac`` (5 %) below
       u_max: where the obstacle's effect is already measurable, nearer the
