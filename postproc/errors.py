@@ -61,3 +61,22 @@ class ParamsError(PostprocError):
 
 class TruncatedSnapshotWarning(UserWarning):
     """The last snapshot of a dump file is incomplete and was skipped."""
+
+
+def format_warning_without_paths(message, category, filename, lineno, line=None) -> str:
+    """``warnings.formatwarning`` that names the source file by its path inside
+    the project (``postproc/run.py:359``), not by this machine's absolute path,
+    so run logs read the same from any checkout."""
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    try:
+        where = Path(filename).resolve().relative_to(root).as_posix()
+    except ValueError:
+        where = Path(filename).name
+    return f"{where}:{lineno}: {category.__name__}: {message}\n"
+
+
+def install_warning_format() -> None:
+    """Use :func:`format_warning_without_paths` for this process (scripts' entry points)."""
+    import warnings
+    warnings.formatwarning = format_warning_without_paths

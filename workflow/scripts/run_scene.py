@@ -116,4 +116,6 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
+    from postproc.errors import install_warning_format
+    install_warning_format()        # run logs name no path of this machine
     raise SystemExit(main())

@@ -442,4 +442,6 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
 
 
 if __name__ == "__main__":
+    from postproc.errors import install_warning_format
+    install_warning_format()        # run logs name no path of this machine
     raise SystemExit(main())
