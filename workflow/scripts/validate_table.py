@@ -119,17 +119,15 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
     a15 = (res.get("at_D_o") or {}).get("0.15") or {}
     src = a15 if a15 else s
     where = "at D_o = 15 cm" if a15 else "at our D_c"
-    for q, key, unit in (("h", "h_c", "m"), ("U", "U_c", "m/s"), ("Phi", "Phi_c", "-")):
-        k = {"h": "h_m", "U": "U_m_s", "Phi": "Phi"}[q]
-        rows.append(compare_row(f"full flume ({label}): {q} {where}", at[key], src.get(k), 0.10,
-                                f"full_flume_simulation.at_D_c.{key}", "", unit))
     # and at our own D_c (the target reads "h, U, Phi at D_c"), when it is not 15 cm
+    stations = [(where, src, "")]
     if a15 and s.get("D_c_m") is not None and abs(float(s["D_c_m"]) - 0.15) > 1e-9:
+        stations.append(("at our D_c", s, f"D_c = {100 * float(s['D_c_m']):.3g} cm"))
+    for at_where, values, note in stations:
         for q, key, k, unit in (("h", "h_c", "h_m", "m"), ("U", "U_c", "U_m_s", "m/s"),
                                 ("Phi", "Phi_c", "Phi", "-")):
-            rows.append(compare_row(f"full flume ({label}): {q} at our D_c", at[key], s.get(k), 0.10,
-                                    f"full_flume_simulation.at_D_c.{key}",
-                                    f"D_c = {100 * float(s['D_c_m']):.3g} cm", unit))
+            rows.append(compare_row(f"full flume ({label}): {q} {at_where}", at[key], values.get(k), 0.10,
+                                    f"full_flume_simulation.at_D_c.{key}", note, unit))
     # mass flux through the centre section at D_c (rho_s Phi h U w): the reservoir's discharge
     rho, w = float(params["grains"]["density"]), float(params["flume"]["width"])
     q_ref = centre_mass_flux({"Phi": at["Phi_c"], "h_m": at["h_c"], "U_m_s": at["U_c"]}, rho, w)
