@@ -81,7 +81,7 @@ from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_dista
                        flow_thickness, influence_length, mean_over_depth, pick_instants,
                        wall_volume)
 
-__all__ = ["reduce_run", "load_params", "RunConfig", "PARTICLE_REQUIRED"]
+__all__ = ["reduce_run", "load_params", "RunConfig", "influence_options", "PARTICLE_REQUIRED"]
 
 #: Per-grain columns the reduction needs in the particle dumps.
 PARTICLE_REQUIRED = ("id", "radius", "x", "y", "z", "vx", "vy", "vz")
@@ -106,6 +106,18 @@ def _get(d: dict, path: str, default=KeyError):
             return default
         cur = cur[part]
     return cur
+
+
+def influence_options(pp: dict) -> tuple:
+    """(D_c_rule, drop_frac, stall_tol) of a ``postproc`` section, defaults
+    filled in (stall, 0.05, 0.005), checked: ParamsError naming the bad one."""
+    opts = (pp.get("D_c_rule", "stall"), float(pp.get("drop_frac", 0.05)),
+            float(pp.get("stall_tol", 0.005)))
+    try:
+        check_influence_rule(*opts)
+    except ValueError as e:
+        raise ParamsError(str(e)) from None
+    return opts
 
 
 class RunConfig:
@@ -144,13 +156,7 @@ class RunConfig:
             self.D_c = float(self.D_c)
             grid = np.unique(np.round(np.append(grid, self.D_c), 10))
         self.D_o_grid = grid
-        self.D_c_rule = pp.get("D_c_rule", "stall")
-        self.drop_frac = float(pp.get("drop_frac", 0.05))
-        self.stall_tol = float(pp.get("stall_tol", 0.005))
-        try:
-            check_influence_rule(self.D_c_rule, self.drop_frac, self.stall_tol)
-        except ValueError as e:
-            raise ParamsError(str(e)) from None
+        self.D_c_rule, self.drop_frac, self.stall_tol = influence_options(pp)
         self.surface = pp.get("thickness_surface", "centre")
         self.profile_dy = float(pp.get("profile_dy", 0.001))
         self.phi_dy = self.R_m / float(pp.get("phi_planes_per_radius", 15))

@@ -12,7 +12,7 @@ import yaml as _vyaml
 VCONFIG_FILE = config.get("validation_config", "config/validation.yaml")
 VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
 import validate_specs  # noqa: E402  (workflow/scripts is on sys.path: common.smk)
-from postproc.granular import check_influence_rule  # noqa: E402
+from postproc.run import influence_options  # noqa: E402
 
 VSAMPLES, VRUNS = validate_specs.expand(VCONF)
 VRES = VCONF.get("results", "results")
@@ -52,9 +52,7 @@ def _vpostproc_dict(run):
 
 # a bad D_c rule is refused when the DAG is built, not after an hour-long run
 for _run in VRUNS:
-    _pp = _vpostproc_dict(_run)
-    check_influence_rule(_pp.get("D_c_rule", "stall"), _pp.get("drop_frac", 0.05),
-                         _pp.get("stall_tol", 0.005))
+    influence_options(_vpostproc_dict(_run))
 
 
 rule vsample:
