@@ -58,6 +58,7 @@ properties:
           D_c_rule: {type: string, enum: [stall, drop], description: 'D_c from the basal velocity: obstacle-side end of its stall, or its first drop of drop_frac (postproc.granular.influence_length)'}
           stall_tol: {type: number, minimum: 0, exclusiveMaximum: 1, description: "below drop_frac"}
           drop_frac: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          station_window: {type: string, enum: [transit, force], description: 'snapshots each D_o averages: the force plateau moved earlier by the transit time to the face, or the plateau itself (postproc.run)'}
           width_correction: {type: boolean}
           flow_values: {type: string, enum: [imposed, measured], description: 'Fr, Cd of the imposed flow (cannon injection, slow-drag speed) or of the flow measured at D_c'}
 required: [sweep]

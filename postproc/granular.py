@@ -412,6 +412,36 @@ def basal_velocity_vs_distance(pos: np.ndarray, vel: np.ndarray, x_face: float,
     return sums, counts
 
 
+def transit_lag_s(D_o: Sequence[float], u: Sequence[float]) -> np.ndarray:
+    """Time (s) the flow takes from each upstream distance D_o (m) to the face.
+
+    ``lag(D) = integral_0^D dD' / u~(D')``, trapezoids on the D_o grid (from
+    D = 0, where u~ is that of the first grid point), with ``u~(D)`` the
+    running maximum of the velocity ``u`` (m/s) from upstream down to D. Why
+    the running maximum: upstream of the velocity's peak the flow decelerates
+    along the slope toward the face and u~ = u; inside the influence zone the
+    grains slow down against the obstacle (u -> 0 in the dead zone), but the
+    incoming discharge does not wait for them, so the signal keeps the peak
+    speed there. Grid points with NaN velocity take the neighbours' maximum;
+    NaN everywhere, or a non-positive u~, gives NaN lags.
+    """
+    D = np.asarray(D_o, dtype=float)
+    v = np.asarray(u, dtype=float)
+    if D.shape != v.shape or D.ndim != 1:
+        raise ValueError("D_o and u must be 1-D of the same length")
+    order = np.argsort(D)
+    Ds, vs = D[order], np.where(np.isfinite(v[order]), v[order], -np.inf)
+    u_run = np.maximum.accumulate(vs[::-1])[::-1]        # max over D' >= D
+    with np.errstate(divide="ignore"):
+        inv = np.where(u_run > 0, 1.0 / u_run, np.nan)
+    x = np.concatenate(([0.0], Ds))
+    y = np.concatenate(([inv[0]], inv))
+    lag_sorted = np.concatenate(([0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(x))))[1:]
+    out = np.empty_like(lag_sorted)
+    out[order] = lag_sorted
+    return out
+
+
 D_C_RULES = ("stall", "drop")
 
 

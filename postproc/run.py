@@ -37,6 +37,9 @@ Optional:
   (start, stop inclusive, step; m); ``D_c_rule`` ["stall"] or "drop",
   ``stall_tol`` [0.005], ``drop_frac`` [0.05] (the D_c criterion: see
   ``granular.influence_length``);
+  ``station_window`` ["transit"] or "force" (which snapshots each D_o
+  averages: the force plateau window moved earlier by the flow's transit time
+  from D_o to the face, ``granular.transit_lag_s``, or that window itself);
   ``thickness_surface`` ["centre"] or "top"; ``profile_dy`` [0.001] (m);
   ``phi_planes_per_radius`` [15]; ``dead_zone_v_max`` [1.0] (m/s);
   ``phi_i`` [Phi at D_c] (for l_zm); ``dead_zone_instants`` [10];
@@ -54,7 +57,11 @@ gives h, the velocity profile (slices of 1 mm), U = its depth average over
 [0, h], Phi = the mean of the sphere-slicing profile over [0, h] and the
 coordination (mean ``c_ncontact`` when that column is dumped); the wall volume
 (dz = 0.4 cm at z = dz/2) gives the wall velocity and Fr_wall. All are means
-over the snapshots of the force plateau window. The force is
+over the snapshots of the force plateau window, moved earlier at each D_o by
+the flow's transit time from there to the face (``station_window``): the
+flow that loads the obstacle during its plateau passed D_o that much earlier,
+and an upstream station would otherwise average the reservoir's tail into its
+steady phase. The dead zone and contacts, at the face, use the window itself. The force is
 ``direction * fx`` (the X component of the total force on the obstacle, taken
 positive in the flow direction).
 """
@@ -79,9 +86,14 @@ from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_dista
                        check_influence_rule,
                        centre_volume, dead_zone_length, dead_zone_volume, depth_average,
                        flow_thickness, influence_length, mean_over_depth, pick_instants,
-                       wall_volume)
+                       transit_lag_s, wall_volume)
 
 __all__ = ["reduce_run", "load_params", "RunConfig", "influence_options", "PARTICLE_REQUIRED"]
+
+#: How each station's snapshots are chosen: "force", the force plateau window
+#: at every D_o; "transit", that window moved earlier by the time the flow takes
+#: from the station to the face (granular.transit_lag_s).
+STATION_WINDOWS = ("force", "transit")
 
 #: Per-grain columns the reduction needs in the particle dumps.
 PARTICLE_REQUIRED = ("id", "radius", "x", "y", "z", "vx", "vy", "vz")
@@ -157,6 +169,10 @@ class RunConfig:
             grid = np.unique(np.round(np.append(grid, self.D_c), 10))
         self.D_o_grid = grid
         self.D_c_rule, self.drop_frac, self.stall_tol = influence_options(pp)
+        self.station_window = pp.get("station_window", "transit")
+        if self.station_window not in STATION_WINDOWS:
+            raise ParamsError(f"postproc.station_window must be one of {STATION_WINDOWS}, "
+                              f"got {self.station_window!r}")
         self.surface = pp.get("thickness_surface", "centre")
         self.profile_dy = float(pp.get("profile_dy", 0.001))
         self.phi_dy = self.R_m / float(pp.get("phi_planes_per_radius", 15))
@@ -271,18 +287,45 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     zhi_c = cfg.z_centre + 0.02
     margin = 2 * cfg.R_m * 1.1 + 1e-9
     D_zone = cfg.dead_zone_extent
-    for ts, snap in _snapshots_in_window(pfiles, t0, t1, cfg.timestep, PARTICLE_REQUIRED,
-                                         0.0):
+
+    def strips(snap):
         pos = snap.cols("x", "y", "z")
-        vel = snap.cols("vx", "vy", "vz")
-        rad = snap["radius"]
         # grains in the x range of the volumes (plus a contact margin)
         near = (pos[:, 0] >= xmin - margin) & (pos[:, 0] < xmax + margin)
         cstrip = near & (pos[:, 2] >= zlo_c - margin) & (pos[:, 2] < zhi_c + margin)
+        return pos, near, cstrip
+
+    lag = np.zeros(nD)
+    if cfg.station_window == "transit":
+        # pass 1: the flow's velocity at each D_o over the force window, for the lags
+        for ts, snap in _snapshots_in_window(pfiles, t0, t1, cfg.timestep, PARTICLE_REQUIRED,
+                                             0.0):
+            pos, near, cstrip = strips(snap)
+            cpos, cu = pos[cstrip], cfg.direction * snap["vx"][cstrip]
+            for k, v in enumerate(vols):
+                inside = v.contains(cpos)
+                ugrain_sum[k] += cu[inside].sum()
+                ugrain_n[k] += inside.sum()
+        with np.errstate(invalid="ignore", divide="ignore"):
+            lag = transit_lag_s(grid, ugrain_sum / ugrain_n)
+        lag = np.where(np.isfinite(lag), lag, 0.0)
+        ugrain_sum[:] = 0.0
+        ugrain_n[:] = 0.0
+    n_station = np.zeros(nD, dtype=int)
+    for ts, snap in _snapshots_in_window(pfiles, t0 - float(lag.max()), t1, cfg.timestep,
+                                         PARTICLE_REQUIRED, 0.0):
+        pos, near, cstrip = strips(snap)
+        vel = snap.cols("vx", "vy", "vz")
+        rad = snap["radius"]
         cpos, cvel, crad = pos[cstrip], vel[cstrip], rad[cstrip]
         ncont = (snap[cfg.ncontact_column][cstrip] if cfg.ncontact_column in snap
                  else None)
+        # 1 ns guard as in _snapshots_in_window
+        active = (ts >= t0 - lag - 1e-9) & (ts <= t1 - lag + 1e-9)
+        n_station += active
         for k, v in enumerate(vols):
+            if not active[k]:
+                continue
             h = flow_thickness(cpos, crad, v, base_y=cfg.base_y, surface=cfg.surface)
             if np.isfinite(h):
                 h_sum[k] += h
@@ -297,11 +340,14 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
                 z_n[k] += inside.sum()
         wstrip = near & (pos[:, 2] < 0.004 + 1e-9)
         for k, v in enumerate(wvols):
-            wprof[k].add(pos[wstrip], vel[wstrip])
+            if active[k]:
+                wprof[k].add(pos[wstrip], vel[wstrip])
         s, c = basal_velocity_vs_distance(cpos, cvel, cfg.x_face, grid, cfg.z_centre,
                                           base_y=cfg.base_y, direction=cfg.direction)
-        ub_sum += s
-        ub_n += c
+        ub_sum += s * active
+        ub_n += c * active
+        if ts < t0 - 1e-9:
+            continue        # before the force window: upstream stations only
         dz_times.append(ts)
         dz_vols.append(dead_zone_volume(pos, vel, rad, cfg.x_face,
                                         cfg.z_centre - cfg.l_o / 2, cfg.z_centre + cfg.l_o / 2,
@@ -312,6 +358,8 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         residence.update(snap["id"][inzone], ts)
         n_snap += 1
     out["n_particle_snapshots"] = n_snap
+    out["station_window"] = {"choice": cfg.station_window, "D_o_m": grid.tolist(),
+                             "lag_s": lag.tolist(), "n_snapshots": n_station.tolist()}
     if n_snap == 0:
         warnings.warn(f"{run_dir}: no particle snapshot in the plateau window "
                       f"[{t0:.4g}, {t1:.4g}] s; only the force is reduced", stacklevel=2)

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from postproc.granular import (PhiAccumulator, Volume, basal_velocity_vs_distance, centre_volume,
+                               transit_lag_s,
                                coordination_from_counts, coordination_number, dead_zone_length,
                                dead_zone_volume, depth_average, flow_thickness, influence_length,
                                mean_over_depth, pick_instants, solid_fraction_profile,
@@ -201,3 +202,30 @@ def test_pick_instants_non_successive():
     with pytest.warns(UserWarning, match="non-successive"):
         idx = pick_instants(t, 0.2, 0.3, 10)
     assert np.all(np.diff(idx) == 2)
+
+
+def test_transit_lag_uniform_flow_is_distance_over_speed():
+    D = np.arange(0.02, 0.52, 0.02)
+    assert transit_lag_s(D, np.full(D.size, 2.5)) == pytest.approx(D / 2.5, rel=1e-12)
+
+
+def test_transit_lag_keeps_the_peak_speed_inside_the_influence_zone():
+    # u peaks at 0.14 m and drops to 0.1 m/s at the face (dead zone): the lag
+    # there is 0.14 m at the peak speed, not the dead zone's crawl
+    D = np.arange(0.02, 0.52, 0.02)
+    u = np.interp(D, [0.02, 0.14, 0.5], [0.1, 3.0, 2.0])
+    lag = transit_lag_s(D, u)
+    assert lag[D.searchsorted(0.14 - 1e-9)] == pytest.approx(0.14 / 3.0, rel=1e-12)
+    # upstream: the integral of 1/u over a linear u from 3 to 2 m/s (trapezoids)
+    exact = 0.14 / 3.0 + 0.36 / (3.0 - 2.0) * np.log(3.0 / 2.0)
+    assert lag[-1] == pytest.approx(exact, rel=2e-3)
+    assert np.all(np.diff(lag) > 0)
+    # the order of the grid does not matter; a missing velocity takes its neighbours'
+    perm = np.random.default_rng(0).permutation(D.size)
+    assert transit_lag_s(D[perm], u[perm]) == pytest.approx(lag[perm], rel=1e-12)
+    u_nan = u.copy()
+    u_nan[10] = np.nan
+    assert np.all(np.isfinite(transit_lag_s(D, u_nan)))
+    with pytest.raises(ValueError, match="same length"):
+        transit_lag_s(D, u[:-1])
+    assert np.all(np.isnan(transit_lag_s(D, np.full(D.size, np.nan))))

@@ -332,3 +332,41 @@ def test_reads_a_real_liggghts_run(tmp_path):
     from postproc.dumpio import read_force_series
     f = read_force_series(tmp_path / "force.csv", required=("time_s", "fz_N"))
     assert len(f) == 20 and f["time_s"].iloc[-1] == pytest.approx(0.04)
+
+
+def test_upstream_station_window_leaves_out_the_tail(run_dir, tmp_path):
+    """The reservoir's tail passes D_o = 0.26 m before the force plateau ends:
+    the transit window (the default) leaves it out there, the force window does not."""
+    d = tmp_path / "tail"
+    shutil.copytree(run_dir, d)
+    rows = lattice_state()
+    D = X_FACE - rows[:, 3]
+    thin = rows[~((D > 0.22) & (rows[:, 4] > 6 * R))]       # only 3 layers left upstream
+    box = ((0.0, 2.0), (0.0, 0.15), (0.0, 0.20))
+    for t in (0.70, 0.75):
+        step = int(round(t / DT))
+        for old in (d / "dump").glob(f"particles.{step}.txt*"):
+            old.unlink()
+        write_dump(d / "dump" / f"particles.{step}.txt",
+                   [dict(timestep=step, columns=PARTICLE_COLUMNS, data=thin, box=box)])
+    p = json.loads(json.dumps(PARAMS))
+    p["postproc"]["D_c"] = 0.26
+    transit = reduce_run(d, p)
+    p["postproc"]["station_window"] = "force"
+    force = reduce_run(d, p)
+    # the lag at 0.26 m: about D / u (u: the grains' mean velocity in the centre volumes)
+    sw = transit["station_window"]
+    k = sw["D_o_m"].index(0.26)
+    u_mean = U0 * np.mean((R + 2 * R * np.arange(6)) / H_TOP)          # f ~ 1 upstream
+    assert sw["lag_s"][k] == pytest.approx(0.26 / u_mean, rel=0.1)
+    assert sw["n_snapshots"][k] == 6            # 0.10, 0.35 .. 0.55 s: before the tail
+    assert transit["h_m"] == pytest.approx(H_TOP)
+    assert force["h_m"] == pytest.approx((7 * H_TOP + 2 * 5 * R) / 9)
+    assert force["station_window"]["lag_s"] == [0.0] * len(sw["D_o_m"])
+    # the force and the face's quantities keep the force window
+    assert transit["F_palier_N"] == force["F_palier_N"]
+    assert transit["n_particle_snapshots"] == force["n_particle_snapshots"] == 9
+    p["postproc"]["station_window"] = "lagged"
+    from postproc.errors import ParamsError
+    with pytest.raises(ParamsError, match=r"postproc.station_window must be one of \('force', 'transit'\)"):
+        reduce_run(d, p)

@@ -405,7 +405,8 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
         summ["imposed"] = imposed_values(summ, p, imposed_flow(p))
     keep = ("F_palier_N", "F_palier_sem_N", "sigma_mg_N", "plateau", "D_c_m", "h_m", "U_m_s", "Phi",
             "U_wall_m_s", "Fr", "Fr_wall", "Cd", "Cd_wall", "reference_area", "imposed",
-            "thickness_vs_D_o", "basal_velocity", "profiles_at_D_c", "n_particle_snapshots", "influence")
+            "thickness_vs_D_o", "basal_velocity", "profiles_at_D_c", "n_particle_snapshots", "influence",
+            "station_window")
     res["summary"] = {k: summ.get(k) for k in keep}
     if spec.get("D_o_list"):
         # the study's measurements at the experiments' distances (centre and wall volumes)
