@@ -88,7 +88,8 @@ from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_dista
                        flow_thickness, influence_length, mean_over_depth, pick_instants,
                        transit_lag_s, wall_volume)
 
-__all__ = ["reduce_run", "load_params", "RunConfig", "influence_options", "PARTICLE_REQUIRED"]
+__all__ = ["reduce_run", "load_params", "RunConfig", "influence_options", "check_postproc",
+           "station_window_option", "PARTICLE_REQUIRED"]
 
 #: How each station's snapshots are chosen: "force", the force plateau window
 #: at every D_o; "transit", that window moved earlier by the time the flow takes
@@ -132,6 +133,23 @@ def influence_options(pp: dict) -> tuple:
     return opts
 
 
+def station_window_option(pp: dict) -> str:
+    """``station_window`` of a ``postproc`` section (default "transit"), checked."""
+    choice = pp.get("station_window", "transit")
+    if choice not in STATION_WINDOWS:
+        raise ParamsError(f"postproc.station_window must be one of {STATION_WINDOWS}, "
+                          f"got {choice!r}")
+    return choice
+
+
+def check_postproc(pp: dict) -> None:
+    """Refuse, with a ParamsError naming it, a bad choice in a ``postproc``
+    section: the D_c rule and its tolerances, the station window. The
+    pipeline calls it when it builds the DAG, before any run starts."""
+    influence_options(pp)
+    station_window_option(pp)
+
+
 class RunConfig:
     """The parameters a reduction uses, resolved with defaults (see module doc)."""
 
@@ -169,10 +187,7 @@ class RunConfig:
             grid = np.unique(np.round(np.append(grid, self.D_c), 10))
         self.D_o_grid = grid
         self.D_c_rule, self.drop_frac, self.stall_tol = influence_options(pp)
-        self.station_window = pp.get("station_window", "transit")
-        if self.station_window not in STATION_WINDOWS:
-            raise ParamsError(f"postproc.station_window must be one of {STATION_WINDOWS}, "
-                              f"got {self.station_window!r}")
+        self.station_window = station_window_option(pp)
         self.surface = pp.get("thickness_surface", "centre")
         self.profile_dy = float(pp.get("profile_dy", 0.001))
         self.phi_dy = self.R_m / float(pp.get("phi_planes_per_radius", 15))

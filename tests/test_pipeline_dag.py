@@ -56,6 +56,9 @@ def test_default_config_is_a_real_sweep(tmp_path):
     ({"ranks": 0}, "0 is less than the minimum of 1"),
     ({"reduction": {"postproc": {"reference_area": "mean"}}}, "'mean' is not one of ['min', 'max']"),
     ({"reduction": {"postproc": {"D_c_rule": "peak"}}}, "'peak' is not one of ['stall', 'drop']"),
+    ({"reduction": {"postproc": {"station_window": "lagged"}}}, "'lagged' is not one of ['transit', 'force']"),
+    # within the schema's ranges, but not together: checked by postproc.run.check_postproc
+    ({"reduction": {"postproc": {"stall_tol": 0.1}}}, "postproc.stall_tol = 0.1: must be in [0, drop_frac = 0.05)"),
 ])
 def test_bad_config_is_rejected_before_anything_runs(tmp_path, bad, message):
     cfg = tmp_path / "bad.yaml"

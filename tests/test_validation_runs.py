@@ -117,8 +117,10 @@ def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_pa
     # the reduction alone again, its result.json gone (Snakemake removes a failed job's output):
     # the times come from the ledger
     (tmp_path / "result.json").unlink()
-    code, red = _run(spec, tmp_path, lattice_sample, *window, "--reduce-only")
+    # (asked with another --np: the result keeps the ranks the run used, from its log)
+    code, red = _run(spec, tmp_path, lattice_sample, *window, "--reduce-only", "--np", "2")
     assert code == 0 and red["summary"]["F_palier_N"] == res["summary"]["F_palier_N"]
+    assert red["ranks"] == res["ranks"] == 1
     assert red["wall_time_total_s"] == pytest.approx(res["wall_time_total_s"])
     assert red["resumed_from"] == res["resumed_from"]
     # asked again after finishing: a fresh run, one segment

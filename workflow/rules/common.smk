@@ -6,12 +6,15 @@ import sys
 sys.path.insert(0, str(workflow.basedir / "workflow" / "scripts") if hasattr(workflow.basedir, "__truediv__")
                 else f"{workflow.basedir}/workflow/scripts")
 import sweep  # noqa: E402
+from postproc.run import check_postproc  # noqa: E402
 
 RESULTS = config.get("results", "results")
 RANKS = int(config.get("ranks", 2))
 MPI_LAUNCHER = config.get("mpi_launcher", "mpirun")   # or srun on SLURM
 SAMPLES, RUNS = sweep.expand(config)
 PY = sys.executable
+# the reduction's choices are checked before any run starts (the schema checks only types)
+check_postproc(config.get("reduction", {}).get("postproc", {}))
 
 
 def as_json(obj):

@@ -6,13 +6,14 @@
 #   snakemake --cores 2 stability               results/stability.csv
 #   snakemake --cores 2 full_flume_validation   the full-size flume (hours; ranks = min(full_ranks, cores))
 #   snakemake --cores 2 full_flume_sensitivity  variants of it from its fill (full_flume.sensitivity)
+#   snakemake --cores 2 flume_history           its flow at the experiments' stations through the run
 # Every LIGGGHTS run holds the CPU lock (cpu_lock, fcntl) while it runs.
 import yaml as _vyaml
 
 VCONFIG_FILE = config.get("validation_config", "config/validation.yaml")
 VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
 import validate_specs  # noqa: E402  (workflow/scripts is on sys.path: common.smk)
-from postproc.run import influence_options  # noqa: E402
+from postproc.run import check_postproc  # noqa: E402
 
 VSAMPLES, VRUNS = validate_specs.expand(VCONF)
 VRES = VCONF.get("results", "results")
@@ -50,9 +51,9 @@ def _vpostproc_dict(run):
     return pp
 
 
-# a bad D_c rule is refused when the DAG is built, not after an hour-long run
+# a bad D_c rule or station window is refused when the DAG is built, not after an hour-long run
 for _run in VRUNS:
-    influence_options(_vpostproc_dict(_run))
+    check_postproc(_vpostproc_dict(_run))
 
 
 rule vsample:
@@ -150,8 +151,8 @@ rule full_flume_sensitivity:
         "{PY} workflow/scripts/validate_flume_sensitivity.py {output.table} --md {output.md} "
         "--base {input.full} --variants {input.variants} && "
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md "
-        "{VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md "
+        "{VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
 
 
 def _vresults(group):
@@ -202,7 +203,7 @@ rule validation:
         f"{VRES}/validation_table.md",
     shell:
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
 
 
 rule speed_vs_error:
@@ -211,7 +212,7 @@ rule speed_vs_error:
         f"{VRES}/speed_vs_error.md",
     shell:
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
 
 
 rule stability:
@@ -220,7 +221,22 @@ rule stability:
         f"{VRES}/stability.md",
     shell:
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+
+
+rule flume_history:
+    input:
+        f"{VWORK}/runs/flume_full/result.json",
+    output:
+        csv=f"{VRES}/flume_history.csv",
+        md=f"{VRES}/flume_history.md",
+        plot=f"{VRES}/plots/flume_history.png",
+    log:
+        f"{VWORK}/logs/flume_history.log",
+    shell:
+        "{PY} workflow/scripts/validate_flume_history.py {input} "
+        "--reference {VREF}/experiments_flow.csv --csv {output.csv} --md {output.md} "
+        "--plot {output.plot} > {log} 2>&1"
 
 
 rule full_flume_validation:
@@ -228,9 +244,10 @@ rule full_flume_validation:
         full=f"{VWORK}/runs/flume_full/result.json",
         flume=f"{VWORK}/runs/flume_reduced/result.json",
         cannon=_vresults("cannon"),
+        history=f"{VRES}/flume_history.md",
     shell:
         "{PY} workflow/scripts/validate_table.py {VRES}/validation.csv --md {VRES}/validation_table.md "
         "--plot {VRES}/plots/validation_profiles.png --reference {VREF} "
         "--cannon {input.cannon} --flume {input.flume} --flume-full {input.full} && "
         "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"

@@ -384,6 +384,9 @@ def reservoir_discharge(outdir: Path, p: dict, D_o_section: float = 0.15,
 def _reduce(a, spec, scene, p, res, log, finish) -> int:
     loops = re.findall(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", log, re.M)
     res["loop_time_s"] = sum(float(x[0]) for x in loops)
+    procs = sorted({int(x[1]) for x in loops})
+    if procs:       # the ranks the run used (a --reduce-only call's --np is not that)
+        res["ranks"] = procs[0] if len(procs) == 1 else procs
     res["steps"] = sum(int(x[2]) for x in loops)
     res["time_step_s"] = p["time_step"]
     pp = scenes.merge(p.get("postproc") or {}, json.loads(a.postproc))
