@@ -83,6 +83,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -105,7 +106,7 @@ PARTICLE_COLUMNS = ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz",
 
 __all__ = [
     "SCENES", "ParameterError", "default_params", "merge", "cohesive_variant",
-    "validate_deposit", "validate_cannon", "validate_slow_drag", "validate_full_flume",
+    "validate_deposit", "validate_cannon", "validate_slow_drag", "validate_full_flume", "sample_file",
     "render_deposit", "render_cannon", "render_slow_drag", "render_full_flume",
     "render_scene", "run_scene", "read_sample", "write_atoms_data", "describe_sample",
     "place_cannon_sample", "remove_overlaps", "scene_materials", "scene_time_step",
@@ -760,8 +761,28 @@ def feed_exclusion_plan(x_feed_m: float, V_i_m_s: float, dt_s: float, n_steps: i
     return {"chunk_steps": n, "n_chunks": max(1, -(-n_steps // n)), "x_active": x_active}
 
 
-def validate_cannon(params: dict) -> dict:
-    """Checked cannon parameter set (obstacle resolved, derived values added)."""
+def sample_file(p: dict, run_dir=None) -> Path:
+    """The deposit sample a cannon or slow-drag parameter set names, checked.
+
+    ``sample`` is absolute, or relative to the run folder ``run_dir`` (as
+    params.yaml records it, so a recorded set renders again anywhere); with no
+    ``run_dir``, relative to the current directory.
+    """
+    if not p.get("sample"):
+        raise ParameterError("sample: missing value (path to a deposit's sample.data)")
+    path = Path(p["sample"])
+    if not path.is_absolute() and run_dir is not None:
+        path = Path(run_dir) / path
+    if not path.is_file():
+        raise ParameterError(f"sample = {p['sample']!r}: no such file"
+                             + (f" (from the run folder {Path(run_dir).name}/)" if run_dir is not None
+                                and not Path(p["sample"]).is_absolute() else ""))
+    return path
+
+
+def validate_cannon(params: dict, run_dir=None) -> dict:
+    """Checked cannon parameter set (obstacle resolved, derived values added);
+    ``run_dir``: the run folder a relative ``sample`` is read from."""
     p = _with_defaults("cannon", params)
     scene_time_step(p)
     W = _pos(p, "flume.width")
@@ -785,22 +806,29 @@ def validate_cannon(params: dict) -> dict:
     if p["cannon"].get("duration") is None:
         p["cannon"]["duration"] = L / V + float(p["cannon"]["tail"])
     _pos(p, "cannon.duration")
-    if not p.get("sample"):
-        raise ParameterError("sample: missing value (path to a deposit's sample.data)")
-    if not Path(p["sample"]).is_file():
-        raise ParameterError(f"sample = {p['sample']!r}: no such file")
+    sample_file(p, run_dir)
     return p
 
 
+def _sample_seen_from_run(p: dict, outdir: Path) -> Path:
+    """Put the sample's path relative to the run folder into ``p`` (the deck
+    and params.yaml name it so: their hash must not depend on where the
+    checkout is); return its absolute path, to read it."""
+    sample = sample_file(p, outdir).resolve()
+    p["sample"] = os.path.relpath(sample, outdir.resolve())
+    return sample
+
+
 def render_cannon(params: dict, outdir) -> Path:
-    p = validate_cannon(params)
     outdir = Path(outdir)
+    p = validate_cannon(params, outdir)
     outdir.mkdir(parents=True, exist_ok=True)
+    sample = _sample_seen_from_run(p, outdir)
     d = _common(p)
     c = p["cannon"]
     W = float(p["flume"]["width"])
     o = p["obstacle"]
-    placed = place_cannon_sample(read_sample(p["sample"]), float(c["h_i"]), float(c["Phi_i"]),
+    placed = place_cannon_sample(read_sample(sample), float(c["h_i"]), float(c["Phi_i"]),
                                  float(c["feed_length"]), W, d["r_mean"])
     x_back = 0.0
     x_front = x_back + float(c["feed_length"]) + float(c["D_tir"])
@@ -840,7 +868,7 @@ def render_cannon(params: dict, outdir) -> Path:
 # 3. slow drag
 # ---------------------------------------------------------------------------
 
-def validate_slow_drag(params: dict) -> dict:
+def validate_slow_drag(params: dict, run_dir=None) -> dict:
     p = _with_defaults("slow_drag", params)
     scene_time_step(p)
     L = _pos(p, "mould.length")
@@ -858,9 +886,7 @@ def validate_slow_drag(params: dict) -> dict:
                              f"no travel left in the mould (length {L:g} m)")
     p["drag"]["travel"] = travel
     p["drag"]["duration"] = travel / V
-    if not p.get("sample"):
-        raise ParameterError("sample: missing value (path to a deposit's sample.data)")
-    s = read_sample(p["sample"])
+    s = read_sample(sample_file(p, run_dir))
     r, x = s["radius"], s["pos"]
     tol = 0.5 * float(r.min())     # resting overlaps with the mould walls are allowed
     for k, (ax, size, key) in enumerate((("x", L, "mould.length"), (None, None, None),
@@ -877,11 +903,11 @@ def validate_slow_drag(params: dict) -> dict:
 
 
 def render_slow_drag(params: dict, outdir) -> Path:
-    p = validate_slow_drag(params)
     outdir = Path(outdir)
+    p = validate_slow_drag(params, outdir)
     outdir.mkdir(parents=True, exist_ok=True)
+    s = read_sample(_sample_seen_from_run(p, outdir))
     d = _common(p)
-    s = read_sample(p["sample"])
     L, W = float(p["mould"]["length"]), float(p["mould"]["width"])
     o = p["obstacle"]
     x_front0 = L - float(p["drag"]["start_gap"]) - o["depth"]
@@ -1078,7 +1104,9 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     res = None
     if resume and restarts and scene in RESTARTABLE and old_hash == new_hash:
         for rf in restarts:                       # the newest first; a torn file: the other
-            rdeck = render_scene(scene, merge(params, {"resume_from": str(rf.resolve())}), outdir)
+            # named from the run folder, where LIGGGHTS runs
+            rdeck = render_scene(scene, merge(params, {"resume_from": os.path.relpath(rf, outdir)}),
+                                 outdir)
             try:
                 res = run_deck(rdeck.read_text(), outdir, np=np, timeout_s=timeout_s,
                                deck_name="in.resume.deck")
@@ -1098,7 +1126,7 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
             if f.is_file():
                 f.unlink()
         res = run_deck(deck.read_text(), outdir, np=np, timeout_s=timeout_s)
-    p = _VALIDATE[scene](params)
+    p = _VALIDATE[scene](params, outdir) if scene in ("cannon", "slow_drag") else _VALIDATE[scene](params)
     if scene == "deposit":
         _after_deposit(p, outdir)
     if scene == "full_flume":

@@ -126,7 +126,8 @@ def test_cannon_feed_exclusion_is_the_same_flow(cannon, tmp_path):
     assert plan["n_chunks"] > 10 and len(walls) == 4 and all(" active wall/gran" in l for l in walls)
     assert "neigh_modify    include active" in deck and "fix feed all setforce" in deck
     off = tmp_path / "off"
-    scenes.run_scene("cannon", scenes.merge(CANNON, {"sample": par["sample"],
+    # params.yaml names the sample from its run folder
+    scenes.run_scene("cannon", scenes.merge(CANNON, {"sample": str(out / par["sample"]),
                                                      "cannon": {"feed_exclusion": False}}), off, np=NP)
     assert "include active" not in (off / "in.deck").read_text()
     a, b = force(out), force(off)

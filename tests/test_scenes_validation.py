@@ -253,3 +253,27 @@ def test_full_flume_lid_after_the_cut_and_in_a_resumed_deck(tmp_path):
     plain = scenes.render_scene("full_flume", scenes.merge(small, {"reservoir": {"lid": False}}),
                                 tmp_path / "p").read_text()
     assert "lid" not in plain and not (tmp_path / "p" / "meshes" / "lid.stl").exists()
+
+
+@pytest.mark.parametrize("scene, over", [
+    ("cannon", {"flume": {"width": 0.10}, "cannon": {"feed_length": 0.2, "h_i": 0.03}}),
+    ("slow_drag", {"mould": {"length": 0.12, "width": 0.10}}),
+])
+def test_deck_and_its_hash_do_not_depend_on_where_the_checkout_is(tmp_path, scene, over):
+    """The same parameters in two checkouts (same layout, different places)
+    give the same deck and deck_sha256; params.yaml names the sample from the
+    run folder, and that path, read from the run folder, is the sample."""
+    decks, hashes = [], []
+    for where in ("checkout_a", "deeper/checkout_b"):
+        root = tmp_path / where
+        sample = _lattice_sample((root / "results" / "samples" / "s").mkdir(parents=True) or
+                                 root / "results" / "samples" / "s" / "sample.data")
+        run = root / "results" / "runs" / "r1"
+        deck = scenes.render_scene(scene, scenes.merge(over, {"sample": str(sample)}), run)
+        decks.append(deck.read_text())
+        par = yaml.safe_load((run / "params.yaml").read_text())
+        hashes.append(par["deck_sha256"])
+        assert par["sample"] == "../../samples/s/sample.data"
+        assert (run / par["sample"]).resolve() == sample.resolve()
+        assert str(tmp_path) not in decks[-1]
+    assert decks[0] == decks[1] and hashes[0] == hashes[1]

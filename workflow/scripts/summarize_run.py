@@ -25,7 +25,7 @@ from postproc.run import load_params, reduce_run  # noqa: E402
 from postproc.views import side_view, snapshot_near, write_vtk_points  # noqa: E402
 
 
-def imposed_flow(params: dict) -> dict | None:
+def imposed_flow(params: dict, run_dir: Path | None = None) -> dict | None:
     """U (m/s), h (m), Phi of the flow the scene imposes: the cannon's
     injection (V_i, h_i, Phi_i: the study sets Fr through V_i) or the slow
     drag's obstacle speed through the bed (thickness and solid fraction of
@@ -37,12 +37,17 @@ def imposed_flow(params: dict) -> dict | None:
                 "source": "cannon injection (V_i, h_i, Phi_i)"}
     if scene == "slow_drag":
         # the bed is the deposit sample: its description sits next to it
-        desc = Path(params["sample"]).with_name("sample.yaml")
+        # (params.yaml names the sample from the run folder)
+        sample = Path(params["sample"])
+        if not sample.is_absolute() and run_dir is not None:
+            sample = Path(run_dir) / sample
+        desc = sample.with_name("sample.yaml")
         if not desc.exists():
             return None
         bed = yaml.safe_load(desc.read_text())
         return {"U_m_s": float(params["drag"]["speed"]), "h_m": float(bed["thickness"]),
-                "Phi": float(bed["solid_fraction"]), "source": f"slow drag (obstacle speed, bed {desc})"}
+                "Phi": float(bed["solid_fraction"]),
+                "source": f"slow drag (obstacle speed, bed {Path(params['sample']).with_name('sample.yaml')})"}
     return None
 
 
@@ -79,7 +84,7 @@ def main(argv=None) -> int:
     summary = reduce_run(args.run_dir, params)
     # Fr and Cd of the table: of the imposed flow (cannon injection, slow-drag
     # speed; the study's convention) or of the flow measured at D_c
-    flow = imposed_flow(params)
+    flow = imposed_flow(params, args.run_dir)
     if flow is not None:
         summary["imposed"] = imposed_values(summary, params, flow)
     basis = params["postproc"].get("flow_values", "imposed")

@@ -104,7 +104,7 @@ def plot_history(hist: dict, plateau: dict, lags: list[float], lab: pd.DataFrame
         axes[1].axvspan(lo, hi, color=col, alpha=0.06)
     for ax in axes:
         ax.axvspan(plateau["t_start_s"], plateau["t_end_s"], color="k", alpha=0.08)
-    axes[0].set_ylabel("h centre (cm); dashed: lab over the transit window")
+    axes[0].set_ylabel("h centre (cm); dashed: lab")
     axes[1].set_ylabel("solid flux q (cm2/s)")
     axes[1].set_xlabel("t (s); grey: force plateau, tints: transit windows")
     axes[0].legend(fontsize=8)

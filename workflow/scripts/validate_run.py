@@ -405,7 +405,7 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
         summ = {}
     if scene == "cannon" and summ:
         from summarize_run import imposed_flow, imposed_values
-        summ["imposed"] = imposed_values(summ, p, imposed_flow(p))
+        summ["imposed"] = imposed_values(summ, p, imposed_flow(p, a.outdir))
     keep = ("F_palier_N", "F_palier_sem_N", "sigma_mg_N", "plateau", "D_c_m", "h_m", "U_m_s", "Phi",
             "U_wall_m_s", "Fr", "Fr_wall", "Cd", "Cd_wall", "reference_area", "imposed",
             "thickness_vs_D_o", "basal_velocity", "profiles_at_D_c", "n_particle_snapshots", "influence",
