@@ -41,7 +41,9 @@ run: setup
 verify: setup
 	$(PY) workflow/scripts/verify_contact.py --np $(NP)
 
+# pyflakes first: an unused import or name is a defect, found in seconds
 test: setup
+	$(PY) -m pyflakes $$(git ls-files '*.py' 2>/dev/null || find . -name '*.py' -not -path './.venv/*')
 	$(PY) -m pytest tests -q
 
 bench: setup

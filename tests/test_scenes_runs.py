@@ -193,7 +193,7 @@ def test_slow_drag_obstacle_keeps_its_speed(deposit, tmp_path):
     par_d = yaml.safe_load((deposit / "params.yaml").read_text())
     p = {"sample": str(deposit / "sample.data"), "mould": par_d["mould"],
          "drag": {"speed": 0.5, "start_gap": 0.01, "end_gap": 0.03}, "output": {"dump_every_s": 0.05}}
-    res = scenes.run_scene("slow_drag", p, tmp_path, np=NP)
+    scenes.run_scene("slow_drag", p, tmp_path, np=NP)
     par = yaml.safe_load((tmp_path / "params.yaml").read_text())
     f = force(tmp_path)
     t, xf = f["time_s"], f["x_face_m"]

@@ -144,7 +144,6 @@ def read_child(run_dir: str) -> None:
 
 def reduce_child(run_dir: str, max_files: int | None) -> None:
     """Run reduce_run (optionally on the first max_files dumps) and print JSON stats."""
-    import glob
     from postproc import reduce_run
     from postproc.dumpio import find_dump_files
     work = run_dir

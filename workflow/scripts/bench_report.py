@@ -17,7 +17,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_cannon import MODELS, fmt, table_md  # noqa: E402
+from bench_cannon import MODELS, table_md  # noqa: E402
 
 NUM = ("size", "ranks", "grains", "steps", "neigh_builds")
 

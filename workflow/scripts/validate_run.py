@@ -144,7 +144,6 @@ def stability_checks(run_dir: Path, p: dict) -> dict:
     R = float(p["grain"]["mean_radius"])
     # reduce max over no contact gives -1e20: no overlap
     out["max_overlap_grain_grain_over_R"] = float(np.nanmax(np.clip(led["max_overlap_m"], 0, None)) / R)
-    dt = float(p["time_step"])
     snaps = []
     wall = {"base": 0.0, "side_walls": 0.0, "obstacle": 0.0}
     vmax = 0.0
