@@ -136,12 +136,22 @@ def test_report_script(run_dir, tmp_path):
     assert float(cells[6]) == pytest.approx(100 * 11 * R, abs=0.006)     # transit: no tail
     assert cells[9] == f"{(100 * 11 * R - 2.6) / 2.6:+.1%}"
     assert (out / "h.png").stat().st_size > 0
-    # a result reduced with the force window has no lags to use
-    res["summary"]["station_window"]["choice"] = "force"
+    # a result reduced with the force window: no lag, and the report says so
+    res["summary"]["station_window"] = {"choice": "force", "D_o_m": [0.1, 0.3], "lag_s": [0.0, 0.0]}
     (run_dir / "result.json").write_text(json.dumps(res))
-    with pytest.raises(SystemExit, match="station_window: transit"):
-        vfh.main([str(run_dir / "result.json"), "--reference", str(ref), "--csv",
-                  str(out / "h.csv"), "--md", str(out / "h.md"), "--plot", str(out / "h.png")])
+    args = [str(run_dir / "result.json"), "--reference", str(ref), "--csv", str(out / "h.csv"),
+            "--md", str(out / "h.md"), "--plot", str(out / "h.png")]
+    assert vfh.main(args) == 0
+    md = (out / "h.md").read_text()
+    assert "`station_window: force`: no lag" in md
+    row20 = next(line for line in md.splitlines() if line.startswith("| 20 |"))
+    cells = [c.strip() for c in row20.strip("|").split("|")]
+    assert cells[1] == "0.000" and cells[3] == cells[6]
+    # a result reduced before station windows existed: re-reduce it
+    del res["summary"]["station_window"]
+    (run_dir / "result.json").write_text(json.dumps(res))
+    with pytest.raises(SystemExit, match="re-reduce it"):
+        vfh.main(args)
     with pytest.raises(SystemExit, match="--bead 'C'"):
         vfh.main([str(run_dir / "result.json"), "--reference", str(ref), "--bead", "C",
                   "--csv", str(out / "h.csv"), "--md", str(out / "h.md"), "--plot",

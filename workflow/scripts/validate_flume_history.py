@@ -30,10 +30,11 @@ from postproc.history import HISTORY_FIELDS, flow_history, window_stats  # noqa:
 
 
 def station_lags_s(summary: dict, stations_m) -> list[float]:
-    """The result's transit lags (s) at the stations, interpolated on its D_o grid."""
-    sw = summary.get("station_window") or {}
-    if sw.get("choice") != "transit":
-        raise SystemExit("the result was reduced without station_window: transit (no lags); "
+    """The result's station lags (s), interpolated on its D_o grid (zeros for
+    a result reduced with ``station_window: force``)."""
+    sw = summary.get("station_window")
+    if not sw:
+        raise SystemExit("the result has no summary.station_window (reduced before it existed); "
                          "re-reduce it (validate_run.py ... --reduce-only)")
     return [float(np.interp(d, sw["D_o_m"], sw["lag_s"])) for d in stations_m]
 
@@ -141,6 +142,9 @@ def main(argv=None) -> int:
           f"Run `{res.get('run', a.result.parent.name)}` ({res.get('ranks', '?')} ranks), "
           f"deck sha256 `{params.get('deck_sha256', '?')}`; {len(hist['t_s'])} snapshots; "
           f"series in `{a.csv.name}`, plot `{a.plot.name}`.", ""]
+    if summ["station_window"].get("choice") != "transit":
+        md += [f"This result was reduced with `station_window: "
+               f"{summ['station_window'].get('choice')}`: no lag, the two windows coincide.", ""]
     md += summary_table(hist, summ["plateau"], lags, lab)
     a.md.parent.mkdir(parents=True, exist_ok=True)
     a.md.write_text("\n".join(md) + "\n")
