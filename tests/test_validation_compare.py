@@ -241,3 +241,15 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     rows15 = [r["quantity"] for r in validate_table.flume_rows(
         _flume_result(0.15), ref, exp_flow, exp_force, "t", params)]
     assert not [q for q in rows15 if q.endswith("at our D_c")]
+
+
+def test_validation_report_keeps_the_sections_order_and_skips_missing_ones(tmp_path):
+    import validate_report
+    for name in ("b", "a"):
+        (tmp_path / f"{name}.md").write_text(f"## section {name}\n")
+    out = tmp_path / "validation.md"
+    assert validate_report.main([str(out), str(tmp_path / "b.md"), str(tmp_path / "gone.md"),
+                                 str(tmp_path / "a.md")]) == 0
+    text = out.read_text()
+    assert text.startswith("# Validation, speed against error, stability")
+    assert text.index("## section b") < text.index("## section a") and "gone" not in text

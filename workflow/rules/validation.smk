@@ -24,6 +24,12 @@ VREF = VCONF.get("reference", "../shared/reference")
 VFLOCK = f"flock {VLOCK} " if VLOCK else ""
 
 
+# results/validation.md: its sections in this order, those that exist
+VSECTIONS = " ".join(f"{VRES}/{name}.md" for name in (
+    "validation_table", "flume_history", "flume_sensitivity", "speed_vs_error", "stability"))
+VREPORT = f"{PY} workflow/scripts/validate_report.py {VRES}/validation.md {VSECTIONS}"
+
+
 def _vrun_json(name):
     return as_json(VRUNS[name])
 
@@ -150,9 +156,7 @@ rule full_flume_sensitivity:
     shell:
         "{PY} workflow/scripts/validate_flume_sensitivity.py {output.table} --md {output.md} "
         "--base {input.full} --variants {input.variants} && "
-        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md "
-        "{VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "{VREPORT}"
 
 
 def _vresults(group):
@@ -202,8 +206,7 @@ rule validation:
         f"{VRES}/validation.csv",
         f"{VRES}/validation_table.md",
     shell:
-        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "{VREPORT}"
 
 
 rule speed_vs_error:
@@ -211,8 +214,7 @@ rule speed_vs_error:
         f"{VRES}/speed_vs_error.csv",
         f"{VRES}/speed_vs_error.md",
     shell:
-        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "{VREPORT}"
 
 
 rule stability:
@@ -220,8 +222,7 @@ rule stability:
         f"{VRES}/stability.csv",
         f"{VRES}/stability.md",
     shell:
-        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "{VREPORT}"
 
 
 rule flume_history:
@@ -249,5 +250,4 @@ rule full_flume_validation:
         "{PY} workflow/scripts/validate_table.py {VRES}/validation.csv --md {VRES}/validation_table.md "
         "--plot {VRES}/plots/validation_profiles.png --reference {VREF} "
         "--cannon {input.cannon} --flume {input.flume} --flume-full {input.full} && "
-        "{PY} workflow/scripts/validate_report.py {VRES}/validation.md "
-        "$(ls {VRES}/validation_table.md {VRES}/flume_history.md {VRES}/flume_sensitivity.md {VRES}/speed_vs_error.md {VRES}/stability.md 2>/dev/null)"
+        "{VREPORT}"

@@ -15,13 +15,13 @@ def main(argv=None) -> int:
     text = ["# Validation, speed against error, stability", "",
             "Regenerate: `snakemake --cores 2 validation`, `snakemake --cores 2 speed_vs_error`, "
             "`snakemake --cores 2 stability` (config/validation.yaml); the full-size flume: "
-            "`snakemake --cores 2 full_flume_validation`, its variants "
+            "`snakemake --cores 2 full_flume_validation`, its flow through the run "
+            "`snakemake --cores 2 flume_history`, its variants "
             "`snakemake --cores 2 full_flume_sensitivity`.", ""]
-    for p in parts:
-        if p.exists():
-            text.append(p.read_text())
+    found = [p for p in parts if p.exists()]        # in the order given
+    text += [p.read_text() for p in found]
     out.write_text("\n".join(text))
-    print(f"{out}: {len(parts)} sections")
+    print(f"{out}: {len(found)} of {len(parts)} sections")
     return 0
 
 
