@@ -106,7 +106,8 @@ PARTICLE_COLUMNS = ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz",
 
 __all__ = [
     "SCENES", "ParameterError", "default_params", "merge", "cohesive_variant",
-    "validate_deposit", "validate_cannon", "validate_slow_drag", "validate_full_flume", "sample_file",
+    "validate_deposit", "validate_cannon", "validate_slow_drag", "validate_full_flume",
+    "sample_path", "sample_file",
     "render_deposit", "render_cannon", "render_slow_drag", "render_full_flume",
     "render_scene", "run_scene", "read_sample", "write_atoms_data", "describe_sample",
     "place_cannon_sample", "remove_overlaps", "scene_materials", "scene_time_step",
@@ -761,18 +762,22 @@ def feed_exclusion_plan(x_feed_m: float, V_i_m_s: float, dt_s: float, n_steps: i
     return {"chunk_steps": n, "n_chunks": max(1, -(-n_steps // n)), "x_active": x_active}
 
 
-def sample_file(p: dict, run_dir=None) -> Path:
-    """The deposit sample a cannon or slow-drag parameter set names, checked.
+def sample_path(p: dict, run_dir=None) -> Path:
+    """The deposit sample a cannon or slow-drag parameter set names, unchecked.
 
     ``sample`` is absolute, or relative to the run folder ``run_dir`` (as
     params.yaml records it, so a recorded set renders again anywhere); with no
     ``run_dir``, relative to the current directory.
     """
+    path = Path(p["sample"])
+    return Path(run_dir) / path if not path.is_absolute() and run_dir is not None else path
+
+
+def sample_file(p: dict, run_dir=None) -> Path:
+    """:func:`sample_path`, checked: ParameterError if missing or not a file."""
     if not p.get("sample"):
         raise ParameterError("sample: missing value (path to a deposit's sample.data)")
-    path = Path(p["sample"])
-    if not path.is_absolute() and run_dir is not None:
-        path = Path(run_dir) / path
+    path = sample_path(p, run_dir)
     if not path.is_file():
         raise ParameterError(f"sample = {p['sample']!r}: no such file"
                              + (f" (from the run folder {Path(run_dir).name}/)" if run_dir is not None

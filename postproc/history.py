@@ -27,7 +27,6 @@ Stations with no grain give NaN. The dumps are streamed one snapshot at a time.
 from __future__ import annotations
 
 import os
-import warnings
 from typing import Optional, Sequence
 
 import numpy as np
@@ -36,7 +35,7 @@ from .dumpio import find_dump_files, iter_dump
 from .granular import centre_volume, flow_thickness, wall_volume
 from .run import PARTICLE_REQUIRED, RunConfig, load_params
 
-__all__ = ["flow_history", "transit_lags_s", "window_stats", "HISTORY_FIELDS"]
+__all__ = ["flow_history", "window_stats", "HISTORY_FIELDS"]
 
 HISTORY_FIELDS = ("h_centre_m", "h_wall_m", "h_solid_m", "q_m2_s", "u_mean_m_s")
 
@@ -101,30 +100,15 @@ def _field_array(history: dict, field: str) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(len(history["t_s"]), len(history["D_o_m"]))
 
 
-def transit_lags_s(history: dict, t_start_s: float, t_end_s: float) -> list[float]:
-    """Time (s) the flow takes from each station to the face: D_o / <u_mean>.
-
-    <u_mean> is the station's mean grain velocity over ``[t_start_s, t_end_s]``
-    (the force plateau). NaN where the station saw no grain then.
-    """
-    t = np.asarray(history["t_s"], dtype=float)
-    sel = (t >= t_start_s - 1e-9) & (t <= t_end_s + 1e-9)
-    u = _field_array(history, "u_mean_m_s")[sel]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        u_mean = np.nanmean(u, axis=0) if u.size else np.full(len(history["D_o_m"]), np.nan)
-    return [float(d / v) if np.isfinite(v) and v > 0 else float("nan")
-            for d, v in zip(history["D_o_m"], u_mean)]
-
-
 def window_stats(history: dict, t_start_s: float, t_end_s: float,
                  lags_s: Optional[Sequence[float]] = None) -> dict:
     """Mean, spread and drift of each field over a window, per station.
 
     The window is ``[t_start_s - lag, t_end_s - lag]`` at each station, with
     ``lags_s`` per station (0 when None: the same window everywhere; the
-    :func:`transit_lags_s` give each station the plateau of the flow that
-    reaches the face during the force plateau). Returns ``{field: {"mean",
+    lags a reduction records in ``station_window``, from
+    :func:`granular.transit_lag_s`, give each station the plateau of the flow
+    that reaches the face during the force plateau). Returns ``{field: {"mean",
     "sd", "slope_per_s", "n"}}`` (lists over the stations; slope: least-squares
     drift of the field through its window, unit of the field per second).
     """

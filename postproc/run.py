@@ -61,8 +61,8 @@ over the snapshots of the force plateau window, moved earlier at each D_o by
 the flow's transit time from there to the face (``station_window``): the
 flow that loads the obstacle during its plateau passed D_o that much earlier,
 and an upstream station would otherwise average the reservoir's tail into its
-steady phase. The dead zone and contacts, at the face, use the window itself. The force is
-``direction * fx`` (the X component of the total force on the obstacle, taken
+steady phase. The dead zone and contacts, at the face, use the window itself.
+The force is ``direction * fx`` (the X component of the total force on the obstacle, taken
 positive in the flow direction).
 """
 

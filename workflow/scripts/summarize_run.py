@@ -17,6 +17,7 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
+from decks.scenes import sample_path  # noqa: E402
 from postproc.dimensionless import drag_coefficient, froude, reference_area  # noqa: E402
 from postproc.dumpio import read_force_series  # noqa: E402
 from postproc.forces import moving_average_centered  # noqa: E402
@@ -38,10 +39,7 @@ def imposed_flow(params: dict, run_dir: Path | None = None) -> dict | None:
     if scene == "slow_drag":
         # the bed is the deposit sample: its description sits next to it
         # (params.yaml names the sample from the run folder)
-        sample = Path(params["sample"])
-        if not sample.is_absolute() and run_dir is not None:
-            sample = Path(run_dir) / sample
-        desc = sample.with_name("sample.yaml")
+        desc = sample_path(params, run_dir).with_name("sample.yaml")
         if not desc.exists():
             return None
         bed = yaml.safe_load(desc.read_text())

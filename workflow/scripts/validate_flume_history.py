@@ -49,6 +49,11 @@ def history_rows(hist: dict) -> list[dict]:
     return rows
 
 
+def lab_thickness_cm(lab: pd.DataFrame, D_o_m: float) -> float:
+    """The lab's h_palier (cm) at the station D_o (m) of experiments_flow.csv."""
+    return float(lab.loc[np.isclose(lab["D_o_cm"], 100 * D_o_m), "h_palier_cm"].iloc[0])
+
+
 def rel(a, b):
     return (a - b) / b if np.isfinite(a) and b else float("nan")
 
@@ -69,7 +74,7 @@ def summary_table(hist: dict, plateau: dict, lags: list[float], lab: pd.DataFram
         "|" + "---|" * 17,
     ]
     for k, d in enumerate(hist["D_o_m"]):
-        h_lab = float(lab.loc[np.isclose(lab["D_o_cm"], 100 * d), "h_palier_cm"].iloc[0])
+        h_lab = lab_thickness_cm(lab, d)
         hf, ht = wf["h_centre_m"], wt["h_centre_m"]
         qf, qt = wf["q_m2_s"], wt["q_m2_s"]
         lines.append(
@@ -98,7 +103,7 @@ def plot_history(hist: dict, plateau: dict, lags: list[float], lab: pd.DataFrame
         h = np.array([np.nan if r[k] is None else r[k] for r in hist["h_centre_m"]])
         q = np.array([np.nan if r[k] is None else r[k] for r in hist["q_m2_s"]])
         axes[0].plot(t, 100 * h, "o-", ms=3, color=col, label=f"D_o = {100 * d:g} cm")
-        h_lab = float(lab.loc[np.isclose(lab["D_o_cm"], 100 * d), "h_palier_cm"].iloc[0])
+        h_lab = lab_thickness_cm(lab, d)
         lo, hi = plateau["t_start_s"] - lags[k], plateau["t_end_s"] - lags[k]
         axes[0].hlines(h_lab, lo, hi, colors=col, linestyles="--")
         axes[1].plot(t, 1e4 * q, "o-", ms=3, color=col)
