@@ -109,9 +109,14 @@ full_flume:
     height_at_gate: 0.05
     # lid: the reservoir closed by a PVC plate through the tops of its end walls
     # (10 cm at the upper end, 5 cm at the gate: a 15 L box "filled to capacity"),
-    # put in r_max above the cut fill after the excess removal and kept during the
-    # flow; false = open reservoir (the fill's surface free once the gate opens)
+    # put in after the excess removal and kept during the flow; false = open
+    # reservoir (the fill's surface free once the gate opens)
     lid: true
+    # which grains the box keeps after the fill: "grain_top" those whose whole
+    # volume is under its top (centres r_max below; the lid on the top): the
+    # study's 15 L and 5 cm gate; "grain_centre" those whose centre is under it,
+    # the lid r_max above (a box 2.5 mm taller, 15.5 L, gate 5.25 cm: the earlier default)
+    cut: grain_top
   fill:
     mass_target: 22.0              # kg (information: the fill is the reservoir volume after excess removal)
     fill_factor: 1.8               # lattice column height / reservoir height (lattice Phi ~0.42)

@@ -65,10 +65,10 @@ Choices where the reference is silent (also in each template's header):
 - Full flume: the reservoir is the upper ``reservoir.length`` of the flume,
   ending at the gate at x = flume.length - flow_zone_length; the fill is
   deposited (lattice up to fill_factor x the reservoir height, 1 m/s toward the
-  base, flume gravity) until at rest, then grains above the plane through
-  (x_upper, height_upper) and (x_gate, height_at_gate) are removed, with
-  ``reservoir.lid`` a PVC lid is put r_max above that plane (kept during the
-  flow), the gate fix is deleted and the clock reset (t = 0 at the gate
+  base, flume gravity) until at rest, then the grains not wholly under the
+  plane through (x_upper, height_upper) and (x_gate, height_at_gate) are
+  removed (centres above the plane moved r_max down; ``reservoir.cut``), with
+  ``reservoir.lid`` a PVC lid is put on that plane (kept during the flow), the gate fix is deleted and the clock reset (t = 0 at the gate
   opening).
 - Output files: ``force.csv``, ``dump/particles.<step>.txt`` (one file per
   snapshot, columns id type radius x y z vx vy vz omegax omegay omegaz
@@ -97,6 +97,8 @@ from .timestep import critical_time_step
 
 DEFAULTS_FILE = Path(__file__).resolve().parent / "defaults.yaml"
 SCENES = ("deposit", "cannon", "slow_drag", "full_flume")
+#: reservoir.cut of the full flume: which grains of the fill the reservoir's top plane keeps
+RESERVOIR_CUTS = ("grain_top", "grain_centre")
 TYPES = ("grain", "wall", "obstacle")
 #: Columns of ``dump/contacts.*.txt`` (compute pair/gran/local id force history delta).
 CONTACT_COLUMNS = ["id1", "id2", "periodic", "fx", "fy", "fz", "delta_c", "state",
@@ -972,6 +974,9 @@ def validate_full_flume(params: dict) -> dict:
         raise ParameterError(f"fill.from_data = {src!r}: no such file (a fill.data of a full-flume run)")
     if not isinstance(p["reservoir"]["lid"], bool):
         raise ParameterError(f"reservoir.lid = {p['reservoir']['lid']!r}: must be true or false")
+    if p["reservoir"].get("cut", "grain_top") not in RESERVOIR_CUTS:
+        raise ParameterError(f"reservoir.cut = {p['reservoir'].get('cut')!r}: must be one of "
+                             f"{', '.join(RESERVOIR_CUTS)}")
     gate = p.setdefault("gate", {})
     if gate.get("opening", "instant") not in ("instant", "lift"):
         raise ParameterError(f"gate.opening = {gate.get('opening')!r}: must be 'instant' or 'lift'")
@@ -1024,9 +1029,15 @@ def render_full_flume(params: dict, outdir) -> Path:
     gate_h = float(pts[:, 1].max() + 2 * rmax)
     meshes.write_stl(outdir / "meshes" / "gate.stl", meshes.gate(xg, W, gate_h))
     lid = res["lid"]
+    # reservoir.cut: "grain_top" keeps the grains whose whole volume is under the
+    # reservoir's top plane (centres r_max below it), so the box is the study's
+    # 15 L and its gate 5 cm; "grain_centre" keeps centres under the plane and
+    # puts the lid r_max above it (a box 2.5 mm taller: the earlier default)
+    cut_depth = rmax if res.get("cut", "grain_top") == "grain_top" else 0.0
     if lid:
-        # r_max above the cut plane: the grains at rest under it touch it only once they move
-        meshes.write_stl(outdir / "meshes" / "lid.stl", meshes.reservoir_lid(xu, hu, xg, hg, W, offset=rmax))
+        # on the plane of the grains' tops: the grains at rest under it touch it only once they move
+        meshes.write_stl(outdir / "meshes" / "lid.stl",
+                         meshes.reservoir_lid(xu, hu, xg, hg, W, offset=rmax - cut_depth))
     box = [[xu - 0.01, Lf + 0.01], [-0.01, max(float(p["flow"]["roi_height"]), gate_h + 0.01)],
            [-0.005, W + 0.005]]
     v0 = float(p["fill"]["initial_speed"])
@@ -1046,7 +1057,8 @@ def render_full_flume(params: dict, outdir) -> Path:
     d.update({
         "box": box, "gvec": _gravity_vector(p), "obst": ob, "width": W, "x_upper": xu,
         "fill_gvec": [0.0, -1.0, 0.0] if p["fill"].get("gravity", "normal") == "normal" else _gravity_vector(p),
-        "x_gate": xg, "excess_point": [xu, hu, 0.0], "excess_normal": nvec.tolist(),
+        "x_gate": xg, "excess_point": (np.array([xu, hu, 0.0]) - cut_depth * nvec).tolist(),
+        "excess_normal": nvec.tolist(),
         "check_every": _steps(float(p["rest"]["check_every_s"]), dt),
         "min_checks": int(math.ceil(float(p["rest"]["min_time"]) / float(p["rest"]["check_every_s"]))),
         "max_checks": int(math.ceil(float(p["rest"]["max_time"]) / float(p["rest"]["check_every_s"]))),

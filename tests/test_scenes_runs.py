@@ -259,7 +259,9 @@ def test_full_flume_reduced(tmp_path):
     run2 = tmp_path / "lift"
     scenes.run_scene("full_flume", lift, run2, np=NP)
     deck = (run2 / "in.deck").read_text()
-    assert "rest_loop" not in deck and "write_data" not in deck and not (run2 / "init.data").exists()
+    # no fill; the cut again (it removes nothing from a fill cut the same way) before the opening
+    assert "label rest_loop" not in deck and not (run2 / "init.data").exists()
+    assert deck.index("delete_atoms region excess") < deck.index("unfix gate\n")
     assert deck.index("move/mesh mesh gate") < deck.index("\nrestart ")   # no restart with the gate up
     par2 = yaml.safe_load((run2 / "params.yaml").read_text())
     assert len(par2["derived"]["fill_from_sha256"]) == 64

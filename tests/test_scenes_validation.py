@@ -228,31 +228,62 @@ def test_full_flume_gate_and_fill_source_errors(tmp_path):
     assert "move/mesh" not in deck and "unfix gate" in deck
 
 
-def test_full_flume_lid_after_the_cut_and_in_a_resumed_deck(tmp_path):
-    """reservoir.lid: a mesh r_max above the cut plane, joined to the walls only
-    after the excess removal (a lid during the fill would press the lattice),
-    kept after the opening and in a deck resumed from a restart."""
-    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05}}
+def _plane_distance(points, res):
+    """Signed distance (m) of points above the reservoir's top plane."""
+    n = np.array([-(res["height_at_gate"] - res["height_upper"]) / (res["x_gate"] - res["x_upper"]), 1.0, 0.0])
+    n /= np.linalg.norm(n)
+    return (np.asarray(points).reshape(-1, 3) - [res["x_upper"], res["height_upper"], 0.0]) @ n, n
+
+
+def _excess_plane_point(deck):
+    line = next(ln for ln in deck.splitlines() if ln.startswith("region excess plane"))
+    return np.array([float(v) for v in line.split()[3:6]])
+
+
+@pytest.mark.parametrize("cut, lid_above_top, cut_below_top", [
+    ("grain_top", 0.0, 1.0),        # the default: the study's box, whole grains under its top
+    ("grain_centre", 1.0, 0.0),     # the earlier default: centres under the top, lid r_max above
+])
+def test_full_flume_lid_after_the_cut_and_in_a_resumed_deck(tmp_path, cut, lid_above_top, cut_below_top):
+    """reservoir.lid: a mesh joined to the walls only after the excess removal
+    (a lid during the fill would press the lattice), kept after the opening
+    and in a deck resumed from a restart.  reservoir.cut: with "grain_top" the
+    cut keeps centres r_max under the reservoir's top and the lid lies on the
+    top (the 15 L box); with "grain_centre" the cut is the top and the lid r_max
+    above it.  A fill read back (fill.from_data) is cut again the same way."""
+    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05, "cut": cut}}
     deck = scenes.render_scene("full_flume", small, tmp_path / "l").read_text()    # lid: the default
     assert deck.index("delete_atoms region excess") < deck.index("fix lid all mesh/surface")
     assert deck.index("meshes gate lid obst") < deck.index("unfix gate\n") < deck.index("meshes lid obst")
     par = yaml.safe_load((tmp_path / "l" / "params.yaml").read_text())
     res, rmax = par["reservoir"], par["grain"]["mean_radius"] * (1 + par["grain"]["radius_spread"])
+    assert res["cut"] == cut
     tris = meshes.read_stl_triangles(tmp_path / "l" / "meshes" / "lid.stl")
-    # every vertex r_max above the plane through (x_upper, h_upper) and (x_gate, h_gate)
-    n = np.array([-(res["height_at_gate"] - res["height_upper"]) / (res["x_gate"] - res["x_upper"]), 1.0, 0.0])
-    n /= np.linalg.norm(n)
-    dist = (tris.reshape(-1, 3) - [res["x_upper"], res["height_upper"], 0.0]) @ n
-    assert np.allclose(dist, rmax, rtol=0, atol=1e-6)      # STL vertices: float32
-    assert tris[:, :, 0].min() == pytest.approx(res["x_upper"] + rmax * n[0], abs=1e-6)
+    dist, n = _plane_distance(tris, res)
+    assert np.allclose(dist, lid_above_top * rmax, rtol=0, atol=1e-6)      # STL vertices: float32
+    assert tris[:, :, 0].min() == pytest.approx(res["x_upper"] + lid_above_top * rmax * n[0], abs=1e-6)
     assert tris[:, :, 2].max() == pytest.approx(0.20, abs=1e-6)
+    cut_dist, _ = _plane_distance(_excess_plane_point(deck), res)
+    assert cut_dist[0] == pytest.approx(-cut_below_top * rmax, abs=1e-9)
+    # the same reservoir from a fill on disk: no fill, but the same cut before the opening
+    (tmp_path / "fill.data").write_text("placeholder\n")
+    again = scenes.render_scene("full_flume", scenes.merge(small, {"fill": {"from_data": str(tmp_path / "fill.data")}}),
+                                tmp_path / "f").read_text()
+    assert "rest_loop" not in again and again.index("delete_atoms region excess") < again.index("unfix gate\n")
+    assert np.allclose(_excess_plane_point(again), _excess_plane_point(deck))
     resumed = scenes.render_scene("full_flume", scenes.merge(small, {"resume_from": "restart/flow.a.restart"}),
                                   tmp_path / "r").read_text()
     assert "fix lid all mesh/surface" in resumed and "meshes lid obst" in resumed and "gate.stl" not in resumed
+    assert "delete_atoms" not in resumed
     # an open reservoir: no lid mesh, no lid in any wall
     plain = scenes.render_scene("full_flume", scenes.merge(small, {"reservoir": {"lid": False}}),
                                 tmp_path / "p").read_text()
     assert "lid" not in plain and not (tmp_path / "p" / "meshes" / "lid.stl").exists()
+
+
+def test_full_flume_reservoir_cut_is_checked(tmp_path):
+    with pytest.raises(ParameterError, match="reservoir.cut = 'centre': must be one of grain_top, grain_centre"):
+        scenes.validate_full_flume({"reservoir": {"cut": "centre"}})
 
 
 @pytest.mark.parametrize("scene, over", [
