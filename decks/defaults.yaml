@@ -127,6 +127,9 @@ full_flume:
     # all along, as the lab, but a 1 m reservoir then slides onto its gate and
     # pours over it (the deck stops with an error when the fill loses grains)
     gravity: normal
+    # grain-grain friction (deg) of the deposit only, the pair's restored after the
+    # excess removal (a denser fill: the study's 22 kg in 15 L); null = the pair's
+    friction_deg: null
     # a fill.data written by an earlier run with the same reservoir: the flow starts
     # from it, the fill is skipped (contact history is not in a data file: it starts
     # from zero at the opening); null = fill here

@@ -91,8 +91,7 @@ def material_lines(m: Materials, time_step_factor: float | None = None, check: b
         f"{_fmt(m.per_type[t]['nu'] for t in m.types)}",
         f"fix m_e all property/global coefficientRestitution peratomtypepair {n} "
         f"{_fmt(m.matrix('e_n'))}",
-        f"fix m_mu all property/global coefficientFriction peratomtypepair {n} "
-        f"{_fmt(m.matrix('friction_deg', transform=lambda d: math.tan(math.radians(d))))}",
+        friction_line(m),
     ]
     if any(v != 0 for v in m.matrix("alpha_c", 0.0)):
         lines.append(f"fix m_alpha all property/global adhesionRatio peratomtypepair {n} "
@@ -101,6 +100,14 @@ def material_lines(m: Materials, time_step_factor: float | None = None, check: b
         lines.append(f"fix m_dt all property/global criticalTimeStepFactor scalar "
                      f"{time_step_factor:.6g}")
     return "\n".join(lines)
+
+
+def friction_line(m: Materials) -> str:
+    """The ``fix m_mu`` line (tan of each pair's friction angle).  Given again
+    with other values in a deck, it changes the friction from the next run on
+    (the contact laws read their properties at each run's set-up)."""
+    return (f"fix m_mu all property/global coefficientFriction peratomtypepair {len(m.types)} "
+            f"{_fmt(m.matrix('friction_deg', transform=lambda d: math.tan(math.radians(d))))}")
 
 
 def builtin_hooke_lines(n_types: int, youngs_Pa: float = 9.6519e7, poisson: float = 0.25,

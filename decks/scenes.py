@@ -90,7 +90,7 @@ import numpy as np
 import yaml
 
 import meshes
-from .materials import Materials, ParameterError, material_lines
+from .materials import Materials, ParameterError, friction_line, material_lines
 from .render import render_deck, deck_hash
 from .run import LiggghtsError, run_deck
 from .timestep import critical_time_step
@@ -967,6 +967,8 @@ def validate_full_flume(params: dict) -> dict:
     _num(p, "fill.fill_factor", 1.0, 3.0)
     _num(p, "fill.lattice_gap", 0.02, 1.0)
     _num(p, "fill.initial_speed", 0.0)
+    if p["fill"].get("friction_deg") is not None:
+        _num(p, "fill.friction_deg", 0.0, 90.0, hi_open=True)
     if p["fill"].get("gravity", "normal") not in ("normal", "inclined"):
         raise ParameterError(f"fill.gravity = {p['fill'].get('gravity')!r}: must be 'normal' or 'inclined'")
     src = p["fill"].get("from_data")
@@ -1067,6 +1069,17 @@ def render_full_flume(params: dict, outdir) -> Path:
     })
     gate = p["gate"]
     d["fill_from"] = bool(fill_from)
+    # fill.friction_deg: the grain-grain friction of the deposit only (a denser
+    # fill), the pair's own restored before the opening
+    mu_fill = p["fill"].get("friction_deg")
+    d["fill_friction"] = d["flow_friction"] = None
+    if mu_fill is not None and not fill_from:
+        m = scene_materials(p)
+        d["flow_friction"] = friction_line(m)
+        m.per_pair = {k: dict(v) for k, v in m.per_pair.items()}
+        for key in ("grain-grain",):
+            m.per_pair[key]["friction_deg"] = float(mu_fill)
+        d["fill_friction"] = friction_line(m)
     d["lid"] = ["lid"] if lid else []
     if gate.get("opening") == "lift":
         d["gate_lift_steps"] = _steps(float(gate["lift_height"]) / float(gate["lift_speed"]), dt)

@@ -4,6 +4,8 @@ rigid-body mechanics of one sphere on a plane:
 
 - launched at v0 without spin on a level base, it slips with deceleration
   mu g until v = 5/7 v0 (rolling), at t = 2 v0 / (7 mu g);
+- the friction given again mid-run (``fix m_mu`` redefined, as the full
+  flume's fill.friction_deg does) applies from the next run on;
 - on the 43 deg flume base it rolls without slipping (mu >= 2/7 tan 43 deg),
   accelerating at 5/7 g sin 43 deg: the base friction does no work on it.
 """
@@ -21,7 +23,7 @@ MU_GRAIN = math.tan(math.radians(30.0))
 MU_OBST = math.tan(math.radians(18.0))
 
 
-def _deck(gvec, v0, steps, every=100):
+def _deck(gvec, v0, steps, every=100, then=""):
     mu = [MU_GRAIN, MU_WALL, MU_OBST, MU_WALL, 0, 0, MU_OBST, 0, 0]
     return f"""units si
 atom_style sphere
@@ -52,7 +54,7 @@ variable vx equal vx[1]
 variable wz equal omegaz[1]
 fix out all print {every} "${{t}} ${{vx}} ${{wz}}" file slide.txt screen no title "t vx wz"
 run {steps}
-"""
+{then}"""
 
 
 def _series(tmp_path, gvec, v0, steps):
@@ -83,3 +85,28 @@ def test_rolls_without_slip_down_the_43_degree_base(tmp_path):
     acc = np.polyfit(t[late], vx[late], 1)[0]
     assert acc == pytest.approx(5 / 7 * G * math.sin(a), rel=0.01)
     assert -wz[late] * R == pytest.approx(vx[late], rel=0.01)
+
+
+def test_friction_given_again_applies_from_the_next_run(tmp_path):
+    """decks.materials.friction_line redefined between two runs (the full
+    flume's deposit friction, then the flow's): the slip deceleration changes
+    from mu_1 g to mu_2 g at the second run."""
+    from decks.materials import Materials, friction_line
+    mu2 = math.tan(math.radians(5.0))
+    m = Materials(types=["grain", "wall", "obstacle"],
+                  per_type={t: {"E_n": 1e7, "nu": 0.2} for t in ("grain", "wall", "obstacle")},
+                  per_pair={"grain-grain": {"e_n": 0.5, "friction_deg": 30.0},
+                            "grain-wall": {"e_n": 0.5, "friction_deg": 5.0},
+                            "grain-obstacle": {"e_n": 0.5, "friction_deg": 18.0},
+                            "wall-wall": {"e_n": 0.5, "friction_deg": 0.0},
+                            "obstacle-obstacle": {"e_n": 0.5, "friction_deg": 0.0},
+                            "wall-obstacle": {"e_n": 0.5, "friction_deg": 0.0}})
+    v0, n1 = 1.0, 2000                               # 0.019 s at mu_1, then mu_2 (both slipping)
+    run_deck(_deck((0.0, -1.0), v0, n1, every=20, then=friction_line(m) + "\nrun 3000\n"), tmp_path)
+    t, vx = np.loadtxt(tmp_path / "slide.txt", skiprows=1, usecols=(0, 1)).T
+    t1 = n1 * 9.679287374e-06
+    first = (t > 0.005) & (t < t1 - 1e-4)
+    second = t > t1 + 1e-3
+    assert vx[second].min() > 5 / 7 * v0 * 1.01                  # still slipping
+    assert -np.polyfit(t[first], vx[first], 1)[0] == pytest.approx(MU_WALL * G, rel=0.01)
+    assert -np.polyfit(t[second], vx[second], 1)[0] == pytest.approx(mu2 * G, rel=0.02)

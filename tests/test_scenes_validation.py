@@ -1,4 +1,6 @@
 """Parameter validation and rendering of the scene decks (no LIGGGHTS run)."""
+import math
+
 import numpy as np
 import pytest
 import yaml
@@ -279,6 +281,32 @@ def test_full_flume_lid_after_the_cut_and_in_a_resumed_deck(tmp_path, cut, lid_a
     plain = scenes.render_scene("full_flume", scenes.merge(small, {"reservoir": {"lid": False}}),
                                 tmp_path / "p").read_text()
     assert "lid" not in plain and not (tmp_path / "p" / "meshes" / "lid.stl").exists()
+
+
+def test_full_flume_fill_friction_only_during_the_deposit(tmp_path):
+    """fill.friction_deg: the grain-grain friction of the deposit (before the
+    rest loop), the pair's own given back after the excess removal and before
+    the gate opens; absent by default and in a deck that reads its fill."""
+    small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05}}
+    with pytest.raises(ParameterError, match="fill.friction_deg"):
+        scenes.validate_full_flume(scenes.merge(small, {"fill": {"friction_deg": 90.0}}))
+    deck = scenes.render_scene("full_flume", scenes.merge(small, {"fill": {"friction_deg": 5.0}}),
+                               tmp_path / "f").read_text()
+    mu = [ln for ln in deck.splitlines() if ln.startswith("fix m_mu ")]
+    assert len(mu) == 3
+    gg = [float(ln.split()[7]) for ln in mu]              # the grain-grain entry (type 1-1)
+    assert gg == pytest.approx([math.tan(math.radians(30.0)), math.tan(math.radians(5.0)),
+                                math.tan(math.radians(30.0))])
+    assert [ln.split()[8:] for ln in mu] == [mu[0].split()[8:]] * 3   # the other pairs unchanged
+    i_fill, i_flow = deck.index(mu[1]), deck.rindex(mu[2])
+    assert i_fill < deck.index("label rest_loop") < deck.index("delete_atoms region excess") < i_flow \
+        < deck.index("unfix gate\n")
+    plain = scenes.render_scene("full_flume", small, tmp_path / "p").read_text()
+    assert plain.count("fix m_mu ") == 1
+    (tmp_path / "fill.data").write_text("placeholder\n")
+    again = scenes.render_scene("full_flume", scenes.merge(small, {"fill": {
+        "friction_deg": 5.0, "from_data": str(tmp_path / "fill.data")}}), tmp_path / "a").read_text()
+    assert again.count("fix m_mu ") == 1
 
 
 def test_full_flume_reservoir_cut_is_checked(tmp_path):
