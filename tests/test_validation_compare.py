@@ -169,6 +169,30 @@ def test_flume_sensitivity_rows():
     assert m[("thickness at D_o = 10 cm", "m")] == 0.034
 
 
+def test_flume_variant_that_differs_from_its_base_beyond_its_change_is_flagged():
+    """A variant run before its base was redone: a default it took (here
+    reservoir.cut, absent from its params) and the fill it started from are not
+    the base's; its own change (the gate) and per-run entries are not flagged."""
+    import validate_flume_sensitivity as vfs
+    base_p = {"reservoir": {"lid": True, "cut": "grain_top"}, "gate": {"opening": "instant"},
+              "rest": {"min_time": 0.4}, "derived": {"n_grains_initial": 10}, "deck_sha256": "a",
+              "fill": {"from_data": None, "initial_speed": 1.0}}
+    base_over = {"rest": {"min_time": 0.4}}
+    var_over = {"rest": {"min_time": 0.4}, "gate": {"opening": "lift"}, "fill": {"from_data": "f/fill.data"}}
+    same = {**base_p, "gate": {"opening": "lift"}, "deck_sha256": "b",
+            "fill": {"from_data": "f/fill.data", "initial_speed": 1.0},
+            "derived": {"n_grains_initial": None, "fill_from_sha256": "s1"}}
+    assert vfs.differs_from_base(base_p, "s1", same, var_over, base_over) == []
+    old = {**same, "reservoir": {"lid": True}, "derived": {"fill_from_sha256": "s0"}}
+    got = vfs.differs_from_base(base_p, "s1", old, var_over, base_over)
+    assert got[0] == "reservoir.cut: base grain_top, variant (absent)"
+    assert "another fill" in got[1] and len(got) == 2
+    base = {"run": "flume_full", "status": "ok", "summary": {"F_palier_N": 20.0}}
+    rows = vfs.sensitivity_rows(base, [{**base, "run": "v", "spec": {"overrides": var_over}}], 2500.0, 0.2,
+                                {"v": got})
+    assert "NOT a one-change comparison" in rows[0]["note"] and "reservoir.cut" in rows[0]["note"]
+
+
 def test_section_mass_flux_of_a_uniform_slab():
     """Grains on a lattice (spacing a, Phi = (4/3 pi r^3) / a^3) moving at U:
     the flux across a plane is rho Phi U times the section, whatever the slab

@@ -10,6 +10,7 @@ Rows: variant, quantity, unit, base (the full run), variant value, rel_diff.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import sys
 from pathlib import Path
@@ -56,7 +57,47 @@ def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
     }
 
 
-def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m: float) -> list[dict]:
+#: params.yaml entries a variant does not have to share with the base
+_OWN = ("derived", "deck_sha256", "time_step_info", "fill.from_data")
+
+
+def _flat(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flat(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def differs_from_base(base_params: dict, base_fill_sha256: str | None, variant_params: dict,
+                      overrides: dict, base_overrides: dict) -> list[str]:
+    """What a variant's params.yaml changes beyond what its ``overrides``
+    change from the ``base_overrides`` (its spec's and the base's), and
+    whether it started from the base's fill: a variant run before the base was
+    redone (its fill, or a default it took, being another) is not a one-change
+    comparison.  Returns readable differences, [] when there are none."""
+    bo = _flat(base_overrides)
+    mine = {k for k, x in _flat(overrides).items() if bo.get(k, "(absent)") != x}
+    b, v = _flat(base_params), _flat(variant_params)
+    out = []
+    for key in sorted(set(b) | set(v)):
+        if key in mine or key.startswith(_OWN):
+            continue
+        if b.get(key, "(absent)") != v.get(key, "(absent)"):
+            out.append(f"{key}: base {b.get(key, '(absent)')}, variant {v.get(key, '(absent)')}")
+    src = (variant_params.get("derived") or {}).get("fill_from_sha256")
+    if base_fill_sha256 and src and src != base_fill_sha256:
+        out.append("started from another fill than the base's (fill.data sha256 differs)")
+    return out
+
+
+def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m: float,
+                     mismatch: dict | None = None) -> list[dict]:
+    """Rows of each variant against the base; ``mismatch[run]``: its
+    :func:`differs_from_base` list, written into the note when not empty."""
     mb = flume_measures(base, rho_kg_m3, width_m)
     rows = []
     for v in variants:
@@ -70,6 +111,9 @@ def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m
         fill = {k: x for k, x in (over.pop("fill", None) or {}).items() if k != "from_data"}  # all share it
         changed = {k: x for k, x in over.items() if x != base_over.get(k)}
         what = json.dumps({**changed, **({"fill": fill} if fill else {})}, sort_keys=True)
+        also = (mismatch or {}).get(name) or []
+        if also:
+            what += "; NOT a one-change comparison, it also differs from the base in: " + "; ".join(also)
         for (q, unit), val in flume_measures(v, rho_kg_m3, width_m).items():
             rows.append({"variant": name, **compare_row(q, mb[(q, unit)], val, None, "the full-size run",
                                                         what, unit)})
@@ -102,7 +146,17 @@ def main(argv=None) -> int:
     base = json.loads(a.base.read_text())
     variants = [json.loads(p.read_text()) for p in a.variants]
     p = yaml.safe_load((a.base.parent / "params.yaml").read_text())      # the base run's own values
-    df = pd.DataFrame(sensitivity_rows(base, variants, float(p["grain"]["density"]), float(p["flume"]["width"])))
+    fill = a.base.parent / "fill.data"
+    fill_sha = hashlib.sha256(fill.read_bytes()).hexdigest() if fill.is_file() else None
+    mismatch = {}
+    for path, v in zip(a.variants, variants):
+        vp = path.parent / "params.yaml"
+        if vp.is_file():
+            mismatch[v.get("run", "?")] = differs_from_base(
+                p, fill_sha, yaml.safe_load(vp.read_text()), (v.get("spec") or {}).get("overrides", {}),
+                (base.get("spec") or {}).get("overrides", {}))
+    df = pd.DataFrame(sensitivity_rows(base, variants, float(p["grain"]["density"]), float(p["flume"]["width"]),
+                                       mismatch))
     a.out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(a.out, index=False)
     a.md.write_text(md(df))
