@@ -120,11 +120,13 @@ def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m
     return rows
 
 
-def md(df: pd.DataFrame) -> str:
+def md(df: pd.DataFrame, base_label: str = "") -> str:
     lines = ["## Full-size flume: sensitivity of the discharge", "",
              "Each variant starts from the full-size run's fill (`fill.from_data`) and changes one "
              "thing; rel. diff against the full-size run. Departures that test a cause, not tuned values.", "",
              ]
+    if base_label:
+        lines += [f"Base: {base_label}.", ""]
     for name, what in df.groupby("variant", sort=False)["note"].first().items():
         lines.append(f"- `{name}`: `{what}`")
     lines += ["", "| variant | quantity | full-size run | variant | rel. diff |", "|---|---|---|---|---|"]
@@ -159,7 +161,7 @@ def main(argv=None) -> int:
                                        mismatch))
     a.out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(a.out, index=False)
-    a.md.write_text(md(df))
+    a.md.write_text(md(df, f"`{a.base}`, deck sha256 `{p.get('deck_sha256', '?')}`"))
     print(df[["variant", "quantity", "reference", "ours", "rel_diff"]].to_string())
     return 0
 
