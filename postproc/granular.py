@@ -459,7 +459,9 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
       still within ``stall_tol`` (0.5 %) of u_max; the next one starts the
       drop. The tolerance keeps a flat, slightly noisy stall from moving D_c
       upstream to wherever its noise peaks. On our full-size flume it gives
-      14 cm, inside the study's diffuse band of 12-16 cm (its D_c: 15 cm).
+      12 cm (14 cm with the box 2.5 mm taller), inside the study's diffuse
+      band of 12-16 cm (its D_c: 15 cm); on a stall this flat the 2 cm step
+      turns on a few tenths of a per cent of velocity.
     * ``"drop"``: the first grid distance, walking from D_peak toward the
       obstacle, where u_b has dropped by at least ``drop_frac`` (5 %) below
       u_max: where the obstacle's effect is already measurable, nearer the
