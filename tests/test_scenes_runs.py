@@ -296,6 +296,24 @@ def test_full_flume_reduced(tmp_path):
         assert gap.max() < 0.05 * par2["grain"]["mean_radius"], t   # under the lid, overlaps small
 
 
+def test_full_flume_deposit_friction_packs_the_fill_denser(tmp_path):
+    """fill.friction_deg: a frictionless deposit packs the same lattice denser
+    than the study's 30 deg (nearer random close packing: 0.59 against 0.53
+    over this 15 x 20 x 5 cm box, walls included), and the flow then runs with
+    the pair's friction again (the deck gives it back before the opening)."""
+    p = {"reservoir": {"length": 0.15, "height_upper": 0.05, "height_at_gate": 0.05},
+         "rest": {"min_time": 0.1}, "flow": {"duration": 0.002},
+         "output": {"dump_every_s": 0.0, "restart_every_s": 0.0}}
+    phi = {}
+    for mu in (None, 0.0):
+        run = tmp_path / f"mu_{mu}"
+        scenes.run_scene("full_flume", scenes.merge(p, {"fill": {"friction_deg": mu}}), run, np=NP)
+        phi[mu] = yaml.safe_load((run / "fill.yaml").read_text())["solid_fraction"]
+    assert phi[0.0] > phi[None] + 0.03, phi
+    deck = (tmp_path / "mu_0.0" / "in.deck").read_text()
+    assert deck.rindex("fix m_mu ") < deck.index("unfix gate\n")
+
+
 def test_interrupted_cannon_resumes_from_restart(deposit, tmp_path):
     """A cannon run killed mid-flow continues from its restart files: the
     force series is complete (times increasing, same rows as an uninterrupted
