@@ -336,3 +336,4 @@ def test_deck_and_its_hash_do_not_depend_on_where_the_checkout_is(tmp_path, scen
         assert (run / par["sample"]).resolve() == sample.resolve()
         assert str(tmp_path) not in decks[-1]
     assert decks[0] == decks[1] and hashes[0] == hashes[1]
+

@@ -277,3 +277,17 @@ def test_validation_report_keeps_the_sections_order_and_skips_missing_ones(tmp_p
     text = out.read_text()
     assert text.startswith("# Validation, speed against error, stability")
     assert text.index("## section b") < text.index("## section a") and "gone" not in text
+
+
+def test_fill_packing_runs_are_fill_only_with_the_deposit_friction(tmp_path):
+    """workflow/scripts/fill_packing.py: a valid full-flume parameter set whose
+    deck deposits with the given friction and stops just after the opening."""
+    import fill_packing
+    from decks import scenes
+    p = fill_packing.fill_params(0.30, 0.065, 0.05, 5.0)
+    v = scenes.validate_full_flume(p)
+    assert v["reservoir"]["volume"] == pytest.approx(0.30 * 0.20 * 0.0575)
+    deck = scenes.render_scene("full_flume", p, tmp_path / "f").read_text()
+    assert "label rest_loop" in deck and f"{math.tan(math.radians(5.0)):.10g}" in deck
+    par = yaml.safe_load((tmp_path / "f" / "params.yaml").read_text())
+    assert par["derived"]["n_steps_flow"] <= 60                    # 0.5 ms of flow
