@@ -68,8 +68,8 @@ Choices where the reference is silent (also in each template's header):
   base, flume gravity) until at rest, then the grains not wholly under the
   plane through (x_upper, height_upper) and (x_gate, height_at_gate) are
   removed (centres above the plane moved r_max down; ``reservoir.cut``), with
-  ``reservoir.lid`` a PVC lid is put on that plane (kept during the flow), the gate fix is deleted and the clock reset (t = 0 at the gate
-  opening).
+  ``reservoir.lid`` a PVC lid is put on that plane (kept during the flow),
+  the gate fix is deleted and the clock reset (t = 0 at the gate opening).
 - Output files: ``force.csv``, ``dump/particles.<step>.txt`` (one file per
   snapshot, columns id type radius x y z vx vy vz omegax omegay omegaz
   c_ncontact, 10 digits), ``dump/contacts.<step>.txt`` when asked (dump local,
@@ -1077,8 +1077,7 @@ def render_full_flume(params: dict, outdir) -> Path:
         m = scene_materials(p)
         d["flow_friction"] = friction_line(m)
         m.per_pair = {k: dict(v) for k, v in m.per_pair.items()}
-        for key in ("grain-grain",):
-            m.per_pair[key]["friction_deg"] = float(mu_fill)
+        m.per_pair["grain-grain"]["friction_deg"] = float(mu_fill)
         d["fill_friction"] = friction_line(m)
     d["lid"] = ["lid"] if lid else []
     if gate.get("opening") == "lift":
