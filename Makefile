@@ -21,11 +21,17 @@ apt:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $(APT_PACKAGES); \
 	fi
 
-venv: $(VENV)/.installed
+# A venv is not relocatable (pyvenv.cfg and its scripts' shebangs name its
+# path): the stamp records where it was made, and one made in another place
+# (a copied or moved checkout) is made again here.
+venv:
+	@if [ -e $(VENV) ] && [ "$$(cat $(VENV)/.installed 2>/dev/null)" != "$(VENV)" ]; then \
+	  echo "make venv: $(VENV) was not made here (or not finished); making it again"; rm -rf $(VENV); fi
+	@$(MAKE) -s --no-print-directory $(VENV)/.installed
 $(VENV)/.installed: requirements.txt
 	@[ -x $(PY) ] || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
-	touch $@
+	echo "$(VENV)" > $@
 
 plugin: apt
 	$(MAKE) -s -C contact_models BUILD=$(ROOT)/build
