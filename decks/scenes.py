@@ -976,8 +976,8 @@ def validate_full_flume(params: dict) -> dict:
         raise ParameterError(f"fill.from_data = {src!r}: no such file (a fill.data of a full-flume run)")
     if not isinstance(p["reservoir"]["lid"], bool):
         raise ParameterError(f"reservoir.lid = {p['reservoir']['lid']!r}: must be true or false")
-    if p["reservoir"].get("cut", "grain_top") not in RESERVOIR_CUTS:
-        raise ParameterError(f"reservoir.cut = {p['reservoir'].get('cut')!r}: must be one of "
+    if p["reservoir"]["cut"] not in RESERVOIR_CUTS:
+        raise ParameterError(f"reservoir.cut = {p['reservoir']['cut']!r}: must be one of "
                              f"{', '.join(RESERVOIR_CUTS)}")
     gate = p.setdefault("gate", {})
     if gate.get("opening", "instant") not in ("instant", "lift"):
@@ -1035,7 +1035,7 @@ def render_full_flume(params: dict, outdir) -> Path:
     # reservoir's top plane (centres r_max below it), so the box is the study's
     # 15 L and its gate 5 cm; "grain_centre" keeps centres under the plane and
     # puts the lid r_max above it (a box 2.5 mm taller: the earlier default)
-    cut_depth = rmax if res.get("cut", "grain_top") == "grain_top" else 0.0
+    cut_depth = rmax if res["cut"] == "grain_top" else 0.0
     if lid:
         # on the plane of the grains' tops: the grains at rest under it touch it only once they move
         meshes.write_stl(outdir / "meshes" / "lid.stl",
@@ -1076,8 +1076,7 @@ def render_full_flume(params: dict, outdir) -> Path:
     if mu_fill is not None and not fill_from:
         m = scene_materials(p)
         d["flow_friction"] = friction_line(m)
-        m.per_pair = {k: dict(v) for k, v in m.per_pair.items()}
-        m.per_pair["grain-grain"]["friction_deg"] = float(mu_fill)
+        m.per_pair["grain-grain"]["friction_deg"] = float(mu_fill)     # m is this deck's own copy
         d["fill_friction"] = friction_line(m)
     d["lid"] = ["lid"] if lid else []
     if gate.get("opening") == "lift":

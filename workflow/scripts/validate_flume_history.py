@@ -26,6 +26,7 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from csvout import write_rows  # noqa: E402
+from postproc.compare import rel_diff  # noqa: E402
 from postproc.history import HISTORY_FIELDS, flow_history, window_stats  # noqa: E402
 
 
@@ -54,10 +55,6 @@ def lab_thickness_cm(lab: pd.DataFrame, D_o_m: float) -> float:
     return float(lab.loc[np.isclose(lab["D_o_cm"], 100 * D_o_m), "h_palier_cm"].iloc[0])
 
 
-def rel(a, b):
-    return (a - b) / b if np.isfinite(a) and b else float("nan")
-
-
 def summary_table(hist: dict, plateau: dict, lags: list[float], lab: pd.DataFrame) -> list[str]:
     t0, t1 = plateau["t_start_s"], plateau["t_end_s"]
     wf = window_stats(hist, t0, t1)
@@ -79,9 +76,9 @@ def summary_table(hist: dict, plateau: dict, lags: list[float], lab: pd.DataFram
         qf, qt = wf["q_m2_s"], wt["q_m2_s"]
         lines.append(
             f"| {100 * d:g} | {lags[k]:.3f} | {h_lab:.2f} | {100 * hf['mean'][k]:.2f} | "
-            f"{100 * hf['sd'][k]:.2f} | {rel(100 * hf['mean'][k], h_lab):+.1%} | "
+            f"{100 * hf['sd'][k]:.2f} | {rel_diff(100 * hf['mean'][k], h_lab):+.1%} | "
             f"{100 * ht['mean'][k]:.2f} | {100 * ht['sd'][k]:.2f} | "
-            f"{100 * ht['slope_per_s'][k]:+.2f} | {rel(100 * ht['mean'][k], h_lab):+.1%} | "
+            f"{100 * ht['slope_per_s'][k]:+.2f} | {rel_diff(100 * ht['mean'][k], h_lab):+.1%} | "
             f"{100 * wt['h_wall_m']['mean'][k]:.2f} | {100 * wt['h_solid_m']['mean'][k]:.2f} | "
             f"{1e4 * qf['mean'][k]:.0f} | {1e4 * qf['sd'][k]:.0f} | {1e4 * qt['mean'][k]:.0f} | "
             f"{1e4 * qt['sd'][k]:.0f} | {1e4 * qt['slope_per_s'][k]:+.0f} |")
