@@ -59,6 +59,10 @@ full_flume:
     # the reservoir open (no lid): scenes.md gives the reservoir's heights and
     # capacity, not whether it is closed; the default closes it (README)
     open_reservoir: {reservoir: {lid: false}}
+    # the study's 22 kg in its 15 L box: a deposit at 30 deg packs 20.7 kg (Phi 0.55);
+    # fill_packing.py (reduced box, Phi 0.542 / 0.565 / 0.579 at 30 / 10 / 5 deg, the
+    # full box 1.7 % denser) puts Phi 0.587 near 6 deg; the flow's friction stays 30 deg
+    fill_22kg: {fill: {friction_deg: 6.0}}
 
 # 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
 # Phi 0.5, D_tir 15 cm, r44) in a 10 cm channel; each knob varied alone.
