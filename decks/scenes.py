@@ -972,6 +972,9 @@ def validate_full_flume(params: dict) -> dict:
     if p["fill"].get("gravity", "normal") not in ("normal", "inclined"):
         raise ParameterError(f"fill.gravity = {p['fill'].get('gravity')!r}: must be 'normal' or 'inclined'")
     src = p["fill"].get("from_data")
+    if src is not None and p["fill"].get("friction_deg") is not None:
+        raise ParameterError(f"fill.friction_deg = {p['fill']['friction_deg']:g}: a deposit's friction, "
+                             f"but fill.from_data reads a fill and deposits none (set one of them to null)")
     if src is not None and not Path(src).is_file():
         raise ParameterError(f"fill.from_data = {src!r}: no such file (a fill.data of a full-flume run)")
     if not isinstance(p["reservoir"]["lid"], bool):

@@ -303,10 +303,11 @@ def test_full_flume_fill_friction_only_during_the_deposit(tmp_path):
         < deck.index("unfix gate\n")
     plain = scenes.render_scene("full_flume", small, tmp_path / "p").read_text()
     assert plain.count("fix m_mu ") == 1
+    # a fill read back deposits nothing: a deposit friction with it is refused, not dropped
     (tmp_path / "fill.data").write_text("placeholder\n")
-    again = scenes.render_scene("full_flume", scenes.merge(small, {"fill": {
-        "friction_deg": 5.0, "from_data": str(tmp_path / "fill.data")}}), tmp_path / "a").read_text()
-    assert again.count("fix m_mu ") == 1
+    with pytest.raises(ParameterError, match=r"fill.friction_deg = 5: .* fill.from_data reads a fill"):
+        scenes.validate_full_flume(scenes.merge(small, {"fill": {
+            "friction_deg": 5.0, "from_data": str(tmp_path / "fill.data")}}))
 
 
 def test_full_flume_reservoir_cut_is_checked(tmp_path):

@@ -140,6 +140,22 @@ def test_validation_config_expands():
     gl = runs["flume_full_gate_lift_025"]
     assert gl["group"] == "flume_sensitivity" and gl["overrides"]["gate"]["opening"] == "lift"
     assert gl["overrides"]["rest"] == runs["flume_full"]["overrides"]["rest"]
+    # a variant that changes the deposit fills anew; the others start from the base's fill
+    assert runs["flume_full_fill_22kg"]["own_fill"] is True
+    assert not any(runs[f"flume_full_{v}"]["own_fill"] for v in ("gate_lift_025", "wall_friction_30",
+                                                                  "open_reservoir"))
+
+
+def test_changes_the_fill():
+    ch = validate_specs.changes_the_fill
+    base = {"rest": {"min_time": 0.4}, "output": {"dump_every_s": 0.05}}
+    assert ch({"fill": {"friction_deg": 6.0}}, base)
+    assert ch({"reservoir": {"height_upper": 0.12}}, base)
+    assert ch({"rest": {"min_time": 0.5}}, base)
+    assert not ch({"rest": {"min_time": 0.4}}, base)            # the base's own value
+    assert not ch({"reservoir": {"lid": False, "cut": "grain_centre"}}, base)   # applied to any fill
+    assert not ch({"fill": {"from_data": "f/fill.data"}}, base)
+    assert not ch({"materials": {"pairs": {"grain-wall": {"friction_deg": 30.0}}}}, base)
 
 
 def test_flume_sensitivity_rows():

@@ -121,8 +121,10 @@ rule vrun_flume_full:
 
 
 def _vflume_variant_json(w):
-    # the variant starts from the full-size run's fill
+    # the variant starts from the full-size run's fill, unless it changes the fill
     spec = dict(VRUNS[f"flume_full_{w.variant}"])
+    if spec["own_fill"]:
+        return as_json(spec)
     spec["overrides"] = {**spec["overrides"],
                          "fill": {**spec["overrides"].get("fill", {}),
                                   "from_data": f"{VWORK}/runs/flume_full/fill.data"}}
@@ -131,7 +133,8 @@ def _vflume_variant_json(w):
 
 rule vrun_flume_variant:
     input:
-        f"{VWORK}/runs/flume_full/result.json",
+        # the base's fill, unless the variant deposits its own
+        lambda w: [] if VRUNS[f"flume_full_{w.variant}"]["own_fill"] else [f"{VWORK}/runs/flume_full/result.json"],
     output:
         f"{VWORK}/runs/flume_full_{{variant}}/result.json",
     params:

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Variants of the full-size flume (config full_flume.sensitivity, each
-started from the full run's fill) against the full run itself: how much the
+started from the full run's fill unless it changes the fill) against the full run itself: how much the
 discharge and the obstacle force depend on what each variant changes.
 
     validate_flume_sensitivity.py OUT.csv --md OUT.md --base FULL.json --variants V.json...
@@ -41,7 +41,9 @@ def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
         cm = f"{100 * float(D):g}"
         stations[(f"thickness at D_o = {cm} cm", "m")] = v.get("h_m")
         stations[(f"wall velocity at D_o = {cm} cm", "m/s")] = v.get("U_wall_m_s")
+    fill = res.get("fill") or {}
     return {
+        ("fill mass after the excess removal", "kg"): fill.get("mass"),
         ("F_palier", "N"): s.get("F_palier_N"),
         ("peak of the smoothed force", "N"): hg.get("peak_N"),
         ("force duration (>= 10 % of the peak)", "s"): hg.get("duration_s"),
@@ -108,7 +110,7 @@ def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m
             continue
         over = dict((v.get("spec") or {}).get("overrides", {}))
         base_over = (base.get("spec") or {}).get("overrides", {})
-        fill = {k: x for k, x in (over.pop("fill", None) or {}).items() if k != "from_data"}  # all share it
+        fill = {k: x for k, x in (over.pop("fill", None) or {}).items() if k != "from_data"}  # set by the rule
         changed = {k: x for k, x in over.items() if x != base_over.get(k)}
         what = json.dumps({**changed, **({"fill": fill} if fill else {})}, sort_keys=True)
         also = (mismatch or {}).get(name) or []
@@ -122,8 +124,9 @@ def sensitivity_rows(base: dict, variants: list[dict], rho_kg_m3: float, width_m
 
 def md(df: pd.DataFrame, base_label: str = "") -> str:
     lines = ["## Full-size flume: sensitivity of the discharge", "",
-             "Each variant starts from the full-size run's fill (`fill.from_data`) and changes one "
-             "thing; rel. diff against the full-size run. Departures that test a cause, not tuned values.", "",
+             "Each variant changes one thing and starts from the full-size run's fill "
+             "(`fill.from_data`), except a variant that changes the fill itself: it deposits its own. "
+             "Rel. diff against the full-size run. Departures that test a cause, not tuned values.", "",
              ]
     if base_label:
         lines += [f"Base: {base_label}.", ""]

@@ -5,7 +5,8 @@ Every run is ``{"group", "scene", "sample", "overrides", ...}``:
 
 - group ``cannon``: the cannon with the validation inputs, one per obstacle;
 - group ``flume``: the full flume, ``reduced`` and ``full``; group ``flume_sensitivity``:
-  variants of the full one (``full_flume.sensitivity``), started from its fill;
+  variants of the full one (``full_flume.sensitivity``), started from its fill
+  unless ``own_fill`` (the variant changes what the deposit reads: :func:`changes_the_fill`);
 - group ``sve``: speed against error, ``knob`` and ``value`` (one knob varied
   around ``speed_vs_error.base``), ``is_reference`` for the knob's most
   faithful value;
@@ -22,6 +23,28 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 from decks.scenes import merge as deep_merge  # noqa: E402,F401  (the scenes' own merge)
+
+
+#: the full flume's parameters read before the gate opens: a variant changing one
+#: deposits its own fill.  The lid and the cut are applied to any fill (a fill read
+#: back is cut again), the materials are the flow's (the base's fill is reused:
+#: its contact history restarts at the opening anyway).
+FILL_KEYS = ("fill.", "rest.", "reservoir.length", "reservoir.height_upper",
+             "reservoir.height_at_gate", "flume.")
+
+
+def changes_the_fill(overrides: dict, base_overrides: dict) -> bool:
+    """Whether ``overrides`` sets a :data:`FILL_KEYS` parameter to another
+    value than ``base_overrides`` (``fill.from_data`` excepted)."""
+    def flat(d, pre=""):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                yield from flat(v, f"{pre}{k}.")
+            else:
+                yield f"{pre}{k}", v
+    base = dict(flat(base_overrides))
+    return any(k.startswith(FILL_KEYS) and k != "fill.from_data" and base.get(k, "(absent)") != v
+               for k, v in flat(overrides))
 
 
 def set_key(d: dict, dotted: str, value) -> dict:
@@ -67,11 +90,14 @@ def expand(vc: dict) -> tuple[dict, dict]:
                                             "variant": variant, "overrides": dict(ff[variant] or {}),
                                             "D_o_list": list(ff.get("D_o_experiments", [])),
                                             "expect": "ok"}
-        # variants of the full-size run, each started from its fill (fill.from_data, set by the rule)
+        # variants of the full-size run, each started from its fill (fill.from_data, set by
+        # the rule) unless it changes the fill
         for name, ov in (ff.get("sensitivity") or {}).items():
+            full = dict(ff.get("full") or {})
             runs[f"flume_full_{name}"] = {"group": "flume_sensitivity", "scene": "full_flume", "sample": None,
                                           "variant": f"full_{name}",
-                                          "overrides": deep_merge(dict(ff.get("full") or {}), ov or {}),
+                                          "own_fill": changes_the_fill(ov or {}, full),
+                                          "overrides": deep_merge(full, ov or {}),
                                           "D_o_list": list(ff.get("D_o_experiments", [])),
                                           "expect": "ok"}
     sv = vc.get("speed_vs_error")
