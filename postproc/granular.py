@@ -44,6 +44,7 @@ __all__ = [
     "influence_length",
     "check_influence_rule",
     "D_C_RULES",
+    "parabola_vertex",
     "dead_zone_volume",
     "dead_zone_length",
     "pick_instants",
@@ -468,7 +469,11 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
       strong-influence zone (below 10 cm in the study).
 
     The value is a grid point (so the measurement volumes at D_c are those of
-    the grid). NaN entries (empty volumes) are ignored. Both candidates are
+    the grid). ``D_peak_subgrid_m``, information only, is where the maximum
+    lies between grid points (:func:`parabola_vertex` through it and its two
+    neighbours; NaN at the grid's ends): on a profile with a distinct peak it
+    tells how far the stall's end sits from the maximum; on a flat stall it is
+    as unstable as the maximum itself, hence no rule of its own. NaN entries (empty volumes) are ignored. Both candidates are
     returned (``D_stall_m``, ``D_drop_m``); D_c is the one ``rule`` names.
     Each is NaN when u_b never leaves the stall (never drops by ``stall_tol``
     or ``drop_frac`` before the grid's end at the obstacle): then the grid
@@ -476,7 +481,8 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
 
     Returns
     -------
-    dict: D_c_m, rule, D_peak_m, u_max_m_s, D_stall_m, stall_tol, D_drop_m, drop_frac
+    dict: D_c_m, rule, D_peak_m, D_peak_subgrid_m, u_max_m_s, D_stall_m, stall_tol,
+    D_drop_m, drop_frac
     """
     check_influence_rule(rule, drop_frac, stall_tol)
     D = np.asarray(D_o, dtype=float)
@@ -484,7 +490,7 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
     order = np.argsort(D)
     D, u = D[order], u[order]
     ok = np.isfinite(u)
-    out = {"D_c_m": float("nan"), "rule": rule, "D_peak_m": float("nan"),
+    out = {"D_c_m": float("nan"), "rule": rule, "D_peak_m": float("nan"), "D_peak_subgrid_m": float("nan"),
            "u_max_m_s": float("nan"), "D_stall_m": float("nan"), "stall_tol": stall_tol,
            "D_drop_m": float("nan"), "drop_frac": drop_frac}
     if not ok.any():
@@ -504,11 +510,29 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
         if ok[k] and u[k] <= (1.0 - drop_frac) * umax:
             D_drop = float(D[k])
             break
-    out.update(D_peak_m=float(D[ipk]), u_max_m_s=umax,
+    nb = (ipk - 1, ipk + 1)
+    D_vertex = (parabola_vertex(D[[ipk - 1, ipk, ipk + 1]], u[[ipk - 1, ipk, ipk + 1]])
+                if nb[0] >= 0 and nb[1] < D.size and ok[list(nb)].all() else float("nan"))
+    out.update(D_peak_m=float(D[ipk]), u_max_m_s=umax, D_peak_subgrid_m=D_vertex,
                D_stall_m=float(D[i_stall]) if dropped else float("nan"),
                D_drop_m=D_drop)
     out["D_c_m"] = out["D_stall_m"] if rule == "stall" else D_drop
     return out
+
+
+def parabola_vertex(x: Sequence[float], y: Sequence[float]) -> float:
+    """Abscissa of the extremum of the parabola through three points (any
+    spacing, x in any unit); NaN when they are collinear or the parabola
+    opens upward (no maximum). Clipped to the points' span."""
+    (x0, x1, x2), (y0, y1, y2) = np.asarray(x, float), np.asarray(y, float)
+    den = (x0 - x1) * (x0 - x2) * (x1 - x2)
+    if den == 0.0:
+        return float("nan")
+    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den
+    b = (x2 ** 2 * (y0 - y1) + x1 ** 2 * (y2 - y0) + x0 ** 2 * (y1 - y2)) / den
+    if not a < 0.0:
+        return float("nan")
+    return float(np.clip(-b / (2.0 * a), min(x0, x2), max(x0, x2)))
 
 
 def check_influence_rule(rule: str, drop_frac: float, stall_tol: float) -> None:

@@ -1,5 +1,7 @@
 """Grain-state reductions on states with known answers (lattices, shear flows)."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -7,7 +9,7 @@ from postproc.granular import (PhiAccumulator, Volume, basal_velocity_vs_distanc
                                transit_lag_s,
                                coordination_from_counts, coordination_number, dead_zone_length,
                                dead_zone_volume, depth_average, flow_thickness, influence_length,
-                               mean_over_depth, pick_instants, solid_fraction_profile,
+                               mean_over_depth, parabola_vertex, pick_instants, solid_fraction_profile,
                                velocity_profile, wall_volume)
 from postproc.synth import cubic_lattice
 
@@ -167,6 +169,36 @@ def test_influence_length_stall_on_a_flat_noisy_plateau():
         peaks.add(res["D_peak_m"])
         assert res["D_c_m"] == pytest.approx(0.14)
     assert len(peaks) > 3                           # the maximum itself is not a stable D_c
+
+
+def test_parabola_vertex_is_exact_on_a_parabola_and_refuses_a_minimum():
+    assert parabola_vertex([0.10, 0.13, 0.14], [-(x - 0.123) ** 2 for x in (0.10, 0.13, 0.14)]) \
+        == pytest.approx(0.123)
+    assert math.isnan(parabola_vertex([0.1, 0.2, 0.3], [1.0, 2.0, 3.0]))      # collinear
+    assert math.isnan(parabola_vertex([0.1, 0.2, 0.3], [1.0, 0.0, 1.0]))      # a minimum
+
+
+def test_influence_length_subgrid_peak_follows_the_maximum_between_grid_points():
+    """A profile shaped as the full flume's (a ramp over 2 cm toward the
+    obstacle, deceleration of 1.5 m/s per m upstream, curvature at the
+    maximum 75 m/s per m^2, as measured): wherever the maximum lies in a 2 cm
+    cell, with 0.1 % noise, the vertex finds it to 0.5 cm (its bias on this
+    asymmetric peak is 0.3 cm), the grid maximum to no better than 1 cm."""
+    grid = np.round(np.arange(0.02, 0.501, 0.02), 10)
+    fine = np.linspace(0.02, 0.5, 48001)
+    rng = np.random.default_rng(3)
+    err_vertex, err_grid = [], []
+    for D1 in np.linspace(0.04, 0.06, 11):          # moves the maximum across a cell
+        def u(D):
+            return 3.2 * (1.0 - np.exp(-(D - D1) / 0.02)) - 1.5 * (D - D1)
+        D_true = fine[np.argmax(u(fine))]
+        res = influence_length(grid, u(grid) * (1 + 1e-3 * rng.uniform(-1, 1, grid.size)))
+        err_vertex.append(abs(res["D_peak_subgrid_m"] - D_true))
+        err_grid.append(abs(res["D_peak_m"] - D_true))
+    assert max(err_vertex) < 0.005 and max(err_grid) > 0.009
+    assert max(err_vertex) < 0.5 * max(err_grid)
+    # no neighbour on one side: no vertex
+    assert math.isnan(influence_length(grid[:5], np.arange(5.0))["D_peak_subgrid_m"])
 
 
 def test_influence_length_rejects_bad_rule_parameters():

@@ -277,6 +277,12 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     assert dc["rel_diff"] == pytest.approx(0.2) and dc["pass"] is False and "14 cm" in dc["note"]
     assert rows["full flume (t): U at our D_c"]["pass"] is True
     assert rows["full flume (t): D_c"]["note"] == "ours: auto (stall): test"
+    assert not [q for q in rows if "basal-velocity maximum" in q]      # not in this result
+    res = _flume_result(0.12)
+    res["summary"]["influence"]["D_peak_subgrid_m"] = 0.137
+    vx = {r["quantity"]: r for r in validate_table.flume_rows(res, ref, exp_flow, exp_force, "t", params)}[
+        "full flume (t): basal-velocity maximum vs the study's D_c"]
+    assert vx["rel_diff"] == pytest.approx(0.137 / 0.15 - 1) and vx["pass"] is None
     # D_c = 15 cm: the rows at 15 cm are the rows at D_c; no duplicates
     rows15 = [r["quantity"] for r in validate_table.flume_rows(
         _flume_result(0.15), ref, exp_flow, exp_force, "t", params)]

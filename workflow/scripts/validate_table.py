@@ -115,6 +115,13 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
     rows.append(compare_row(f"full flume ({label}): D_c", ffs["influence_length_D_c"]["value"], s.get("D_c_m"),
                             0.10, "full_flume_simulation.influence_length_D_c",
                             "ours: " + (s.get("influence") or {}).get("source", "?"), "m"))
+    D_vertex = (s.get("influence") or {}).get("D_peak_subgrid_m")
+    if D_vertex is not None:
+        rows.append(compare_row(f"full flume ({label}): basal-velocity maximum vs the study's D_c",
+                                ffs["influence_length_D_c"]["value"], D_vertex, None,
+                                "full_flume_simulation.influence_length_D_c",
+                                "information: the vertex of a parabola through the grid maximum and "
+                                "its neighbours (D_c is chosen by eye in the study)", "m"))
     # values at the study's D_c = 15 cm (so that they compare like for like)
     a15 = (res.get("at_D_o") or {}).get("0.15") or {}
     src = a15 if a15 else s
