@@ -63,6 +63,9 @@ full_flume:
     # fill_packing.py (reduced box, Phi 0.542 / 0.565 / 0.579 at 30 / 10 / 5 deg, the
     # full box 1.7 % denser) puts Phi 0.587 near 6 deg; the flow's friction stays 30 deg
     fill_22kg: {fill: {friction_deg: 6.0}}
+  # variants that reach one of the study's inputs by a departure: the validation
+  # table lists them after the untuned full-size run (when they have been run)
+  departures: [fill_22kg]
 
 # 2. Speed against error: a reduced cannon (reference set V_i 3, h_i 4 cm,
 # Phi 0.5, D_tir 15 cm, r44) in a 10 cm channel; each knob varied alone.

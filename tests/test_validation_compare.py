@@ -146,6 +146,23 @@ def test_validation_config_expands():
                                                                   "open_reservoir"))
 
 
+def test_a_departure_must_be_a_sensitivity_variant():
+    vc = {"full_flume": {"full": {}, "sensitivity": {"a": {"fill": {"friction_deg": 6.0}}},
+                         "departures": ["a", "b"]}}
+    with pytest.raises(KeyError, match=r"full_flume.departures = \['b'\]: not variants"):
+        validate_specs.expand(vc)
+    vc["full_flume"]["departures"] = ["a"]
+    assert validate_specs.expand(vc)[1]["flume_full_a"]["own_fill"] is True
+
+
+def test_departure_rows_are_labelled_with_what_they_change():
+    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+    import validate_table
+    res = {"run": "flume_full_fill_22kg",
+           "spec": {"overrides": {"fill": {"friction_deg": 6.0, "from_data": None}, "rest": {}}}}
+    assert validate_table.departure_label(res) == "full size, fill_22kg, departure: fill.friction_deg 6.0"
+
+
 def test_changes_the_fill():
     ch = validate_specs.changes_the_fill
     base = {"rest": {"min_time": 0.4}, "output": {"dump_every_s": 0.05}}

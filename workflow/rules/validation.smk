@@ -176,9 +176,13 @@ rule validation_table:
         plot=f"{VRES}/plots/validation_profiles.png",
     params:
         full=f"{VWORK}/runs/flume_full/result.json",
+        # long runs, so params (used when there), not inputs
+        departures=[f"{VWORK}/runs/flume_full_{v}/result.json"
+                    for v in (VCONF.get("full_flume") or {}).get("departures", [])],
     shell:
         "{PY} workflow/scripts/validate_table.py {output.table} --md {output.md} --plot {output.plot} "
-        "--reference {VREF} --cannon {input.cannon} --flume {input.flume} --flume-full {params.full}"
+        "--reference {VREF} --cannon {input.cannon} --flume {input.flume} --flume-full {params.full} "
+        "--flume-departures {params.departures}"
 
 
 rule speed_vs_error_table:

@@ -90,6 +90,10 @@ def expand(vc: dict) -> tuple[dict, dict]:
                                             "variant": variant, "overrides": dict(ff[variant] or {}),
                                             "D_o_list": list(ff.get("D_o_experiments", [])),
                                             "expect": "ok"}
+        unknown = sorted(set(ff.get("departures") or []) - set(ff.get("sensitivity") or {}))
+        if unknown:
+            raise KeyError(f"full_flume.departures = {unknown}: not variants of full_flume.sensitivity "
+                           f"({sorted(ff.get('sensitivity') or {})})")
         # variants of the full-size run, each started from its fill (fill.from_data, set by
         # the rule) unless it changes the fill
         for name, ov in (ff.get("sensitivity") or {}).items():

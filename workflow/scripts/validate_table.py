@@ -241,9 +241,20 @@ def wall_time_text(res: dict) -> str:
     return f"{fmt(res.get('wall_time_s'), 3)} s wall"
 
 
+def departure_label(res: dict) -> str:
+    """The row label of a full-size variant: its name and what it changes."""
+    over = dict((res.get("spec") or {}).get("overrides") or {})
+    name = str(res.get("run", "variant")).removeprefix("flume_full_")
+    fill = {k: v for k, v in (over.get("fill") or {}).items() if k != "from_data"}
+    what = ", ".join(f"fill.{k} {v}" for k, v in sorted(fill.items()))
+    return f"full size, {name}, departure{': ' + what if what else ''}"
+
+
 def md(df: pd.DataFrame, runs: dict) -> str:
     lines = ["## Validation against the reference study and the experiments", "",
-             "Untuned: the study's parameters (parameters.yaml), nothing adjusted to a target. "
+             "Untuned: the study's parameters (parameters.yaml), nothing adjusted to a target, "
+             "except the rows labelled *departure*: a documented change of one parameter, to "
+             "reach one of the study's inputs, listed after the untuned figure. "
              "rel. diff = (ours - reference) / reference; tolerance = the issue's target or the "
              "study's own experiment-vs-simulation agreement; '–' = none given.", "",
              "| quantity | reference | ours | rel. diff | tolerance | pass | note |",
@@ -274,6 +285,9 @@ def main(argv=None) -> int:
     ap.add_argument("--cannon", nargs="*", default=[])
     ap.add_argument("--flume")
     ap.add_argument("--flume-full")
+    # full-size variants that depart from the study's parameters to reach one of its
+    # inputs (config full_flume.departures): their rows follow the untuned ones
+    ap.add_argument("--flume-departures", nargs="*", default=[])
     a = ap.parse_args(argv)
     ref = yaml.safe_load((a.reference / "numerical_results.yaml").read_text())
     params = yaml.safe_load((a.reference / "parameters.yaml").read_text())
@@ -287,6 +301,12 @@ def main(argv=None) -> int:
         rows += flume_rows(full, ref, exp_flow, exp_force, "full size", params)
     rows += flume_rows(red, ref, exp_flow, exp_force, "reduced", params)
     rows += deviation_rows(red, full)
+    departures = {}
+    for path in a.flume_departures:
+        dep = load(path)
+        if dep:
+            departures[dep.get("run", Path(path).parent.name)] = dep
+            rows += flume_rows(dep, ref, exp_flow, exp_force, departure_label(dep), params)
     F_ours_flume = (full or red or {}).get("summary", {}).get("F_palier_N") if (full or red) else None
     by = {r["spec"]["obstacle"]: r for r in cannons if r and r.get("status") == "ok"}
     if F_ours_flume and "r44" in by:
@@ -296,7 +316,8 @@ def main(argv=None) -> int:
     df = pd.DataFrame(rows)
     a.out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(a.out, index=False)
-    runs = {**{f"cannon_{k}": v for k, v in by.items()}, "flume_reduced": red, "flume_full": full}
+    runs = {**{f"cannon_{k}": v for k, v in by.items()}, "flume_reduced": red, "flume_full": full,
+            **departures}
     a.md.write_text(md(df, runs) + ("\n![profiles](plots/validation_profiles.png)\n" if a.plot else ""))
     if a.plot:
         plot_profiles({"full size": full, "reduced": red}, exp_flow, a.plot)
