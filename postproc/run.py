@@ -133,6 +133,17 @@ def influence_options(pp: dict) -> tuple:
     return opts
 
 
+def thickness_sem_m(h_sum_m: float, h_sq_m2: float, n: float) -> float:
+    """Standard error (m) of a mean thickness from its sum, sum of squares and
+    count over the snapshots (sample variance, ddof 1); NaN under 2 snapshots.
+    Snapshots 0.02-0.05 s apart are taken as independent: a grain crosses the
+    4 cm volume in about 0.013 s at 3 m/s."""
+    if n < 2:
+        return float("nan")
+    var = max(h_sq_m2 - h_sum_m * h_sum_m / n, 0.0) / (n - 1)
+    return float(np.sqrt(var / n))
+
+
 def station_window_option(pp: dict) -> str:
     """``station_window`` of a ``postproc`` section (default "transit"), checked."""
     choice = pp.get("station_window", "transit")
@@ -286,6 +297,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     wprof = [SliceAccumulator(v, cfg.profile_dy) for v in wvols]
     phis = [PhiAccumulator(v, cfg.phi_dy) for v in vols]
     h_sum = np.zeros(nD)
+    h_sq = np.zeros(nD)          # for the thickness' standard error over the snapshots
     h_n = np.zeros(nD)
     z_sum = np.zeros(nD)
     z_n = np.zeros(nD)
@@ -344,6 +356,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
             h = flow_thickness(cpos, crad, v, base_y=cfg.base_y, surface=cfg.surface)
             if np.isfinite(h):
                 h_sum[k] += h
+                h_sq[k] += h * h
                 h_n[k] += 1
             prof[k].add(cpos, cvel)
             phis[k].add(cpos, crad)
@@ -405,6 +418,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         return _jsonable(out)
     k = int(np.argmin(np.abs(grid - D_c)))
     h = float(h_mean[k])
+    h_sem = thickness_sem_m(h_sum[k], h_sq[k], h_n[k])
     y_mid, v_prof, cnt = prof[k].result()
     yw, vw, cw = wprof[k].result()
     yp, phi_prof = phis[k].result()
@@ -414,7 +428,8 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     area = reference_area(cfg.l_o, cfg.h_o, h, cfg.area_choice, cfg.width_correction, cfg.R_m)
     Fp = out["F_palier_N"]
     out.update({
-        "h_m": h, "U_m_s": U, "U_grain_mean_m_s": float(ugrain_sum[k] / ugrain_n[k]),
+        "h_m": h, "h_sem_m": h_sem, "h_n_snapshots": int(h_n[k]),
+        "U_m_s": U, "U_grain_mean_m_s": float(ugrain_sum[k] / ugrain_n[k]),
         "Phi": Phi, "U_wall_m_s": U_wall,
         "Z": float(z_sum[k] / z_n[k]) if z_n[k] else None,
         "Fr": froude(U, h, cfg.g), "Fr_wall": froude(U_wall, h, cfg.g),

@@ -362,6 +362,10 @@ def test_upstream_station_window_leaves_out_the_tail(run_dir, tmp_path):
     assert sw["n_snapshots"][k] == 6            # 0.10, 0.35 .. 0.55 s: before the tail
     assert transit["h_m"] == pytest.approx(H_TOP)
     assert force["h_m"] == pytest.approx((7 * H_TOP + 2 * 5 * R) / 9)
+    # the thickness' standard error over the snapshots: none where they all agree
+    assert transit["h_sem_m"] == pytest.approx(0.0, abs=1e-9) and transit["h_n_snapshots"] == 6
+    assert force["h_sem_m"] == pytest.approx(np.std([H_TOP] * 7 + [5 * R] * 2, ddof=1) / 3, rel=1e-9)
+    assert force["h_n_snapshots"] == 9
     assert force["station_window"]["lag_s"] == [0.0] * len(sw["D_o_m"])
     # the force and the face's quantities keep the force window
     assert transit["F_palier_N"] == force["F_palier_N"]

@@ -405,7 +405,7 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
     if scene == "cannon" and summ:
         from summarize_run import imposed_flow, imposed_values
         summ["imposed"] = imposed_values(summ, p, imposed_flow(p, a.outdir))
-    keep = ("F_palier_N", "F_palier_sem_N", "sigma_mg_N", "plateau", "D_c_m", "h_m", "U_m_s", "Phi",
+    keep = ("F_palier_N", "F_palier_sem_N", "sigma_mg_N", "plateau", "D_c_m", "h_m", "h_sem_m", "U_m_s", "Phi",
             "U_wall_m_s", "Fr", "Fr_wall", "Cd", "Cd_wall", "reference_area", "imposed",
             "thickness_vs_D_o", "basal_velocity", "profiles_at_D_c", "n_particle_snapshots", "influence",
             "station_window")
@@ -420,8 +420,8 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
             except Exception as exc:
                 at[f"{float(D):g}"] = {"error": f"{type(exc).__name__}: {exc}"}
                 continue
-            at[f"{float(D):g}"] = {k: s2.get(k) for k in ("h_m", "U_m_s", "U_wall_m_s", "Phi", "Fr",
-                                                            "Fr_wall")}
+            at[f"{float(D):g}"] = {k: s2.get(k) for k in ("h_m", "h_sem_m", "h_n_snapshots", "U_m_s",
+                                                            "U_wall_m_s", "Phi", "Fr", "Fr_wall")}
         res["at_D_o"] = at
     if scene == "full_flume":
         # the surge's shape: a reservoir that empties faster gives a higher, shorter force

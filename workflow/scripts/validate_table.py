@@ -172,9 +172,13 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
         if tv else np.full(len(eB), np.nan)
     for (_, e), h in zip(eB.iterrows(), h_ours):
         tol = 0.05 if e.D_o_cm <= 20 else 0.15
+        st = (res.get("at_D_o") or {}).get(f"{e.D_o_cm / 100:g}") or {}
+        sem = st.get("h_sem_m")
+        err = (f"; ours +- {sem / (e.h_palier_cm / 100):.1%} of the lab's (standard error over "
+               f"{st.get('h_n_snapshots')} snapshots)" if sem is not None and math.isfinite(sem) else "")
         rows.append(compare_row(f"full flume ({label}): thickness at D_o = {e.D_o_cm:g} cm", e.h_palier_cm / 100,
                                 h, tol, "experiments_flow.csv B",
-                                "tolerance: the study's agreement (5 % near, 15 % upstream)", "m"))
+                                "tolerance: the study's agreement (5 % near, 15 % upstream)" + err, "m"))
     for _, e in eB.iterrows():
         tol = 0.05 if e.D_o_cm <= 20 else 0.15
         v = ((res.get("at_D_o") or {}).get(f"{e.D_o_cm / 100:g}") or {}).get("U_wall_m_s")
