@@ -224,6 +224,15 @@ def test_flume_variant_that_differs_from_its_base_beyond_its_change_is_flagged()
     rows = vfs.sensitivity_rows(base, [{**base, "run": "v", "spec": {"overrides": var_over}}], 2500.0, 0.2,
                                 {"v": got})
     assert "NOT a one-change comparison" in rows[0]["note"] and "reservoir.cut" in rows[0]["note"]
+    # with the earlier base (archived) beside the current one, the old variant is compared with it
+    b_new = {"path": "new", "res": {"spec": {"overrides": base_over}}, "params": base_p, "fill_sha": "s1"}
+    b_old = {"path": "old", "res": {"spec": {"overrides": base_over}},
+             "params": {**base_p, "reservoir": {"lid": True}}, "fill_sha": "s0"}
+    v_old = {"spec": {"overrides": var_over}}
+    assert vfs.pick_base([b_new, b_old], v_old, old) == (b_old, [])
+    assert vfs.pick_base([b_new, b_old], v_old, same) == (b_new, [])
+    b, mm = vfs.pick_base([b_new], v_old, old)
+    assert b is b_new and mm == got
 
 
 def test_section_mass_flux_of_a_uniform_slab():

@@ -9,6 +9,7 @@
 #   snakemake --cores 2 flume_history           its flow at the experiments' stations through the run
 # Every LIGGGHTS run holds the CPU lock (cpu_lock, fcntl) while it runs.
 import yaml as _vyaml
+from pathlib import Path
 
 VCONFIG_FILE = config.get("validation_config", "config/validation.yaml")
 VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
@@ -156,9 +157,13 @@ rule full_flume_sensitivity:
     output:
         table=f"{VRES}/flume_sensitivity.csv",
         md=f"{VRES}/flume_sensitivity.md",
+    params:
+        # earlier full-size runs kept in the archive: a variant run from one of them
+        # is compared with it (the first of which it is a one-change comparison)
+        archived=lambda w: sorted(str(p) for p in Path(VWORK, "archive").glob("flume_full*/result.json")),
     shell:
         "{PY} workflow/scripts/validate_flume_sensitivity.py {output.table} --md {output.md} "
-        "--base {input.full} --variants {input.variants} && "
+        "--base {input.full} {params.archived} --variants {input.variants} && "
         "{VREPORT}"
 
 

@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
 """Variants of the full-size flume (config full_flume.sensitivity, each
-started from the full run's fill unless it changes the fill) against the full run itself: how much the
-discharge and the obstacle force depend on what each variant changes.
+started from the full run's fill unless it changes the fill) against their
+base: how much the discharge and the obstacle force depend on what each
+variant changes.
 
-    validate_flume_sensitivity.py OUT.csv --md OUT.md --base FULL.json --variants V.json...
+    validate_flume_sensitivity.py OUT.csv --md OUT.md --base FULL.json [ARCHIVED.json...] --variants V.json...
 
-Rows: variant, quantity, unit, base (the full run), variant value, rel_diff.
+Each variant is compared with the first base of which it is a one-change
+comparison (an archived earlier full run for a variant run from its fill),
+else with the first one, its differences noted. Rows: variant, quantity,
+unit, base value, variant value, rel_diff, base (its result.json).
 """
 from __future__ import annotations
 
@@ -126,13 +130,15 @@ def md(df: pd.DataFrame, base_label: str = "") -> str:
     lines = ["## Full-size flume: sensitivity of the discharge", "",
              "Each variant changes one thing and starts from the full-size run's fill "
              "(`fill.from_data`), except a variant that changes the fill itself: it deposits its own. "
-             "Rel. diff against the full-size run. Departures that test a cause, not tuned values.", "",
+             "Rel. diff against the variant's base: the full-size run, or the earlier (archived) one "
+             "it was run from. Departures that test a cause, not tuned values.", "",
              ]
     if base_label:
         lines += [f"Base: {base_label}.", ""]
+    bases = df.groupby("variant", sort=False)["base"].first() if "base" in df else {}
     for name, what in df.groupby("variant", sort=False)["note"].first().items():
-        lines.append(f"- `{name}`: `{what}`")
-    lines += ["", "| variant | quantity | full-size run | variant | rel. diff |", "|---|---|---|---|---|"]
+        lines.append(f"- `{name}`: `{what}`" + (f", against `{bases[name]}`" if name in bases else ""))
+    lines += ["", "| variant | quantity | base | variant | rel. diff |", "|---|---|---|---|---|"]
     for _, r in df.iterrows():
         def f(x):
             return "–" if x is None or pd.isna(x) else f"{x:.4g}"
@@ -141,30 +147,52 @@ def md(df: pd.DataFrame, base_label: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
+def _base_run(path: Path) -> dict:
+    """A base run: its result, params.yaml and fill.data sha256."""
+    fill = path.parent / "fill.data"
+    return {"path": path, "res": json.loads(path.read_text()),
+            "params": yaml.safe_load((path.parent / "params.yaml").read_text()),
+            "fill_sha": hashlib.sha256(fill.read_bytes()).hexdigest() if fill.is_file() else None}
+
+
+def pick_base(bases: list[dict], variant: dict, variant_params: dict | None) -> tuple[dict, list[str]]:
+    """The first base of which ``variant`` is a one-change comparison (see
+    :func:`differs_from_base`), else the first base with what differs."""
+    first = None
+    for b in bases:
+        mm = [] if variant_params is None else differs_from_base(
+            b["params"], b["fill_sha"], variant_params, (variant.get("spec") or {}).get("overrides", {}),
+            (b["res"].get("spec") or {}).get("overrides", {}))
+        if not mm:
+            return b, mm
+        first = first or (b, mm)
+    return first
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("out", type=Path)
     ap.add_argument("--md", type=Path, required=True)
-    ap.add_argument("--base", type=Path, required=True)
+    # the full-size run first; earlier ones (archived) after it: each variant is
+    # compared with the first of which it is a one-change comparison
+    ap.add_argument("--base", type=Path, nargs="+", required=True)
     ap.add_argument("--variants", type=Path, nargs="*", default=[])
     a = ap.parse_args(argv)
-    base = json.loads(a.base.read_text())
-    variants = [json.loads(p.read_text()) for p in a.variants]
-    p = yaml.safe_load((a.base.parent / "params.yaml").read_text())      # the base run's own values
-    fill = a.base.parent / "fill.data"
-    fill_sha = hashlib.sha256(fill.read_bytes()).hexdigest() if fill.is_file() else None
-    mismatch = {}
-    for path, v in zip(a.variants, variants):
+    bases = [_base_run(b) for b in a.base]
+    rows, used = [], {}
+    for path in a.variants:
+        v = json.loads(path.read_text())
         vp = path.parent / "params.yaml"
-        if vp.is_file():
-            mismatch[v.get("run", "?")] = differs_from_base(
-                p, fill_sha, yaml.safe_load(vp.read_text()), (v.get("spec") or {}).get("overrides", {}),
-                (base.get("spec") or {}).get("overrides", {}))
-    df = pd.DataFrame(sensitivity_rows(base, variants, float(p["grain"]["density"]), float(p["flume"]["width"]),
-                                       mismatch))
+        b, mm = pick_base(bases, v, yaml.safe_load(vp.read_text()) if vp.is_file() else None)
+        used[str(b["path"])] = b
+        p = b["params"]
+        rows += [{**r, "base": str(b["path"])} for r in sensitivity_rows(
+            b["res"], [v], float(p["grain"]["density"]), float(p["flume"]["width"]), {v.get("run", "?"): mm})]
+    df = pd.DataFrame(rows)
     a.out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(a.out, index=False)
-    a.md.write_text(md(df, f"`{a.base}`, deck sha256 `{p.get('deck_sha256', '?')}`"))
+    label = "; ".join(f"`{k}` (deck sha256 `{b['params'].get('deck_sha256', '?')}`)" for k, b in used.items())
+    a.md.write_text(md(df, label))
     print(df[["variant", "quantity", "reference", "ours", "rel_diff"]].to_string())
     return 0
 
