@@ -299,6 +299,8 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     h_sum = np.zeros(nD)
     h_sq = np.zeros(nD)          # for the thickness' standard error over the snapshots
     h_n = np.zeros(nD)
+    hw_sum = np.zeros(nD)        # the thickness in the wall volumes (a diagnostic)
+    hw_n = np.zeros(nD)
     z_sum = np.zeros(nD)
     z_n = np.zeros(nD)
     ub_sum = np.zeros(nD)
@@ -367,9 +369,14 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
                 z_sum[k] += ncont[inside].sum()
                 z_n[k] += inside.sum()
         wstrip = near & (pos[:, 2] < 0.004 + 1e-9)
+        wnear = near & (pos[:, 2] < 0.004 + margin)      # with the neighbours, for contacts
         for k, v in enumerate(wvols):
             if active[k]:
                 wprof[k].add(pos[wstrip], vel[wstrip])
+                hw = flow_thickness(pos[wnear], rad[wnear], v, base_y=cfg.base_y, surface=cfg.surface)
+                if np.isfinite(hw):
+                    hw_sum[k] += hw
+                    hw_n[k] += 1
         s, c = basal_velocity_vs_distance(cpos, cvel, cfg.x_face, grid, cfg.z_centre,
                                           base_y=cfg.base_y, direction=cfg.direction)
         ub_sum += s * active
@@ -424,13 +431,17 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     yp, phi_prof = phis[k].result()
     U = depth_average(y_mid, cfg.direction * v_prof[:, 0], h, cfg.base_y)
     U_wall = depth_average(yw, cfg.direction * vw[:, 0], h, cfg.base_y)
+    # the wall profile over the wall volume's own thickness: what a side-wall camera
+    # sees (a diagnostic; U_wall, over the centre's h, is the table's reading)
+    h_wall = float(hw_sum[k] / hw_n[k]) if hw_n[k] else float("nan")
+    U_wall_own = depth_average(yw, cfg.direction * vw[:, 0], h_wall, cfg.base_y)
     Phi = mean_over_depth(yp, phi_prof, h, cfg.base_y)
     area = reference_area(cfg.l_o, cfg.h_o, h, cfg.area_choice, cfg.width_correction, cfg.R_m)
     Fp = out["F_palier_N"]
     out.update({
         "h_m": h, "h_sem_m": h_sem, "h_n_snapshots": int(h_n[k]),
         "U_m_s": U, "U_grain_mean_m_s": float(ugrain_sum[k] / ugrain_n[k]),
-        "Phi": Phi, "U_wall_m_s": U_wall,
+        "Phi": Phi, "U_wall_m_s": U_wall, "h_wall_m": h_wall, "U_wall_own_depth_m_s": U_wall_own,
         "Z": float(z_sum[k] / z_n[k]) if z_n[k] else None,
         "Fr": froude(U, h, cfg.g), "Fr_wall": froude(U_wall, h, cfg.g),
         "reference_area": area,

@@ -139,6 +139,9 @@ def test_influence_length_and_flow_at_D_c(summary):
     U = U0 * f_of_D(0.16) * np.mean((R + 2 * R * np.arange(6)) / H_TOP)
     assert summary["U_m_s"] == pytest.approx(U, rel=1e-6)
     assert summary["U_wall_m_s"] == pytest.approx(U, rel=1e-6)
+    # the wall column is as deep as the centre's: the same mean over its own depth
+    assert summary["h_wall_m"] == pytest.approx(H_TOP, rel=1e-9)
+    assert summary["U_wall_own_depth_m_s"] == pytest.approx(U, rel=1e-6)
     assert summary["Phi"] == pytest.approx(expected_phi_mean(), rel=1e-9)
     assert summary["Phi"] == pytest.approx(np.pi / 6, rel=0.01)
     assert summary["Z"] == pytest.approx(4.0)
@@ -332,6 +335,34 @@ def test_reads_a_real_liggghts_run(tmp_path):
     from postproc.dumpio import read_force_series
     f = read_force_series(tmp_path / "force.csv", required=("time_s", "fz_N"))
     assert len(f) == 20 and f["time_s"].iloc[-1] == pytest.approx(0.04)
+
+
+def test_wall_velocity_over_the_wall_column_own_depth(run_dir, tmp_path):
+    """A wall column 3 layers deep with lone fast grains above it (touching
+    nothing): the wall thickness ignores them, the mean over that thickness
+    leaves them out, the mean over the centre's h takes them in."""
+    d = tmp_path / "wall"
+    shutil.copytree(run_dir, d)
+    rows = lattice_state()
+    wall = rows[:, 5] < 0.004
+    rows = rows[~(wall & (rows[:, 4] > 5 * R + 1e-9))]
+    xs = np.unique(rows[rows[:, 5] < 0.004, 3])[::4]            # 8 R apart: no contact
+    lone = np.zeros((xs.size, rows.shape[1]))
+    lone[:, 0] = np.arange(xs.size) + rows[:, 0].max() + 1
+    lone[:, 1], lone[:, 2], lone[:, 3], lone[:, 4], lone[:, 5], lone[:, 6] = 1, R, xs, 9 * R, R, 10.0
+    rows = np.vstack([rows, lone])
+    box = ((0.0, 2.0), (0.0, 0.15), (0.0, 0.20))
+    for f in (d / "dump").glob("particles.*"):
+        step = int(f.name.split(".")[1])
+        f.unlink()
+        write_dump(d / "dump" / f"particles.{step}.txt",
+                   [dict(timestep=step, columns=PARTICLE_COLUMNS, data=rows, box=box)])
+    s = reduce_run(d)
+    assert s["D_c_m"] == pytest.approx(0.16) and s["h_m"] == pytest.approx(H_TOP)
+    assert s["h_wall_m"] == pytest.approx(5 * R, rel=1e-9)
+    own = U0 * f_of_D(0.16) * 3 * R / H_TOP                     # mean of y/h over R, 3R, 5R
+    assert s["U_wall_own_depth_m_s"] == pytest.approx(own, rel=1e-6)
+    assert s["U_wall_m_s"] > own + 1.0                         # the lone grains' slice counts
 
 
 def test_upstream_station_window_leaves_out_the_tail(run_dir, tmp_path):

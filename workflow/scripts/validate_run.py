@@ -421,7 +421,8 @@ def _reduce(a, spec, scene, p, res, log, finish) -> int:
                 at[f"{float(D):g}"] = {"error": f"{type(exc).__name__}: {exc}"}
                 continue
             at[f"{float(D):g}"] = {k: s2.get(k) for k in ("h_m", "h_sem_m", "h_n_snapshots", "U_m_s",
-                                                            "U_wall_m_s", "Phi", "Fr", "Fr_wall")}
+                                                            "U_wall_m_s", "h_wall_m", "U_wall_own_depth_m_s",
+                                                            "Phi", "Fr", "Fr_wall")}
         res["at_D_o"] = at
     if scene == "full_flume":
         # the surge's shape: a reservoir that empties faster gives a higher, shorter force

@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
-from postproc.compare import centre_mass_flux, compare_row, profile_vs_experiment  # noqa: E402
+from postproc.compare import centre_mass_flux, compare_row, profile_vs_experiment, rel_diff  # noqa: E402
 
 
 def load(path):
@@ -181,10 +181,15 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
                                 "tolerance: the study's agreement (5 % near, 15 % upstream)" + err, "m"))
     for _, e in eB.iterrows():
         tol = 0.05 if e.D_o_cm <= 20 else 0.15
-        v = ((res.get("at_D_o") or {}).get(f"{e.D_o_cm / 100:g}") or {}).get("U_wall_m_s")
+        st = (res.get("at_D_o") or {}).get(f"{e.D_o_cm / 100:g}") or {}
+        v, own, hw = st.get("U_wall_m_s"), st.get("U_wall_own_depth_m_s"), st.get("h_wall_m")
+        diag = (f"; over the wall column's own depth ({100 * hw:.2f} cm), a diagnostic: {own:.4g} m/s "
+                f"({rel_diff(own, e.wall_velocity_depth_mean_m_s):+.1%})"
+                if own is not None and hw is not None and math.isfinite(own) else "")
         rows.append(compare_row(f"full flume ({label}): wall velocity (depth mean) at D_o = {e.D_o_cm:g} cm",
                                 e.wall_velocity_depth_mean_m_s, v, tol, "experiments_flow.csv B",
-                                "tolerance: the study's agreement (5 % near, 15 % upstream)", "m/s"))
+                                "tolerance: the study's agreement (5 % near, 15 % upstream); over the "
+                                "centre's h" + diag, "m/s"))
     return rows
 
 
