@@ -63,6 +63,9 @@ full_flume:
     # fill_packing.py (reduced box, Phi 0.542 / 0.565 / 0.579 at 30 / 10 / 5 deg, the
     # full box 1.7 % denser) puts Phi 0.587 near 6 deg; the flow's friction stays 30 deg
     fill_22kg: {fill: {friction_deg: 6.0}}
+  # the reduced flume again with other seeds (snakemake flume_scatter): how much each
+  # figure moves from run to run, against which a target's miss is judged
+  replicas: {seeds: [1, 2, 3]}
   # variants that reach one of the study's inputs by a departure: the validation
   # table lists them after the untuned full-size run (when they have been run)
   departures: [fill_22kg]

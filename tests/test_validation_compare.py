@@ -140,6 +140,10 @@ def test_validation_config_expands():
     gl = runs["flume_full_gate_lift_025"]
     assert gl["group"] == "flume_sensitivity" and gl["overrides"]["gate"]["opening"] == "lift"
     assert gl["overrides"]["rest"] == runs["flume_full"]["overrides"]["rest"]
+    # the reduced flume's replicas: its overrides with another seed
+    reps = [r for r, v in runs.items() if v["group"] == "flume_replica"]
+    assert reps == ["flume_reduced_seed_1", "flume_reduced_seed_2", "flume_reduced_seed_3"]
+    assert runs["flume_reduced_seed_2"]["overrides"] == {**runs["flume_reduced"]["overrides"], "seed": 2}
     # a variant that changes the deposit fills anew; the others start from the base's fill
     assert runs["flume_full_fill_22kg"]["own_fill"] is True
     assert not any(runs[f"flume_full_{v}"]["own_fill"] for v in ("gate_lift_025", "wall_friction_30",
@@ -350,3 +354,26 @@ def test_fill_packing_runs_are_fill_only_with_the_deposit_friction(tmp_path):
     assert "label rest_loop" in deck and f"{math.tan(math.radians(5.0)):.10g}" in deck
     par = yaml.safe_load((tmp_path / "f" / "params.yaml").read_text())
     assert par["derived"]["n_steps_flow"] <= 60                    # 0.5 ms of flow
+
+
+def test_flume_scatter_rows_statistics_over_the_runs_that_finished():
+    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+    import validate_flume_scatter as vsc
+
+    def run(F, h10, D_c, vertex):
+        return {"status": "ok", "summary": {"F_palier_N": F, "D_c_m": D_c,
+                                             "influence": {"D_peak_subgrid_m": vertex}},
+                "at_D_o": {"0.1": {"h_m": h10, "U_wall_m_s": 2.8}}}
+    runs = [("seed 1", run(10.0, 0.030, 0.12, 0.137)), ("seed 2", run(12.0, 0.032, 0.14, 0.141)),
+            ("seed 3", run(11.0, 0.031, 0.12, None)), ("seed 4", {"status": "failed"})]
+    rows = {r["quantity"]: r for r in vsc.scatter_rows(runs, 2500.0, 0.2)}
+    F = rows["F_palier"]
+    assert F["n_runs"] == 3 and F["mean"] == pytest.approx(11.0) and F["sd"] == pytest.approx(1.0)
+    assert F["sd_rel"] == pytest.approx(1 / 11) and F["spread_rel"] == pytest.approx(2 / 11)
+    assert F["seed 2"] == 12.0 and "seed 4" not in F
+    v = rows["basal-velocity maximum (sub-grid)"]
+    assert v["n_runs"] == 2 and v["mean"] == pytest.approx(0.139)
+    one = {r["quantity"]: r for r in vsc.scatter_rows(runs[:1], 2500.0, 0.2)}["F_palier"]
+    assert one["n_runs"] == 1 and math.isnan(one["sd"])
+    assert vsc.run_label({"spec": {"overrides": {"seed": 3}}}, None) == "seed 3"
+    assert vsc.run_label({}, {"seed": 20090101}) == "seed 20090101"

@@ -7,6 +7,7 @@
 #   snakemake --cores 2 full_flume_validation   the full-size flume (hours; ranks = min(full_ranks, cores))
 #   snakemake --cores 2 full_flume_sensitivity  variants of it from its fill (full_flume.sensitivity)
 #   snakemake --cores 2 flume_history           its flow at the experiments' stations through the run
+#   snakemake --cores 2 flume_scatter           the reduced flume with other seeds: run-to-run scatter
 # Every LIGGGHTS run holds the CPU lock (cpu_lock, fcntl) while it runs.
 import yaml as _vyaml
 from pathlib import Path
@@ -27,7 +28,7 @@ VFLOCK = f"flock {VLOCK} " if VLOCK else ""
 
 # results/validation.md: its sections in this order, those that exist
 VSECTIONS = " ".join(f"{VRES}/{name}.md" for name in (
-    "validation_table", "flume_history", "flume_sensitivity", "speed_vs_error", "stability"))
+    "validation_table", "flume_history", "flume_sensitivity", "flume_scatter", "speed_vs_error", "stability"))
 VREPORT = f"{PY} workflow/scripts/validate_report.py {VRES}/validation.md {VSECTIONS}"
 
 
@@ -51,7 +52,7 @@ def _vpostproc_of(run):
 def _vpostproc_dict(run):
     r = VRUNS[run]
     pp = dict(VCONF.get("postproc", {}))
-    if r["group"] in ("flume", "flume_sensitivity"):
+    if r["group"] in ("flume", "flume_sensitivity", "flume_replica"):
         pp.update((VCONF.get("full_flume") or {}).get("postproc", {}))
     if r["group"] == "sve":
         pp.update((VCONF.get("speed_vs_error") or {}).get("postproc", {}))
@@ -84,7 +85,7 @@ rule vrun:
     output:
         f"{VWORK}/runs/{{run}}/result.json",
     wildcard_constraints:
-        run="(cannon|sve|stab)_[A-Za-z0-9_]+|flume_reduced",
+        run="(cannon|sve|stab)_[A-Za-z0-9_]+|flume_reduced(_seed_[0-9]+)?",
     params:
         spec=lambda w: _vrun_json(w.run),
         sample=lambda w: ("--sample " + _vrun_sample(w)[0]) if _vrun_sample(w) else "",
@@ -164,6 +165,19 @@ rule full_flume_sensitivity:
     shell:
         "{PY} workflow/scripts/validate_flume_sensitivity.py {output.table} --md {output.md} "
         "--base {input.full} {params.archived} --variants {input.variants} && "
+        "{VREPORT}"
+
+
+rule flume_scatter:
+    input:
+        base=f"{VWORK}/runs/flume_reduced/result.json",
+        replicas=lambda w: _vresults("flume_replica"),
+    output:
+        table=f"{VRES}/flume_scatter.csv",
+        md=f"{VRES}/flume_scatter.md",
+    shell:
+        "{PY} workflow/scripts/validate_flume_scatter.py {output.table} --md {output.md} "
+        "--runs {input.base} {input.replicas} && "
         "{VREPORT}"
 
 

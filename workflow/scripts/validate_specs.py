@@ -7,6 +7,7 @@ Every run is ``{"group", "scene", "sample", "overrides", ...}``:
 - group ``flume``: the full flume, ``reduced`` and ``full``; group ``flume_sensitivity``:
   variants of the full one (``full_flume.sensitivity``), started from its fill
   unless ``own_fill`` (the variant changes what the deposit reads: :func:`changes_the_fill`);
+  group ``flume_replica``: the reduced one with other seeds (``full_flume.replicas``);
 - group ``sve``: speed against error, ``knob`` and ``value`` (one knob varied
   around ``speed_vs_error.base``), ``is_reference`` for the knob's most
   faithful value;
@@ -90,6 +91,15 @@ def expand(vc: dict) -> tuple[dict, dict]:
                                             "variant": variant, "overrides": dict(ff[variant] or {}),
                                             "D_o_list": list(ff.get("D_o_experiments", [])),
                                             "expect": "ok"}
+        # the reduced flume again with other seeds (the lattice's jitter and the radii):
+        # the run-to-run scatter of every figure
+        for seed in (ff.get("replicas") or {}).get("seeds", []):
+            if "reduced" not in ff:
+                raise KeyError("full_flume.replicas: needs full_flume.reduced (the run replicated)")
+            runs[f"flume_reduced_seed_{int(seed)}"] = {
+                "group": "flume_replica", "scene": "full_flume", "sample": None, "variant": "reduced",
+                "overrides": deep_merge(dict(ff["reduced"] or {}), {"seed": int(seed)}),
+                "D_o_list": list(ff.get("D_o_experiments", [])), "expect": "ok", "seed": int(seed)}
         unknown = sorted(set(ff.get("departures") or []) - set(ff.get("sensitivity") or {}))
         if unknown:
             raise KeyError(f"full_flume.departures = {unknown}: not variants of full_flume.sensitivity "
