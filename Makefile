@@ -22,16 +22,17 @@ apt:
 	fi
 
 # A venv is not relocatable (pyvenv.cfg and its scripts' shebangs name its
-# path): the stamp records where it was made, and one made in another place
-# (a copied or moved checkout) is made again here.
+# path): one whose pip names another place (a copied or moved checkout), or
+# that was not finished (no stamp), is made again here.
 venv:
-	@if [ -e $(VENV) ] && [ "$$(cat $(VENV)/.installed 2>/dev/null)" != "$(VENV)" ]; then \
+	@if [ -e $(VENV) ] && { [ ! -e $(VENV)/.installed ] || \
+	    [ "$$(head -n1 $(VENV)/bin/pip 2>/dev/null)" != "#!$(PY)3" ]; }; then \
 	  echo "make venv: $(VENV) was not made here (or not finished); making it again"; rm -rf $(VENV); fi
 	@$(MAKE) -s --no-print-directory $(VENV)/.installed
 $(VENV)/.installed: requirements.txt
 	@[ -x $(PY) ] || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
-	echo "$(VENV)" > $@
+	touch $@
 
 plugin: apt
 	$(MAKE) -s -C contact_models BUILD=$(ROOT)/build
