@@ -473,8 +473,9 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
     lies between grid points (:func:`parabola_vertex` through it and its two
     neighbours; NaN at the grid's ends): on a profile with a distinct peak it
     tells how far the stall's end sits from the maximum; on a flat stall it is
-    as unstable as the maximum itself, hence no rule of its own. NaN entries (empty volumes) are ignored. Both candidates are
-    returned (``D_stall_m``, ``D_drop_m``); D_c is the one ``rule`` names.
+    as unstable as the maximum itself, hence no rule of its own. NaN entries
+    (empty volumes) are ignored. Both candidates are returned (``D_stall_m``,
+    ``D_drop_m``); D_c is the one ``rule`` names.
     Each is NaN when u_b never leaves the stall (never drops by ``stall_tol``
     or ``drop_frac`` before the grid's end at the obstacle): then the grid
     saw no influence zone, and D_c is NaN.
@@ -510,9 +511,9 @@ def influence_length(D_o: Sequence[float], u_basal: Sequence[float], rule: str =
         if ok[k] and u[k] <= (1.0 - drop_frac) * umax:
             D_drop = float(D[k])
             break
-    nb = (ipk - 1, ipk + 1)
-    D_vertex = (parabola_vertex(D[[ipk - 1, ipk, ipk + 1]], u[[ipk - 1, ipk, ipk + 1]])
-                if nb[0] >= 0 and nb[1] < D.size and ok[list(nb)].all() else float("nan"))
+    i3 = [ipk - 1, ipk, ipk + 1]
+    D_vertex = (parabola_vertex(D[i3], u[i3]) if 0 < ipk < D.size - 1 and ok[i3].all()
+                else float("nan"))
     out.update(D_peak_m=float(D[ipk]), u_max_m_s=umax, D_peak_subgrid_m=D_vertex,
                D_stall_m=float(D[i_stall]) if dropped else float("nan"),
                D_drop_m=D_drop)

@@ -314,14 +314,12 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     res["at_D_o"]["0.1"] = {"h_m": 0.031, "h_sem_m": 0.000302, "h_n_snapshots": 14, "U_wall_m_s": 2.9,
                             "U_wall_own_depth_m_s": 2.72 * 0.98, "h_wall_m": 0.0205}
     res["summary"]["thickness_vs_D_o"] = {"D_o_m": [0.1, 0.4], "h_m": [0.031, 0.033]}
-    vx = {r["quantity"]: r for r in validate_table.flume_rows(res, ref, exp_flow, exp_force, "t", params)}[
-        "full flume (t): basal-velocity maximum vs the study's D_c"]
+    rows = {r["quantity"]: r for r in validate_table.flume_rows(res, ref, exp_flow, exp_force, "t", params)}
+    vx = rows["full flume (t): basal-velocity maximum vs the study's D_c"]
     assert vx["rel_diff"] == pytest.approx(0.137 / 0.15 - 1) and vx["pass"] is None
-    th = {r["quantity"]: r for r in validate_table.flume_rows(res, ref, exp_flow, exp_force, "t", params)}[
-        "full flume (t): thickness at D_o = 10 cm"]
+    th = rows["full flume (t): thickness at D_o = 10 cm"]
     assert th["note"].endswith("ours +- 1.0% of the lab's (standard error over 14 snapshots)")
-    uw = {r["quantity"]: r for r in validate_table.flume_rows(res, ref, exp_flow, exp_force, "t", params)}[
-        "full flume (t): wall velocity (depth mean) at D_o = 10 cm"]
+    uw = rows["full flume (t): wall velocity (depth mean) at D_o = 10 cm"]
     assert uw["ours"] == 2.9 and uw["note"].endswith(
         "over the wall column's own depth (2.05 cm), a diagnostic: 2.666 m/s (-2.0%)")
     # D_c = 15 cm: the rows at 15 cm are the rows at D_c; no duplicates

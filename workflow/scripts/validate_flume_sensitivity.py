@@ -27,6 +27,7 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from postproc.compare import centre_mass_flux, compare_row  # noqa: E402
+from validate_specs import flat_keys  # noqa: E402
 
 
 def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
@@ -67,17 +68,6 @@ def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
 _OWN = ("derived", "deck_sha256", "time_step_info", "fill.from_data")
 
 
-def _flat(d: dict, prefix: str = "") -> dict:
-    out = {}
-    for k, v in d.items():
-        key = f"{prefix}{k}"
-        if isinstance(v, dict):
-            out.update(_flat(v, key + "."))
-        else:
-            out[key] = v
-    return out
-
-
 def differs_from_base(base_params: dict, base_fill_sha256: str | None, variant_params: dict,
                       overrides: dict, base_overrides: dict) -> list[str]:
     """What a variant's params.yaml changes beyond what its ``overrides``
@@ -85,9 +75,9 @@ def differs_from_base(base_params: dict, base_fill_sha256: str | None, variant_p
     whether it started from the base's fill: a variant run before the base was
     redone (its fill, or a default it took, being another) is not a one-change
     comparison.  Returns readable differences, [] when there are none."""
-    bo = _flat(base_overrides)
-    mine = {k for k, x in _flat(overrides).items() if bo.get(k, "(absent)") != x}
-    b, v = _flat(base_params), _flat(variant_params)
+    bo = flat_keys(base_overrides)
+    mine = {k for k, x in flat_keys(overrides).items() if bo.get(k, "(absent)") != x}
+    b, v = flat_keys(base_params), flat_keys(variant_params)
     out = []
     for key in sorted(set(b) | set(v)):
         if key in mine or key.startswith(_OWN):

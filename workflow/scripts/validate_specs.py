@@ -34,18 +34,24 @@ FILL_KEYS = ("fill.", "rest.", "reservoir.length", "reservoir.height_upper",
              "reservoir.height_at_gate", "flume.")
 
 
+def flat_keys(d: dict, prefix: str = "") -> dict:
+    """``{"a": {"b": 1}}`` -> ``{"a.b": 1}``: a nested parameter set by dotted keys."""
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(flat_keys(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
 def changes_the_fill(overrides: dict, base_overrides: dict) -> bool:
     """Whether ``overrides`` sets a :data:`FILL_KEYS` parameter to another
     value than ``base_overrides`` (``fill.from_data`` excepted)."""
-    def flat(d, pre=""):
-        for k, v in d.items():
-            if isinstance(v, dict):
-                yield from flat(v, f"{pre}{k}.")
-            else:
-                yield f"{pre}{k}", v
-    base = dict(flat(base_overrides))
+    base = flat_keys(base_overrides)
     return any(k.startswith(FILL_KEYS) and k != "fill.from_data" and base.get(k, "(absent)") != v
-               for k, v in flat(overrides))
+               for k, v in flat_keys(overrides).items())
 
 
 def set_key(d: dict, dotted: str, value) -> dict:

@@ -170,9 +170,11 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
     tv = s.get("thickness_vs_D_o") or {}
     h_ours = profile_vs_experiment(tv.get("D_o_m", []), tv.get("h_m", []), eB.D_o_cm / 100) \
         if tv else np.full(len(eB), np.nan)
+    def station(D_o_cm):
+        return (res.get("at_D_o") or {}).get(f"{D_o_cm / 100:g}") or {}
     for (_, e), h in zip(eB.iterrows(), h_ours):
         tol = 0.05 if e.D_o_cm <= 20 else 0.15
-        st = (res.get("at_D_o") or {}).get(f"{e.D_o_cm / 100:g}") or {}
+        st = station(e.D_o_cm)
         sem = st.get("h_sem_m")
         err = (f"; ours +- {sem / (e.h_palier_cm / 100):.1%} of the lab's (standard error over "
                f"{st.get('h_n_snapshots')} snapshots)" if sem is not None and math.isfinite(sem) else "")
@@ -181,7 +183,7 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
                                 "tolerance: the study's agreement (5 % near, 15 % upstream)" + err, "m"))
     for _, e in eB.iterrows():
         tol = 0.05 if e.D_o_cm <= 20 else 0.15
-        st = (res.get("at_D_o") or {}).get(f"{e.D_o_cm / 100:g}") or {}
+        st = station(e.D_o_cm)
         v, own, hw = st.get("U_wall_m_s"), st.get("U_wall_own_depth_m_s"), st.get("h_wall_m")
         diag = (f"; over the wall column's own depth ({100 * hw:.2f} cm), a diagnostic: {own:.4g} m/s "
                 f"({rel_diff(own, e.wall_velocity_depth_mean_m_s):+.1%})"
