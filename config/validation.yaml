@@ -63,6 +63,9 @@ full_flume:
     # fill_packing.py (reduced box, Phi 0.542 / 0.565 / 0.579 at 30 / 10 / 5 deg, the
     # full box 1.7 % denser) puts Phi 0.587 near 6 deg; the flow's friction stays 30 deg
     fill_22kg: {fill: {friction_deg: 6.0}}
+    # the study's summary-table grain-wall k_s, 970 N/m at R_m, not the formula's 526 (reference
+    # README): its wall side is nu_w k1_gw = nu_w 2 E_g/(E_g + E_w) E_w R, i.e. nu_w 0.31 -> 0.59862
+    wall_ks_table: {materials: {wall: {nu: 0.59862}}}
   # the reduced flume again with other seeds (snakemake flume_scatter): how much each
   # figure moves from run to run, against which a target's miss is judged
   replicas: {seeds: [1, 2, 3]}

@@ -150,6 +150,24 @@ def test_validation_config_expands():
                                                                   "open_reservoir"))
 
 
+def test_wall_ks_table_variant_gives_the_study_table_stiffness():
+    """The variant's grain-wall k_s at R_m = 2.5 mm is the summary table's 970 N/m;
+    the default is the formula's 526 N/m (reference README)."""
+    from decks import scenes, timestep
+    vc = yaml.safe_load((ROOT / "config" / "validation.yaml").read_text())
+    run = validate_specs.expand(vc)[1]["flume_full_wall_ks_table"]
+    assert run["own_fill"] is False          # a flow parameter: from the base's fill
+    base = scenes.default_params("full_flume")
+    ks = {}
+    for name, params in (("formula", base), ("table", scenes.merge(base, run["overrides"]))):
+        m = scenes.scene_materials(params)
+        ks[name] = timestep.contact_stiffnesses(m, "grain", "wall", 2.5e-3, 2.5e-3)[3]
+        # the normal stiffness is the study's 1725 N/m either way
+        assert timestep.contact_stiffnesses(m, "grain", "wall", 2.5e-3, 2.5e-3)[0] == pytest.approx(1725, rel=0.002)
+    assert ks["formula"] == pytest.approx(526, rel=0.002)
+    assert ks["table"] == pytest.approx(970, rel=0.002)
+
+
 def test_a_departure_must_be_a_sensitivity_variant():
     vc = {"full_flume": {"full": {}, "sensitivity": {"a": {"fill": {"friction_deg": 6.0}}},
                          "departures": ["a", "b"]}}
