@@ -238,6 +238,12 @@ def test_flume_variant_that_differs_from_its_base_beyond_its_change_is_flagged()
             "fill": {"from_data": "f/fill.data", "initial_speed": 1.0},
             "derived": {"n_grains_initial": None, "fill_from_sha256": "s1"}}
     assert vfs.differs_from_base(base_p, "s1", same, var_over, base_over) == []
+    # a default added since the base ran, null (off) in the variant, is no difference
+    later = {**same, "fill": {**same["fill"], "friction_deg": None}}
+    assert vfs.differs_from_base(base_p, "s1", later, var_over, base_over) == []
+    on = {**same, "fill": {**same["fill"], "friction_deg": 6.0}}
+    assert vfs.differs_from_base(base_p, "s1", on, var_over, base_over) == [
+        "fill.friction_deg: base (absent), variant 6.0"]
     old = {**same, "reservoir": {"lid": True}, "derived": {"fill_from_sha256": "s0"}}
     got = vfs.differs_from_base(base_p, "s1", old, var_over, base_over)
     assert got[0] == "reservoir.cut: base grain_top, variant (absent)"

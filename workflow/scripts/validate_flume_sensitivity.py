@@ -77,7 +77,9 @@ def differs_from_base(base_params: dict, base_fill_sha256: str | None, variant_p
     comparison.  Returns readable differences, [] when there are none."""
     bo = flat_keys(base_overrides)
     mine = {k for k, x in flat_keys(overrides).items() if bo.get(k, "(absent)") != x}
-    b, v = flat_keys(base_params), flat_keys(variant_params)
+    # a null is an absent key: a default added since the base ran, and off
+    b, v = (flat_keys(p) for p in (base_params, variant_params))
+    b, v = ({k: x for k, x in d.items() if x is not None} for d in (b, v))
     out = []
     for key in sorted(set(b) | set(v)):
         if key in mine or key.startswith(_OWN):
