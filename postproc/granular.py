@@ -268,9 +268,37 @@ def depth_average(y_mid: np.ndarray, u: np.ndarray, h: float, base_y: float = 0.
     slices whose mid-height lies in ``[base_y, base_y + h]`` (equal slice
     widths; empty slices, NaN, are skipped). This is the <U_x> of Fr.
     """
-    tol = 1e-9  # m: round-off guard for a slice mid-height exactly at h
-    m = (y_mid >= base_y - tol) & (y_mid <= base_y + h + tol) & np.isfinite(u)
+    return layer_mean(y_mid, u, base_y, base_y + h)
+
+
+def layer_mean(y_mid: np.ndarray, u: np.ndarray, y_lo: float, y_hi: float) -> float:
+    """Mean of a sliced (or plane) profile over the slices whose mid-height
+    lies in ``[y_lo, y_hi]`` (m; equal slice widths, NaN skipped); NaN if none."""
+    tol = 1e-9  # m: round-off guard for a slice mid-height exactly at a bound
+    y_mid, u = np.asarray(y_mid, dtype=float), np.asarray(u, dtype=float)
+    m = (y_mid >= y_lo - tol) & (y_mid <= y_hi + tol) & np.isfinite(u)
     return float(np.mean(u[m])) if m.any() else float("nan")
+
+
+def profile_layers(y_m, u_centre_m_s, u_wall_m_s, y_phi_m, phi, h_m: float, d_m: float) -> dict:
+    """The layered structure of the flow at one station, from its profiles
+    (heights above the base in m, velocities in m/s; NaN or None = empty).
+
+    Layers one grain diameter ``d_m`` thick: basal ``[0, d]``, top
+    ``[h - d, h]``, middle ``[d, h - d]``.  Returns the wall profile's basal
+    and top-layer velocities and their difference, the centre's basal
+    velocity and its excess over the wall's, and Phi in the basal and middle
+    layers (the qualitative figures of numerical_results.yaml).
+    """
+    uc, uw, ph = (np.asarray(v, dtype=float) for v in (u_centre_m_s, u_wall_m_s, phi))
+    wall_base = layer_mean(y_m, uw, 0.0, d_m)
+    wall_top = layer_mean(y_m, uw, h_m - d_m, h_m)
+    centre_base = layer_mean(y_m, uc, 0.0, d_m)
+    return {"u_wall_base_m_s": wall_base, "u_wall_top_m_s": wall_top,
+            "u_wall_top_minus_base_m_s": wall_top - wall_base,
+            "u_centre_base_m_s": centre_base, "u_centre_minus_wall_base_m_s": centre_base - wall_base,
+            "phi_basal": layer_mean(y_phi_m, ph, 0.0, d_m),
+            "phi_middle": layer_mean(y_phi_m, ph, d_m, h_m - d_m)}
 
 
 # --------------------------------------------------------------------------- #
@@ -342,9 +370,7 @@ class PhiAccumulator:
 
 def mean_over_depth(y: np.ndarray, phi: np.ndarray, h: float, base_y: float = 0.0) -> float:
     """Mean of a plane profile over ``[base_y, base_y + h]`` (the flow's mean Phi)."""
-    tol = 1e-9  # m: round-off guard for a plane exactly at h
-    m = (y >= base_y - tol) & (y <= base_y + h + tol) & np.isfinite(phi)
-    return float(np.mean(phi[m])) if m.any() else float("nan")
+    return layer_mean(y, phi, base_y, base_y + h)
 
 
 # --------------------------------------------------------------------------- #

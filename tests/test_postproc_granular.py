@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from postproc.granular import (PhiAccumulator, Volume, basal_velocity_vs_distance, centre_volume,
+from postproc.granular import (PhiAccumulator, Volume, basal_velocity_vs_distance, centre_volume, profile_layers,
                                transit_lag_s,
                                coordination_from_counts, coordination_number, dead_zone_length,
                                dead_zone_volume, depth_average, flow_thickness, influence_length,
@@ -261,3 +261,23 @@ def test_transit_lag_keeps_the_peak_speed_inside_the_influence_zone():
     with pytest.raises(ValueError, match="same length"):
         transit_lag_s(D, u[:-1])
     assert np.all(np.isnan(transit_lag_s(D, np.full(D.size, np.nan))))
+
+
+def test_profile_layers_of_a_linear_shear_profile():
+    """u = u0 + g y on 1 mm slices: each layer's mean is u at its mid-height;
+    the top-minus-base difference is g (h - d); empty (None) slices skipped."""
+    d, h, u0, g = 0.005, 0.03, 2.0, 20.0            # m, m, m/s, 1/s
+    y = np.arange(0.0005, 0.04, 0.001)
+    u_wall = [u0 + g * v if v <= h else None for v in y]
+    u_centre = [u0 + 0.3 + g * v if v <= h else None for v in y]
+    y_phi = np.arange(0.00005, 0.04, 0.0001)         # no plane on a layer's bound
+    phi = np.where(y_phi < d, 0.45, np.where(y_phi < h - d, 0.55, 0.2))
+    L = profile_layers(y, u_centre, u_wall, y_phi, phi, h, d)
+    assert L["u_wall_base_m_s"] == pytest.approx(u0 + g * d / 2)
+    assert L["u_wall_top_m_s"] == pytest.approx(u0 + g * (h - d / 2))
+    assert L["u_wall_top_minus_base_m_s"] == pytest.approx(g * (h - d))
+    assert L["u_centre_minus_wall_base_m_s"] == pytest.approx(0.3)
+    assert L["phi_basal"] == pytest.approx(0.45)
+    assert L["phi_middle"] == pytest.approx(0.55)
+    # a profile with no grains in a layer: NaN, not a number from elsewhere
+    assert math.isnan(profile_layers(y, u_centre, [None] * len(y), y_phi, phi, h, d)["u_wall_base_m_s"])

@@ -352,6 +352,37 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     assert not [q for q in rows15 if q.endswith("at our D_c")]
 
 
+def test_layer_rows_read_the_digest_figures_and_the_profiles_at_D_c():
+    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+    import validate_table
+    ref = yaml.safe_load((ROOT.parent / "shared" / "reference" / "numerical_results.yaml").read_text()) \
+        if (ROOT.parent / "shared" / "reference" / "numerical_results.yaml").exists() else {
+            "experiments": {"velocity_base_vs_surface_B": "base about 0.7 m/s below the free surface",
+                            "velocity_wall_vs_centre_base_B": "at the centre about 0.2 m/s above the wall"},
+            "full_flume_simulation": {"solid_fraction_layers_near_obstacle":
+                                      "about 0.45 in the basal layer, about 0.55 in the middle layers"}}
+    assert validate_table.about_values(ref["experiments"]["velocity_base_vs_surface_B"]) == [0.7]
+    assert validate_table.about_values(
+        ref["full_flume_simulation"]["solid_fraction_layers_near_obstacle"]) == [0.45, 0.55]
+    # a wall profile 2.5 -> 3.0 m/s over h = 3 cm, the centre 0.3 m/s faster; Phi 0.45 / 0.55
+    y = [0.0005 + 0.001 * i for i in range(40)]
+    uw = [2.5 + (0.5 / 0.03) * v if v <= 0.03 else None for v in y]
+    uc = [None if v is None else v + 0.3 for v in uw]
+    yp = [0.00005 + 0.0001 * i for i in range(400)]
+    phi = [0.45 if v < 0.005 else 0.55 for v in yp]
+    s = {"h_m": 0.03, "profiles_at_D_c": {"y_m": y, "u_centre_m_s": uc, "u_wall_m_s": uw,
+                                          "y_phi_m": yp, "phi": phi}}
+    rows = {r["quantity"]: r for r in validate_table.layer_rows(s, ref, "t", {"grains": {"mean_radius": 0.0025}})}
+    top = rows["full flume (t): wall profile at our D_c: top-layer minus basal-layer velocity"]
+    assert top["reference"] == 0.7 and top["ours"] == pytest.approx(0.5 * 0.025 / 0.03) and top["pass"] is None
+    cw = rows["full flume (t): basal-layer velocity at our D_c: centre minus side wall"]
+    assert cw["reference"] == 0.2 and cw["ours"] == pytest.approx(0.3)
+    assert rows["full flume (t): Phi of the basal layer at our D_c"]["ours"] == pytest.approx(0.45)
+    assert rows["full flume (t): Phi of the middle layers at our D_c"]["rel_diff"] == pytest.approx(0.0)
+    # a result without profiles: no rows
+    assert validate_table.layer_rows({"h_m": 0.03}, ref, "t", {}) == []
+
+
 def test_validation_report_keeps_the_sections_order_and_skips_missing_ones(tmp_path):
     import validate_report
     for name in ("b", "a"):

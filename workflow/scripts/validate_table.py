@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -25,6 +26,7 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from postproc.compare import centre_mass_flux, compare_row, profile_vs_experiment, rel_diff  # noqa: E402
+from postproc.granular import profile_layers  # noqa: E402
 
 
 def load(path):
@@ -166,6 +168,7 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
                             s.get("Fr_wall"), None, "Fr_and_Cd.wall_numerical_and_experimental", "", "-"))
     rows.append(compare_row(f"full flume ({label}): Cd wall", cw["wall_numerical_and_experimental"]["Cd"],
                             s.get("Cd_wall"), None, "Fr_and_Cd.wall_numerical_and_experimental", "", "-"))
+    rows += layer_rows(s, ref, label, params)
     eB = exp_flow[exp_flow.bead_type == "B"].sort_values("D_o_cm")
     tv = s.get("thickness_vs_D_o") or {}
     h_ours = profile_vs_experiment(tv.get("D_o_m", []), tv.get("h_m", []), eB.D_o_cm / 100) \
@@ -192,6 +195,43 @@ def flume_rows(res: dict, ref: dict, exp_flow: pd.DataFrame, exp_force: pd.DataF
                                 e.wall_velocity_depth_mean_m_s, v, tol, "experiments_flow.csv B",
                                 "tolerance: the study's agreement (5 % near, 15 % upstream); over the "
                                 "centre's h" + diag, "m/s"))
+    return rows
+
+
+def about_values(text: str) -> list[float]:
+    """The numbers of a digest's "about X ..." sentence, in order."""
+    return [float(v) for v in re.findall(r"about (\d+(?:\.\d+)?)", text)]
+
+
+def layer_rows(s: dict, ref: dict, label: str, params: dict) -> list[dict]:
+    """The flow's layers at our D_c (profiles_at_D_c; layers one mean grain
+    diameter thick, from the reference ``params``) against the digest's qualitative figures: the lab's side-wall
+    profile and basal velocities (bead B), the study's Phi layering."""
+    prof = s.get("profiles_at_D_c")
+    if not prof or s.get("h_m") is None:
+        return []
+    d_m = 2.0 * float(params["grains"]["mean_radius"])
+    L = profile_layers(prof["y_m"], prof["u_centre_m_s"], prof["u_wall_m_s"], prof["y_phi_m"],
+                       prof["phi"], float(s["h_m"]), d_m)
+    ex, ffs = ref.get("experiments") or {}, ref.get("full_flume_simulation") or {}
+    layers = f"layers one diameter thick: basal 0-{100 * d_m:.2g} cm, top h - {100 * d_m:.2g} cm to h"
+    rows = []
+    for key, q, ours, note in (
+            ("velocity_base_vs_surface_B", "wall profile at our D_c: top-layer minus basal-layer velocity",
+             L["u_wall_top_minus_base_m_s"],
+             f"lab side-wall profile, about; ours {L['u_wall_base_m_s']:.3g} -> {L['u_wall_top_m_s']:.3g} m/s"),
+            ("velocity_wall_vs_centre_base_B", "basal-layer velocity at our D_c: centre minus side wall",
+             L["u_centre_minus_wall_base_m_s"],
+             f"lab, about; ours {L['u_centre_base_m_s']:.3g} - {L['u_wall_base_m_s']:.3g} m/s")):
+        if key in ex:
+            rows.append(compare_row(f"full flume ({label}): {q}", about_values(ex[key])[0], ours, None,
+                                    f"numerical_results experiments.{key}", f"{note}; {layers}", "m/s"))
+    if "solid_fraction_layers_near_obstacle" in ffs:
+        basal, middle = about_values(ffs["solid_fraction_layers_near_obstacle"])[:2]
+        for q, r_, ours in (("basal layer", basal, L["phi_basal"]), ("middle layers", middle, L["phi_middle"])):
+            rows.append(compare_row(f"full flume ({label}): Phi of the {q} at our D_c", r_, ours, None,
+                                    "full_flume_simulation.solid_fraction_layers_near_obstacle",
+                                    f"the study's, about; middle: d to h - d; {layers}", "-"))
     return rows
 
 
