@@ -290,15 +290,14 @@ def profile_layers(y_m, u_centre_m_s, u_wall_m_s, y_phi_m, phi, h_m: float, d_m:
     velocity and its excess over the wall's, and Phi in the basal and middle
     layers (the qualitative figures of numerical_results.yaml).
     """
-    uc, uw, ph = (np.asarray(v, dtype=float) for v in (u_centre_m_s, u_wall_m_s, phi))
-    wall_base = layer_mean(y_m, uw, 0.0, d_m)
-    wall_top = layer_mean(y_m, uw, h_m - d_m, h_m)
-    centre_base = layer_mean(y_m, uc, 0.0, d_m)
+    wall_base = layer_mean(y_m, u_wall_m_s, 0.0, d_m)
+    wall_top = layer_mean(y_m, u_wall_m_s, h_m - d_m, h_m)
+    centre_base = layer_mean(y_m, u_centre_m_s, 0.0, d_m)
     return {"u_wall_base_m_s": wall_base, "u_wall_top_m_s": wall_top,
             "u_wall_top_minus_base_m_s": wall_top - wall_base,
             "u_centre_base_m_s": centre_base, "u_centre_minus_wall_base_m_s": centre_base - wall_base,
-            "phi_basal": layer_mean(y_phi_m, ph, 0.0, d_m),
-            "phi_middle": layer_mean(y_phi_m, ph, d_m, h_m - d_m)}
+            "phi_basal": layer_mean(y_phi_m, phi, 0.0, d_m),
+            "phi_middle": layer_mean(y_phi_m, phi, d_m, h_m - d_m)}
 
 
 # --------------------------------------------------------------------------- #

@@ -180,9 +180,14 @@ def test_a_departure_must_be_a_sensitivity_variant():
 def test_departure_rows_are_labelled_with_what_they_change():
     sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
     import validate_table
+    full = {"run": "flume_full", "spec": {"overrides": {"rest": {"min_time": 0.4}}}}
     res = {"run": "flume_full_fill_22kg",
-           "spec": {"overrides": {"fill": {"friction_deg": 6.0, "from_data": None}, "rest": {}}}}
-    assert validate_table.departure_label(res) == "full size, fill_22kg, departure: fill.friction_deg 6.0"
+           "spec": {"overrides": {"fill": {"friction_deg": 6.0, "from_data": None}, "rest": {"min_time": 0.4}}}}
+    assert validate_table.departure_label(res, full) == "full size, fill_22kg, departure: fill.friction_deg 6.0"
+    # any parameter, not only the fill's: what differs from the untuned run
+    ks = {"run": "flume_full_wall_ks_table", "spec": {"overrides": {
+        "rest": {"min_time": 0.4}, "materials": {"wall": {"nu": 0.59862}}, "fill": {"from_data": "f/fill.data"}}}}
+    assert validate_table.departure_label(ks, full) == "full size, wall_ks_table, departure: materials.wall.nu 0.59862"
 
 
 def test_changes_the_fill():

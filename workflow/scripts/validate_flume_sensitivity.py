@@ -27,7 +27,7 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from postproc.compare import centre_mass_flux, compare_row  # noqa: E402
-from validate_specs import flat_keys  # noqa: E402
+from validate_specs import changed_keys, flat_keys  # noqa: E402
 
 
 def flume_measures(res: dict, rho_kg_m3: float, width_m: float) -> dict:
@@ -75,8 +75,7 @@ def differs_from_base(base_params: dict, base_fill_sha256: str | None, variant_p
     whether it started from the base's fill: a variant run before the base was
     redone (its fill, or a default it took, being another) is not a one-change
     comparison.  Returns readable differences, [] when there are none."""
-    bo = flat_keys(base_overrides)
-    mine = {k for k, x in flat_keys(overrides).items() if bo.get(k, "(absent)") != x}
+    mine = set(changed_keys(overrides, base_overrides))
     # a null is an absent key: a default added since the base ran, and off
     b, v = (flat_keys(p) for p in (base_params, variant_params))
     b, v = ({k: x for k, x in d.items() if x is not None} for d in (b, v))

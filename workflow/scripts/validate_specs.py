@@ -46,12 +46,19 @@ def flat_keys(d: dict, prefix: str = "") -> dict:
     return out
 
 
+def changed_keys(overrides: dict, base_overrides: dict) -> dict:
+    """The dotted keys that ``overrides`` sets to another value than
+    ``base_overrides`` does (absent there counts as another), with their values;
+    ``fill.from_data`` left out (the rule sets it: where a fill is read, not what)."""
+    base = flat_keys(base_overrides)
+    return {k: v for k, v in flat_keys(overrides).items()
+            if k != "fill.from_data" and base.get(k, "(absent)") != v}
+
+
 def changes_the_fill(overrides: dict, base_overrides: dict) -> bool:
     """Whether ``overrides`` sets a :data:`FILL_KEYS` parameter to another
     value than ``base_overrides`` (``fill.from_data`` excepted)."""
-    base = flat_keys(base_overrides)
-    return any(k.startswith(FILL_KEYS) and k != "fill.from_data" and base.get(k, "(absent)") != v
-               for k, v in flat_keys(overrides).items())
+    return any(k.startswith(FILL_KEYS) for k in changed_keys(overrides, base_overrides))
 
 
 def set_key(d: dict, dotted: str, value) -> dict:

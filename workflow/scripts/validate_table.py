@@ -27,6 +27,7 @@ import yaml  # noqa: E402
 
 from postproc.compare import centre_mass_flux, compare_row, profile_vs_experiment, rel_diff  # noqa: E402
 from postproc.granular import profile_layers  # noqa: E402
+from validate_specs import changed_keys  # noqa: E402
 
 
 def load(path):
@@ -292,12 +293,13 @@ def wall_time_text(res: dict) -> str:
     return f"{fmt(res.get('wall_time_s'), 3)} s wall"
 
 
-def departure_label(res: dict) -> str:
-    """The row label of a full-size variant: its name and what it changes."""
-    over = dict((res.get("spec") or {}).get("overrides") or {})
+def departure_label(res: dict, base: dict | None) -> str:
+    """The row label of a full-size variant: its name and what it changes
+    from the untuned full-size run ``base`` (its result, if there)."""
+    def over(r):
+        return (r.get("spec") or {}).get("overrides") or {}
     name = str(res.get("run", "variant")).removeprefix("flume_full_")
-    fill = {k: v for k, v in (over.get("fill") or {}).items() if k != "from_data"}
-    what = ", ".join(f"fill.{k} {v}" for k, v in sorted(fill.items()))
+    what = ", ".join(f"{k} {v}" for k, v in sorted(changed_keys(over(res), over(base or {})).items()))
     return f"full size, {name}, departure{': ' + what if what else ''}"
 
 
@@ -357,7 +359,7 @@ def main(argv=None) -> int:
         dep = load(path)
         if dep:
             departures[dep.get("run", Path(path).parent.name)] = dep
-            rows += flume_rows(dep, ref, exp_flow, exp_force, departure_label(dep), params)
+            rows += flume_rows(dep, ref, exp_flow, exp_force, departure_label(dep, full), params)
     F_ours_flume = (full or red or {}).get("summary", {}).get("F_palier_N") if (full or red) else None
     by = {r["spec"]["obstacle"]: r for r in cannons if r and r.get("status") == "ok"}
     if F_ours_flume and "r44" in by:
