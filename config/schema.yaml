@@ -14,6 +14,13 @@ properties:
         minItems: 1
         items: {type: number, minimum: 0.05, maximum: 20}
         description: Froude numbers (0.05..20); cannon at and above fr_cannon_min, slow drag below
+      Fr_by_method:
+        type: object
+        additionalProperties: false
+        description: 'Froude numbers per method (instead of Fr and fr_cannon_min): a Fr on the boundary of two ranges can be run by both'
+        properties:
+          slow_drag: {type: array, items: {type: number, minimum: 0.05, maximum: 20}}
+          cannon: {type: array, items: {type: number, minimum: 0.05, maximum: 20}}
       alpha_c:
         type: array
         minItems: 1
@@ -41,7 +48,8 @@ properties:
       cohesive_parameters:
         oneOf: [{type: boolean}, {type: string, enum: [auto]}]
       cohesive_E_divisor: {type: number, minimum: 1}
-    required: [Fr, alpha_c, obstacles]
+    required: [alpha_c, obstacles]
+    anyOf: [{required: [Fr]}, {required: [Fr_by_method]}]
   samples: {type: object}
   scene_defaults: {type: object}
   reduction:

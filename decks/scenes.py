@@ -386,22 +386,35 @@ def remove_overlaps(pos, radius, lo, hi, iterations: int = 5000, tol: float = 1e
     r = np.asarray(radius, dtype=float)
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
+    # A Verlet list: the pairs within 2 r_max + skin, searched again only
+    # once a grain has moved by skin / 2 (the moves are ~1e-5 m, so a few
+    # searches instead of one per iteration: 40 s -> 2 s for a 43 000-grain bed)
+    skin = 0.1 * float(r.max())
+    pairs, ref = None, None
+    moved = np.ones(len(r), dtype=bool)   # only a pair with a moved grain can newly overlap
     for _ in range(iterations):
-        pos = np.clip(pos, lo + r[:, None] + tol, hi - r[:, None] - tol)
-        pairs = cKDTree(pos).query_pairs(2 * r.max(), output_type="ndarray")
+        clipped = np.clip(pos, lo + r[:, None] + tol, hi - r[:, None] - tol)
+        moved |= (clipped != pos).any(axis=1)
+        pos = clipped
+        if pairs is None or np.abs(pos - ref).max() > 0.5 * skin:
+            pairs = cKDTree(pos).query_pairs(2 * r.max() + skin, output_type="ndarray")
+            ref = pos.copy()
         if len(pairs) == 0:
             break
-        dvec = pos[pairs[:, 1]] - pos[pairs[:, 0]]
+        cand = pairs[moved[pairs[:, 0]] | moved[pairs[:, 1]]]
+        dvec = pos[cand[:, 1]] - pos[cand[:, 0]]
         dist = np.linalg.norm(dvec, axis=1)
-        gap = dist - r[pairs].sum(axis=1)
+        gap = dist - r[cand].sum(axis=1)
         bad = gap < tol
         if not bad.any():
             break
-        pairs, dvec, dist, gap = pairs[bad], dvec[bad], dist[bad], gap[bad]
+        bp, dvec, dist, gap = cand[bad], dvec[bad], dist[bad], gap[bad]
         u = dvec / dist[:, None]
         push = (0.6 * (-gap) + tol)[:, None] * u
-        np.add.at(pos, pairs[:, 0], -push)
-        np.add.at(pos, pairs[:, 1], push)
+        np.add.at(pos, bp[:, 0], -push)
+        np.add.at(pos, bp[:, 1], push)
+        moved[:] = False
+        moved[bp.ravel()] = True
     else:
         raise RuntimeError("remove_overlaps: overlaps left after the iterations")
     return pos
@@ -677,7 +690,19 @@ def render_deposit(params: dict, outdir) -> Path:
 
 def _after_deposit(p: dict, outdir: Path) -> dict:
     s = read_sample(outdir / "sample.data")
+    moved = 0.0
+    if not p.get("trim_walls"):
+        # a bed kept in its mould (the slow drag's): its resting overlaps are
+        # removed once here, not in every run that uses it (the same bed the
+        # slow drag made from the raw sample; 15 s per run for 43 000 grains)
+        L, W = float(p["mould"]["length"]), float(p["mould"]["width"])
+        bed = remove_overlaps(s["pos"], s["radius"], [0.0, 0.0, 0.0], [L, np.inf, W])
+        moved = float(np.abs(bed - s["pos"]).max())
+        write_atoms_data(outdir / "sample.data", s["radius"], s["density"], bed, s["box"],
+                         title="deposit at rest, overlaps removed in its mould")
+        s["pos"] = bed
     desc = describe_sample(s)
+    desc["overlap_removal_max_move_m"] = moved
     ke = np.loadtxt(outdir / "ke.csv", delimiter=",", skiprows=1, ndmin=2)
     desc.update({"mould": p["mould"], "trim": float(p["trim"]), "trim_walls": list(p["trim_walls"]),
                  "ke_per_mass_final": float(ke[-1, 1]), "rest_time": float(ke[-1, 0]),

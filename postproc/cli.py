@@ -1,17 +1,28 @@
-"""Command line: ``python -m postproc {summary,plot-force,plot-profiles,fit} ...``.
+"""Command line: ``python -m postproc {summary,plot-force,plot-profiles,fit,cd} ...``.
 
 * ``summary RUN_DIR [-o summary.json]``: run :func:`postproc.reduce_run`, print JSON.
 * ``plot-force RUN_DIR -o force.png``: raw + smoothed force with the plateau.
 * ``plot-profiles RUN_DIR -o profiles.png``: profiles at D_c.
 * ``fit TABLE.csv [-o cd_fr.png] [--ranges 0.32:1.6,1.6:4.4,...]``: power-law
   fits Cd = a Fr^-b per range on a CSV with columns ``Fr`` and ``Cd``.
+* ``cd --Fr FR --alpha-c A [--obstacle r44] [--atlas data/cd_atlas_fits.csv]
+  [--json] [--level 0.95] [--h H_m --U U_m_s --phi PHI [--width W_m --height H_m]
+  [--rho 2500]]``: Cd with its prediction interval from the atlas fits
+  (:func:`postproc.atlas.predict`), and the force with ``--h --U --phi``.
+  Fr = U / sqrt(9.81 h) when ``--Fr`` is not given. Exit status 2 out of the
+  atlas' domain, for a missing atlas file or bad arguments.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
+from pathlib import Path
+
+#: The atlas fits file, relative to the current directory or else the repository root.
+DEFAULT_ATLAS = "data/cd_atlas_fits.csv"
 
 
 def _ranges(text: str):
@@ -20,6 +31,39 @@ def _ranges(text: str):
         lo, hi = part.split(":")
         out.append((float(lo), float(hi)))
     return tuple(out)
+
+
+def _number(name: str, lo: float, hi: float = math.inf, lo_open: bool = True,
+            hi_open: bool = True, unit: str = ""):
+    """argparse type: a float in the interval, else an error naming it and the range."""
+    left = "(" if lo_open else "["
+    right = ")" if hi_open else "]"
+    rng = f"{left}{lo:g}, {hi:g}{right}".replace("inf", "infinity")
+
+    def conv(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}")
+        ok = (math.isfinite(v) and (v > lo if lo_open else v >= lo)
+              and (v < hi if hi_open else v <= hi))
+        if not ok:
+            raise argparse.ArgumentTypeError(f"{name} must be in {rng}{unit}, got {text}")
+        return v
+    return conv
+
+
+def find_atlas(path: str, root: Path | None = None) -> Path | None:
+    """``path`` as given (relative to the current directory), else, when relative,
+    under the repository root (the parent of the postproc package); None if neither."""
+    p = Path(path)
+    if p.is_file():
+        return p
+    if not p.is_absolute():
+        q = (root or Path(__file__).resolve().parent.parent) / p
+        if q.is_file():
+            return q
+    return None
 
 
 def main(argv=None) -> int:
@@ -39,6 +83,30 @@ def main(argv=None) -> int:
     ft.add_argument("-o", "--output", help="log-log plot file")
     ft.add_argument("--ranges", type=_ranges, default=None,
                     help="lo:hi,lo:hi (default: the study's four ranges)")
+    cd = sub.add_parser("cd", help="Cd(Fr, alpha_c) with its prediction interval from the "
+                                   "atlas (and the force with --h --U --phi)")
+    cd.add_argument("--Fr", type=_number("Fr", 0), help="Froude number of the imposed flow")
+    cd.add_argument("--alpha-c", dest="alpha_c", required=True,
+                    type=_number("alpha_c", 0, lo_open=False), help="adhesion ratio (0 = dry)")
+    cd.add_argument("--obstacle", default="r44")
+    cd.add_argument("--atlas", default=DEFAULT_ATLAS,
+                    help=f"fits CSV (default {DEFAULT_ATLAS}, here or in the repository)")
+    cd.add_argument("--json", action="store_true", help="print one JSON object")
+    cd.add_argument("--level", type=_number("level", 0, 1), default=0.95,
+                    help="prediction-interval level (default 0.95)")
+    cd.add_argument("--extra-rel-sd", dest="extra_rel_sd", default=0.0,
+                    type=_number("extra-rel-sd", 0, lo_open=False),
+                    help="extra model-choice band, relative sd added in quadrature")
+    cd.add_argument("--h", type=_number("h", 0, unit=" m"), help="flow thickness (m)")
+    cd.add_argument("--U", type=_number("U", 0, unit=" m/s"), help="mean velocity (m/s)")
+    cd.add_argument("--phi", type=_number("Phi", 0, 0.74, hi_open=False),
+                    help="mean solid fraction")
+    cd.add_argument("--width", type=_number("width", 0, unit=" m"),
+                    help="obstacle width (m; default the atlas obstacle's)")
+    cd.add_argument("--height", type=_number("height", 0, unit=" m"),
+                    help="obstacle height (m; default the atlas obstacle's)")
+    cd.add_argument("--rho", type=_number("rho", 0, unit=" kg/m^3"), default=2500.0,
+                    help="grain density (kg/m^3, default 2500)")
     args = ap.parse_args(argv)
 
     if args.cmd == "summary":
@@ -90,7 +158,97 @@ def main(argv=None) -> int:
             from .plots import plot_cd_fr
             plot_cd_fr(df["Fr"], df["Cd"], args.output, fits)
         return 0
+    if args.cmd == "cd":
+        return _cmd_cd(args, cd)
     return 2
+
+
+def _cmd_cd(args, parser) -> int:
+    """The ``cd`` subcommand (see the module docstring)."""
+    from .dimensionless import froude
+    if args.U is not None and args.h is not None:
+        fr_uh = froude(args.U, args.h)
+        if args.Fr is None:
+            fr, fr_source = fr_uh, "U / sqrt(g h)"
+        elif abs(args.Fr / fr_uh - 1) > 0.01:
+            parser.error(f"--Fr {args.Fr:g} disagrees with --U {args.U:g} and --h {args.h:g} "
+                         f"(U / sqrt(9.81 h) = {fr_uh:.4g}) by more than 1 %")
+        else:
+            fr, fr_source = args.Fr, "given (U / sqrt(g h) agrees within 1 %)"
+    elif args.Fr is not None:
+        fr, fr_source = args.Fr, "given"
+    else:
+        parser.error("give --Fr, or both --U and --h")
+    flow = [args.h, args.U, args.phi]
+    want_force = all(v is not None for v in flow)
+    if args.phi is not None and not want_force:
+        parser.error("the force needs --h, --U and --phi together")
+    if (args.width is not None or args.height is not None) and not want_force:
+        parser.error("--width/--height are used for the force only: give --h, --U and --phi")
+
+    path = find_atlas(args.atlas)
+    if path is None:
+        print(f"error: atlas fits file {args.atlas} not found (looked in the current "
+              "directory and in the repository root); build it with the atlas step",
+              file=sys.stderr)
+        return 2
+    import pandas as pd
+    from .atlas import OutOfDomain, force, predict
+    fits = pd.read_csv(path)
+    try:
+        p = predict(fits, fr, args.alpha_c, args.obstacle, level=args.level,
+                    extra_rel_sd=args.extra_rel_sd)
+    except OutOfDomain as e:
+        print(f"out of the atlas' domain: {e}", file=sys.stderr)
+        return 2
+    except ValueError as e:
+        print(f"error: atlas fits file {args.atlas}: {e}", file=sys.stderr)
+        return 2
+    p["Fr_source"] = fr_source
+    f = None
+    if want_force:
+        rows = fits[fits["obstacle"].astype(str) == args.obstacle]
+        geom = {}
+        for key, col in (("width", "obstacle_width_m"), ("height", "obstacle_height_m")):
+            v = getattr(args, key)
+            if v is None and col in rows.columns:
+                vals = rows[col].dropna()
+                v = float(vals.iloc[0]) if len(vals) else None
+            if v is None:
+                print(f"error: the atlas gives no {col} for {args.obstacle}: give --{key}",
+                      file=sys.stderr)
+                return 2
+            geom[key] = v
+        rules = rows["area_rule"].dropna() if "area_rule" in rows.columns else []
+        rule = ";".join(sorted(set(";".join(map(str, rules)).split(";")) - {""})) or "min"
+        try:
+            f = force(p, args.h, args.U, args.phi, geom["width"], geom["height"],
+                      rho_kg_m3=args.rho, area_rule=rule)
+        except ValueError as e:
+            print(f"error: force: {e}", file=sys.stderr)
+            return 2
+    if args.json:
+        out = dict(p)
+        if f is not None:
+            out.update(f)
+        print(json.dumps(out, indent=2))
+        return 0
+    pct = f"{100 * args.level:g} %"
+    print(f"Cd = {p['Cd']:.4g}   ({pct} prediction interval {p['lo']:.4g} .. {p['hi']:.4g})")
+    print(f"  at {p['obstacle']}, alpha_c = {p['alpha_c']:g}, Fr = {p['Fr']:.4g} ({fr_source})")
+    for u in p["fits_used"]:
+        print(f"  fit: range {u['range']} ({u['method']}, {u['Fr_lo']:g} <= Fr <= "
+              f"{u['Fr_hi']:g}) at alpha_c {u['alpha_c']:g}: Cd = {u['a']:.4g} Fr^-{u['b']:.4g}"
+              f"  (n = {u['n']}, weight {u['weight']:.3g}, evaluated at Fr {u['at_Fr']:.4g})")
+    print(f"  local power law used: Cd = {p['a']:.4g} Fr^-{p['b']:.4g}")
+    print(f"  interpolation: {p['interpolation']}")
+    if f is not None:
+        print(f"F = {f['F_N']:.4g} N   ({pct} interval {f['F_lo_N']:.4g} .. {f['F_hi_N']:.4g} N)")
+        print(f"  F = 0.5 rho Phi U^2 S_o Cd: rho = {f['rho_kg_m3']:g} kg/m^3, Phi = "
+              f"{f['Phi']:g}, U = {f['U_m_s']:g} m/s, h = {f['h_m']:g} m, S_o = "
+              f"{f['S_o_m2']:.4g} m^2 ({f['area_formula']}, l_o = {f['width_m']:g} m, "
+              f"h_o = {f['height_m']:g} m)")
+    return 0
 
 
 if __name__ == "__main__":

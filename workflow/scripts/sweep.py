@@ -29,6 +29,17 @@ def method_for_froude(fr: float, fr_cannon_min: float) -> str:
     return "cannon" if fr >= fr_cannon_min else "slow_drag"
 
 
+def sweep_points(sw: dict, fr_min: float) -> list[tuple[str, float]]:
+    """(method, Fr) pairs of the sweep: ``Fr_by_method`` when given (each
+    method its own list, so a Fr on the boundary of two ranges can be run by
+    both: 1.6 ends the slow drag's range and starts the cannon's), otherwise
+    ``Fr`` with the method chosen by ``fr_cannon_min``."""
+    by_method = sw.get("Fr_by_method")
+    if by_method:
+        return [(m, float(fr)) for m in ("slow_drag", "cannon") for fr in by_method.get(m, []) or []]
+    return [(method_for_froude(fr, fr_min), float(fr)) for fr in sw["Fr"]]
+
+
 def speed_for_froude(fr: float, thickness_m: float, g_m_s2: float) -> float:
     """V = Fr sqrt(g h) in m/s."""
     return fr * math.sqrt(g_m_s2 * thickness_m)
@@ -75,9 +86,8 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
     samples, runs = {}, {}
     for obstacle in sw["obstacles"]:
         for alpha in sw["alpha_c"]:
-            for fr in sw["Fr"]:
+            for method, fr in sweep_points(sw, fr_min):
                 for seed in sw.get("seeds", [1]):
-                    method = method_for_froude(fr, fr_min)
                     dep = deposit_overrides(config, method, seed)
                     sid = f"{method}_s{seed}_{short_hash(dep)}"
                     samples[sid] = {"method": method, "seed": seed, "overrides": dep}
