@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run test verify bench clean
+.PHONY: setup apt venv plugin run test verify bench atlas clean
 
 setup: apt venv plugin
 
@@ -29,9 +29,10 @@ venv:
 	    [ "$$(head -n1 $(VENV)/bin/pip 2>/dev/null)" != "#!$(PY)3" ]; }; then \
 	  echo "make venv: $(VENV) was not made here (or not finished); making it again"; rm -rf $(VENV); fi
 	@$(MAKE) -s --no-print-directory $(VENV)/.installed
-$(VENV)/.installed: requirements.txt
+$(VENV)/.installed: requirements.txt pyproject.toml
 	@[ -x $(PY) ] || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e $(ROOT)
 	touch $@
 
 plugin: apt
@@ -43,6 +44,13 @@ run: setup
 	$(PY) -m snakemake --cores $(NP) --configfile $(CONFIG) --config ranks=$(NP) --rerun-incomplete
 	@echo; echo "Cd table:  $$(pwd)/results/cd_table.csv"; echo "fits:      $$(pwd)/results/cd_fits.csv"; \
 	 echo "plots:     $$(pwd)/results/plots/"; echo "report:    $$(pwd)/results/report.md"
+
+# the Cd(Fr, alpha_c) atlas (config/atlas.yaml -> data/): runs whose record is
+# committed under data/atlas/runs/ are skipped; FORCE=1 reruns every run
+atlas: setup
+	$(PY) -m snakemake atlas --cores $(NP) --rerun-incomplete --keep-going \
+	  --config ranks=$(NP) $(if $(FORCE),atlas_force=true --forcerun sample scene_run)
+	@echo; echo "atlas: $$(pwd)/data/cd_atlas.csv (fits, plots: data/; records: data/atlas/runs/)"
 
 # contact-law verification table (binary collisions, 1 vs NP ranks)
 verify: setup

@@ -5,6 +5,7 @@
 # snakemake --cores 2 --configfile config/full.yaml
 # snakemake --profile workflow/profiles/slurm --configfile config/full.yaml
 # snakemake --cores 2 validation | speed_vs_error | stability | bench  (config/validation.yaml)
+# snakemake --cores 2 atlas                 (config/atlas.yaml: the Cd(Fr, alpha_c) atlas, data/)
 from snakemake.utils import min_version, validate
 
 min_version("8.0")
@@ -19,6 +20,7 @@ include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/bench.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/atlas.smk"
 
 
 rule all:

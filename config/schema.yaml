@@ -68,5 +68,14 @@ properties:
           drop_frac: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           station_window: {type: string, enum: [transit, force], description: 'snapshots each D_o averages: the force plateau moved earlier by the transit time to the face, or the plateau itself (postproc.run)'}
           width_correction: {type: boolean}
+          slow_drag_plateau:
+            type: object
+            additionalProperties: false
+            required: [start_travel_m, end_wall_gap_m]
+            description: 'a slow drag''s plateau by the obstacle''s travel (postproc.run.slow_drag_plateau_option); none: found in the force history'
+            properties:
+              start_travel_m: {type: number, minimum: 0, description: 'travel (m) past the start-up peak and the slow rise'}
+              end_wall_gap_m: {type: number, minimum: 0, description: 'the plateau ends when the face is this far (m) from the far wall'}
           flow_values: {type: string, enum: [imposed, measured], description: 'Fr, Cd of the imposed flow (cannon injection, slow-drag speed) or of the flow measured at D_c'}
+  atlas: {type: object, description: 'the atlas section (config/atlas.yaml; checked by workflow/schemas/atlas.schema.yaml)'}
 required: [sweep]

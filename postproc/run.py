@@ -32,6 +32,8 @@ Optional:
   ``dt_s`` [0.1] smoothing width (s); ``rel_band`` [0.10] plateau band;
   ``block_s`` [dt_s] block length for the F_palier error (s);
   ``plateau`` [auto] imposed ``[t_start_s, t_end_s]``;
+  ``slow_drag_plateau`` [none] ``{start_travel_m, end_wall_gap_m}``: a slow
+  drag's plateau by the obstacle's travel (``slow_drag_plateau_option``);
   ``reference_area`` ["min"] or "max"; ``width_correction`` [false];
   ``D_c`` ["auto"] or a distance (m); ``D_o_grid`` [[0.02, 0.50, 0.02]]
   (start, stop inclusive, step; m); ``D_c_rule`` ["stall"] or "drop",
@@ -153,12 +155,46 @@ def station_window_option(pp: dict) -> str:
     return choice
 
 
+def slow_drag_plateau_option(pp: dict):
+    """``slow_drag_plateau`` of a ``postproc`` section, checked: None (the
+    plateau found in the force history) or ``{start_travel_m, end_wall_gap_m}``,
+    the plateau of a slow drag by the obstacle's travel: from ``start_travel_m``
+    of travel (past the start-up peak and the slow rise, scenes.md section 4)
+    until its face is ``end_wall_gap_m`` from the far wall (before the steep
+    rise), the same window for a mould of any length."""
+    opt = pp.get("slow_drag_plateau")
+    if opt is None:
+        return None
+    if not isinstance(opt, dict) or set(opt) != {"start_travel_m", "end_wall_gap_m"}:
+        raise ParamsError("postproc.slow_drag_plateau must be {start_travel_m: m, end_wall_gap_m: m}, "
+                          f"got {opt!r}")
+    for k in ("start_travel_m", "end_wall_gap_m"):
+        v = opt[k]
+        if not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
+            raise ParamsError(f"postproc.slow_drag_plateau.{k} = {v!r}: must be in [0, 1] m")
+    return {k: float(v) for k, v in opt.items()}
+
+
+def slow_drag_plateau_window(params: dict, opt: dict) -> list:
+    """[t_start_s, t_end_s] of the travel-based slow-drag plateau (above)."""
+    V = float(_get(params, "drag.speed"))
+    x0 = float(_get(params, "obstacle.x_face"))                # face at t = 0
+    x1 = max(float(_get(params, "obstacle.x_face_end")), opt["end_wall_gap_m"])  # wall at x = 0
+    s0, s1 = opt["start_travel_m"], x0 - x1
+    if s1 <= s0:
+        raise ParamsError(f"postproc.slow_drag_plateau: the run travels {x0 - float(_get(params, 'obstacle.x_face_end')):.4g} m, "
+                          f"its plateau would end at {s1:.4g} m, before it starts at {s0:.4g} m")
+    return [s0 / V, s1 / V]
+
+
 def check_postproc(pp: dict) -> None:
     """Refuse, with a ParamsError naming it, a bad choice in a ``postproc``
-    section: the D_c rule and its tolerances, the station window. The
-    pipeline calls it when it builds the DAG, before any run starts."""
+    section: the D_c rule and its tolerances, the station window, the
+    slow-drag plateau. The pipeline calls it when it builds the DAG, before
+    any run starts."""
     influence_options(pp)
     station_window_option(pp)
+    slow_drag_plateau_option(pp)
 
 
 class RunConfig:
@@ -188,6 +224,12 @@ class RunConfig:
         self.rel_band = float(pp.get("rel_band", 0.10))
         self.block_s = pp.get("block_s")
         self.plateau = pp.get("plateau")
+        self.plateau_source = "imposed by params.postproc.plateau"
+        sd = slow_drag_plateau_option(pp)
+        if sd is not None and p.get("scene") == "slow_drag" and self.plateau is None:
+            self.plateau = slow_drag_plateau_window(p, sd)
+            self.plateau_source = (f"slow drag by travel: from {sd['start_travel_m']:g} m of travel until "
+                                   f"the face is {sd['end_wall_gap_m']:g} m from the far wall")
         self.area_choice = pp.get("reference_area", "min")
         self.width_correction = bool(pp.get("width_correction", False))
         self.D_c = pp.get("D_c", "auto")
@@ -282,7 +324,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     out["plateau"] = {"t_start_s": t0, "t_end_s": t1, "duration_s": t1 - t0,
                       "criterion": f"longest window with smoothed force within "
                                    f"+-{cfg.rel_band:.0%} of its mean (dt_s = {cfg.dt_s} s)"
-                      if pf["plateau_detected"] else "imposed by params.postproc.plateau"}
+                      if pf["plateau_detected"] else cfg.plateau_source}
 
     # ---- particle dumps ----------------------------------------------------
     dump_dir = os.path.join(run_dir, "dump")

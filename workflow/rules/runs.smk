@@ -33,7 +33,8 @@ rule summarize_run:
         side=f"{RESULTS}/plots/side_{{run}}.png",
     params:
         labels=lambda w: as_json(run_labels(w.run)),
-        reduction=as_json(config.get("reduction", {}).get("postproc", {})),
+        # a run's own reduction (the atlas'), else the sweep's
+        reduction=lambda w: as_json(RUNS[w.run].get("reduction", config.get("reduction", {}).get("postproc", {}))),
         run_dir=lambda w: f"{RESULTS}/runs/{w.run}",
     log:
         f"{RESULTS}/logs/summary_{{run}}.log",

@@ -12,17 +12,7 @@ from pathlib import Path
 
 import pandas as pd
 
-
-def md_table(df: pd.DataFrame, cols: list[str], floatfmt: str = "{:.4g}") -> str:
-    cols = [c for c in cols if c in df.columns]
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for _, r in df.iterrows():
-        cells = []
-        for c in cols:
-            v = r[c]
-            cells.append(floatfmt.format(v) if isinstance(v, float) and pd.notna(v) else str(v))
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+from postproc.tables import markdown_table
 
 
 def main(argv=None) -> int:

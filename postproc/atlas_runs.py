@@ -1,0 +1,164 @@
+"""The atlas' committed run records: one small JSON per finished run.
+
+A long sweep is computed in batches on machines that may be replaced, so each
+finished run's reduced figures and provenance are committed
+(``data/atlas/runs/<run>.json``, a few kB, no dumps) and the atlas is built
+from those records only. A record carries the *key* of the run it reduces
+(a hash of the scene, its parameter overrides, the deposit sample's
+parameters and the reduction's choices): the pipeline skips a run whose
+committed record has the current key, and reruns it when any of these change.
+
+This module also holds the two tables the trims are judged by:
+:func:`trim_table` (each check point at the atlas setting against the
+reference-size setting, over the same seeds) and :func:`cost_table` (wall
+time per run and per point).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from pathlib import Path
+from typing import Iterable
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["record_key", "run_record", "load_records", "committed_key", "trim_table",
+           "cost_table", "RECORD_VERSION"]
+
+#: Bumped when a record's fields change meaning (old records are then stale).
+RECORD_VERSION = 1
+
+
+def record_key(run: dict, sample: dict, reduction: dict) -> str:
+    """Hash of what a run's result depends on: scene, overrides, the deposit
+    sample's overrides and the reduction's options (16 hex digits)."""
+    blob = {"version": RECORD_VERSION, "scene": run["scene"], "overrides": run["overrides"],
+            "sample": sample["overrides"], "reduction": reduction}
+    return hashlib.sha256(json.dumps(blob, sort_keys=True, default=float).encode()).hexdigest()[:16]
+
+
+def committed_key(path) -> str | None:
+    """The key of a committed record, or None (no record, or unreadable)."""
+    p = Path(path)
+    if not p.is_file():
+        return None
+    try:
+        return json.loads(p.read_text()).get("key")
+    except (ValueError, OSError):
+        return None
+
+
+def _f(v):
+    return None if v is None or (isinstance(v, float) and not math.isfinite(v)) else float(v)
+
+
+def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenance: dict,
+               commit: str) -> dict:
+    """The committed record of one run from its ``summary.json`` (the
+    pipeline's reduction with labels and provenance) and its sweep spec."""
+    prov = summary.get("provenance") or {}
+    area = summary.get("reference_area") or {}
+    cd = _f(summary.get("Cd"))
+    rel = _f(summary.get("Cd_rel_sem"))
+    obst = (summary.get("config") or {})
+    meas = summary.get("measured") or {}
+    ow, oh = spec.get("obstacle_width_m"), spec.get("obstacle_height_m")
+    return {
+        "run": run_id, "key": key, "record_version": RECORD_VERSION,
+        "method": spec["scene"], "obstacle": spec["obstacle"], "alpha_c": float(spec["alpha_c"]),
+        "seed": int(spec["seed"]), "Fr": float(spec["Fr"]), "Fr_measured": _f(meas.get("Fr")),
+        "Cd": cd, "Cd_block_sem": cd * rel if cd is not None and rel is not None else None,
+        "Cd_measured": _f(meas.get("Cd")),
+        "F_palier_N": _f(summary.get("F_palier_N")), "F_palier_sem_N": _f(summary.get("F_palier_sem_N")),
+        "h_m": _f(summary.get("h_m")), "U_m_s": _f(summary.get("U_m_s")), "Phi": _f(summary.get("Phi")),
+        "S_o_m2": _f(area.get("S_o_m2")), "area_rule": area.get("formula"),
+        "width_correction": bool(area.get("width_correction", False)),
+        "obstacle_width_m": _f(ow if ow is not None else obst.get("l_o")),
+        "obstacle_height_m": _f(oh if oh is not None else obst.get("h_o")),
+        "rho_kg_m3": _f(obst.get("rho")),
+        "plateau": summary.get("plateau"),
+        "deck_sha256": prov.get("deck_sha256"), "liggghts_version": prov.get("liggghts_version"),
+        "plugin_version": prov.get("plugin_version"), "commit": commit,
+        "ranks": prov.get("ranks"), "wall_time_s": _f(prov.get("wall_time_s")),
+        "steps": prov.get("steps"), "particle_steps_per_s": _f(prov.get("particle_steps_per_s")),
+        "sample": spec["sample"], "sample_wall_time_s": _f(sample_provenance.get("wall_time_s")),
+        "overrides": spec["overrides"],
+    }
+
+
+def load_records(paths: Iterable) -> list[dict]:
+    """The records at ``paths``; a missing or unreadable one is an error naming it."""
+    out = []
+    for p in paths:
+        p = Path(p)
+        try:
+            out.append(json.loads(p.read_text()))
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{p}: not a readable run record ({e})") from None
+    return out
+
+
+def _stats(cds: np.ndarray) -> tuple:
+    n = len(cds)
+    m = float(np.mean(cds)) if n else math.nan
+    sd = float(np.std(cds, ddof=1)) if n > 1 else math.nan
+    return m, sd, sd / math.sqrt(n) if n > 1 else math.nan
+
+
+def trim_table(records: list[dict], pairs: list[tuple[str, str]], tolerance_rel: float) -> pd.DataFrame:
+    """Each check point at the atlas setting against the reference size.
+
+    ``pairs``: (atlas run id, reference run id) for the same method, Fr,
+    alpha_c and seed. One row per (method, Fr, alpha_c): both means over the
+    seeds with their between-seed sd, the relative difference and its noise
+    (the two means' standard errors combined), the mean wall time of each
+    and the speed-up, and ``within`` = |difference| <= tolerance_rel.
+    """
+    by_id = {r["run"]: r for r in records}
+    rows = {}
+    for a_id, r_id in pairs:
+        a, r = by_id.get(a_id), by_id.get(r_id)
+        if a is None or r is None:
+            raise ValueError(f"trim check: no record for {a_id if a is None else r_id}")
+        k = (a["method"], a["Fr"], a["alpha_c"])
+        rows.setdefault(k, []).append((a, r))
+    out = []
+    for (method, fr, alpha), prs in sorted(rows.items()):
+        ca = np.array([a["Cd"] for a, _ in prs], dtype=float)
+        cr = np.array([r["Cd"] for _, r in prs], dtype=float)
+        ma, sda, sea = _stats(ca)
+        mr, sdr, ser = _stats(cr)
+        ta = float(np.mean([a["wall_time_s"] for a, _ in prs]))
+        tr = float(np.mean([r["wall_time_s"] for _, r in prs]))
+        diff = ma / mr - 1.0
+        out.append({"method": method, "Fr": fr, "alpha_c": alpha, "n_seeds": len(prs),
+                    "Cd_atlas": ma, "Cd_atlas_sd": sda, "Cd_reference": mr, "Cd_reference_sd": sdr,
+                    "rel_diff": diff, "rel_noise": math.hypot(sea, ser) / mr,
+                    "wall_time_atlas_s": ta, "wall_time_reference_s": tr, "speedup": tr / ta,
+                    "within": bool(abs(diff) <= tolerance_rel)})
+    return pd.DataFrame(out)
+
+
+def cost_table(records: list[dict]) -> pd.DataFrame:
+    """Wall time per method: runs, total and mean per run (s), and the
+    deposits (each counted once, by sample id)."""
+    df = pd.DataFrame(records)
+    rows = []
+    for method, g in df.groupby("method"):
+        samples = g.drop_duplicates("sample")
+        rows.append({"method": method, "runs": len(g), "points": g.groupby(["alpha_c", "Fr"]).ngroups,
+                     "run_wall_s": float(g["wall_time_s"].sum()),
+                     "mean_run_wall_s": float(g["wall_time_s"].mean()),
+                     "max_run_wall_s": float(g["wall_time_s"].max()),
+                     "deposits": len(samples), "deposit_wall_s": float(samples["sample_wall_time_s"].fillna(0).sum())})
+    t = pd.DataFrame(rows)
+    if len(t):
+        tot = {"method": "all", "runs": int(t["runs"].sum()), "points": int(t["points"].sum()),
+               "run_wall_s": float(t["run_wall_s"].sum()),
+               "mean_run_wall_s": float(df["wall_time_s"].mean()), "max_run_wall_s": float(df["wall_time_s"].max()),
+               "deposits": int(t["deposits"].sum()), "deposit_wall_s": float(t["deposit_wall_s"].sum())}
+        t = pd.concat([t, pd.DataFrame([tot])], ignore_index=True)
+        t["wall_s_per_point"] = (t["run_wall_s"] + t["deposit_wall_s"]) / t["points"]
+    return t

@@ -1,0 +1,131 @@
+# The Cd(Fr, alpha_c) atlas: its own config (config/atlas.yaml, or
+# --config atlas_config=FILE), its runs done by the sweep's rules (sample,
+# scene_run, summarize_run) under the ids atlas_* (atlas setting) and
+# atlasref_* (reference size, the trims' check), each finished run recorded
+# under data/atlas/runs/ (committed), the products built from the records only.
+#   snakemake --cores 2 atlas          (make atlas)
+#   snakemake --cores 2 atlas --config atlas_force=true --forcerun sample scene_run   (rerun all)
+# A run whose committed record has the current key (postproc.atlas_runs.record_key:
+# scene, overrides, deposit, reduction) is not run again: no rule can make its
+# record (atlas_record's wildcard is limited to the runs still to do).
+import re as _are
+import yaml as _ayaml
+from snakemake.utils import validate as _avalidate
+from postproc import atlas_runs as _arec  # noqa: E402
+
+ACONFIG_FILE = config.get("atlas_config", "config/atlas.yaml")
+ACONF = _ayaml.safe_load(open(ACONFIG_FILE))
+_avalidate(ACONF, "../../config/schema.yaml")             # the sweep, as any config
+_avalidate(ACONF["atlas"], "../schemas/atlas.schema.yaml")  # the atlas' own section
+check_postproc(ACONF.get("reduction", {}).get("postproc", {}))
+APUB = ACONF["atlas"]["publish"]
+AREC = f"{APUB}/atlas/runs"
+AREDUCTION = ACONF.get("reduction", {}).get("postproc", {})
+
+
+def _aregister(cfg, prefix):
+    """The runs of ``cfg`` added to the sweep's RUNS / SAMPLES as prefix + id."""
+    samples, runs = sweep.expand(cfg)
+    for sid, s in samples.items():
+        SAMPLES[prefix + sid] = s
+    ids = []
+    for rid, r in runs.items():
+        RUNS[prefix + rid] = dict(r, sample=prefix + r["sample"], reduction=AREDUCTION)
+        ids.append(prefix + rid)
+    return sorted(ids), runs
+
+
+ATLAS_IDS, _ARUNS = _aregister(ACONF, "atlas_")
+_aref = ACONF["atlas"]["reference_size"]
+_aref_cfg = sweep.deep_merge(ACONF, _aref.get("overrides", {}))
+_aref_cfg["sweep"] = dict(ACONF["sweep"], **_aref["check"])
+_aref_cfg["sweep"].pop("Fr", None)
+AREF_IDS, _AREF_RUNS = _aregister(_aref_cfg, "atlasref_")
+_missing = sorted(set(_AREF_RUNS) - set(_ARUNS))
+if _missing:
+    raise ValueError(f"{ACONFIG_FILE}: atlas.reference_size.check points not in the atlas sweep: {_missing}")
+ATRIM_PAIRS = [["atlas_" + rid, "atlasref_" + rid] for rid in sorted(_AREF_RUNS)]
+
+AKEYS = {rid: _arec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], AREDUCTION)
+         for rid in ATLAS_IDS + AREF_IDS}
+_aforce = str(config.get("atlas_force", False)).lower() in ("1", "true", "yes")
+ATODO = sorted(r for r, k in AKEYS.items() if _aforce or _arec.committed_key(f"{AREC}/{r}.json") != k)
+ATODO_RE = "|".join(_are.escape(r) for r in ATODO) or "(?!)"
+
+
+def _arecord_spec(w):
+    r = RUNS[w.run]
+    return as_json({"run": w.run, **{k: r[k] for k in ("scene", "obstacle", "alpha_c", "seed", "Fr", "sample",
+                                                       "overrides")}})
+
+
+rule atlas_record:
+    input:
+        summary=f"{RESULTS}/runs/{{run}}/summary.json",
+    output:
+        f"{AREC}/{{run}}.json",
+    wildcard_constraints:
+        run=ATODO_RE,
+    params:
+        spec=_arecord_spec,
+        key=lambda w: AKEYS[w.run],
+        sample_prov=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/provenance.json",
+    log:
+        f"{RESULTS}/logs/atlas_record_{{run}}.log",
+    shell:
+        "{PY} workflow/scripts/atlas.py record {input.summary} {output} --spec {params.spec} "
+        "--key {params.key} --sample-provenance {params.sample_prov} > {log} 2>&1"
+
+
+rule atlas_build:
+    input:
+        [f"{AREC}/{r}.json" for r in ATLAS_IDS],
+    output:
+        table=f"{APUB}/cd_atlas.csv",
+        fits=f"{APUB}/cd_atlas_fits.csv",
+        png=f"{APUB}/cd_atlas.png",
+        svg=f"{APUB}/cd_atlas.svg",
+        interpolation=f"{APUB}/atlas/interpolation_check.csv",
+    params:
+        ranges=as_json(ACONF["atlas"]["fit_ranges"]),
+    log:
+        f"{RESULTS}/logs/atlas_build.log",
+    shell:
+        "{PY} workflow/scripts/atlas.py build {APUB} {input} --ranges {params.ranges} > {log} 2>&1"
+
+
+rule atlas_trims:
+    input:
+        [f"{AREC}/{r}.json" for pair in ATRIM_PAIRS for r in pair],
+    output:
+        f"{APUB}/atlas/trims.csv",
+    params:
+        pairs=as_json(ATRIM_PAIRS),
+        tol=ACONF["atlas"]["tolerance_rel"],
+    log:
+        f"{RESULTS}/logs/atlas_trims.log",
+    shell:
+        "{PY} workflow/scripts/atlas.py trims {output} {input} --pairs {params.pairs} "
+        "--tolerance {params.tol} > {log} 2>&1"
+
+
+rule atlas_summary:
+    input:
+        records=[f"{AREC}/{r}.json" for r in ATLAS_IDS + AREF_IDS],
+        table=f"{APUB}/cd_atlas.csv",
+        fits=f"{APUB}/cd_atlas_fits.csv",
+        interpolation=f"{APUB}/atlas/interpolation_check.csv",
+        trims=f"{APUB}/atlas/trims.csv",
+    output:
+        f"{APUB}/atlas/summary.md",
+    log:
+        f"{RESULTS}/logs/atlas_summary.log",
+    shell:
+        "{PY} workflow/scripts/atlas.py summary {output} --atlas-dir {APUB} --records {input.records} "
+        "--trims {input.trims} --config {ACONFIG_FILE} > {log} 2>&1"
+
+
+rule atlas:
+    input:
+        rules.atlas_build.output,
+        rules.atlas_summary.output,

@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""The atlas' command lines (workflow/rules/atlas.smk), over postproc.atlas
+and postproc.atlas_runs.
+
+    atlas.py record SUMMARY.json OUT.json --spec JSON --key KEY [--sample-provenance P]
+    atlas.py build OUT_DIR RECORD.json ... --ranges JSON
+    atlas.py trims OUT.csv RECORD.json ... --pairs JSON --tolerance 0.05
+    atlas.py summary OUT.md --atlas-dir DIR --records RECORD.json ... --trims CSV --config FILE
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+from pathlib import Path
+
+import pandas as pd
+
+from postproc import atlas as A
+from postproc import atlas_runs as R
+from postproc.tables import markdown_table
+
+
+def git_commit() -> str:
+    """The checkout's commit, '+dirty' when tracked files differ from it."""
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return head + ("+dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def cmd_record(a) -> int:
+    summary = json.loads(a.summary.read_text())
+    spec = json.loads(a.spec)
+    sprov = json.loads(a.sample_provenance.read_text()) if a.sample_provenance and a.sample_provenance.exists() else {}
+    rec = R.run_record(summary, spec["run"], spec, a.key, sprov, git_commit())
+    if rec["Cd"] is None:
+        raise SystemExit(f"{a.summary}: no Cd (no force plateau): the run is not recorded")
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = a.out.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
+    tmp.replace(a.out)        # never half a record
+    return 0
+
+
+def cmd_build(a) -> int:
+    runs = A.runs_frame(R.load_records(a.records))
+    ranges = json.loads(a.ranges)
+    out = a.out_dir
+    (out / "atlas").mkdir(parents=True, exist_ok=True)
+    atlas = A.aggregate(runs)
+    fits = A.fit_atlas(runs, ranges)
+    atlas.to_csv(out / "cd_atlas.csv", index=False)
+    fits.to_csv(out / "cd_atlas_fits.csv", index=False)
+    A.interpolation_check(runs, ranges).to_csv(out / "atlas" / "interpolation_check.csv", index=False)
+    A.plot_atlas(atlas, fits, out / "cd_atlas.png", out / "cd_atlas.svg")
+    return 0
+
+
+def cmd_trims(a) -> int:
+    recs = R.load_records(a.records)
+    t = R.trim_table(recs, [tuple(p) for p in json.loads(a.pairs)], a.tolerance)
+    t.to_csv(a.out, index=False)
+    return 0
+
+
+def cohesion_ratios(atlas: pd.DataFrame, ranges: list[dict]) -> pd.DataFrame:
+    """Cd(alpha_c) / Cd(0) per Fr range: mean, min and max over the range's Fr."""
+    rows = []
+    dry = atlas[atlas["alpha_c"] == 0].set_index(["obstacle", "method", "Fr"])["Cd"]
+    for rg in ranges:
+        sub = atlas[(atlas["method"] == rg["method"]) & (atlas["Fr"] >= rg["Fr_lo"] - 1e-9)
+                    & (atlas["Fr"] <= rg["Fr_hi"] + 1e-9) & (atlas["alpha_c"] > 0)]
+        for (obst, alpha), g in sub.groupby(["obstacle", "alpha_c"]):
+            ratio = [row.Cd / dry[(obst, row.method, row.Fr)] for row in g.itertuples()
+                     if (obst, row.method, row.Fr) in dry.index]
+            if ratio:
+                rows.append({"obstacle": obst, "range": rg["name"], "alpha_c": alpha, "n_Fr": len(ratio),
+                             "ratio_mean": sum(ratio) / len(ratio), "ratio_min": min(ratio),
+                             "ratio_max": max(ratio)})
+    return pd.DataFrame(rows)
+
+
+def cmd_summary(a) -> int:
+    import yaml
+    cfg = yaml.safe_load(a.config.read_text())
+    recs = R.load_records(a.records)
+    atlas = pd.read_csv(a.atlas_dir / "cd_atlas.csv")
+    fits = pd.read_csv(a.atlas_dir / "cd_atlas_fits.csv")
+    interp = pd.read_csv(a.atlas_dir / "atlas" / "interpolation_check.csv")
+    trims = pd.read_csv(a.trims)
+    cost = R.cost_table([r for r in recs if not r["run"].startswith("atlasref_")])
+    ref_cost = R.cost_table([r for r in recs if r["run"].startswith("atlasref_")])
+    ratios = cohesion_ratios(atlas, cfg["atlas"]["fit_ranges"])
+    commits = sorted({r["commit"] for r in recs})
+    parts = [
+        "# The atlas, as computed (written by `make atlas`; do not edit)", "",
+        f"Runs: {len(atlas['runs'].str.split(';').explode())} atlas runs in {len(atlas)} points, "
+        f"{sum(r['run'].startswith('atlasref_') for r in recs)} reference-size runs; "
+        f"commits of the runs: {', '.join(commits)}.", "",
+        "## Cost (wall time of the LIGGGHTS runs and their deposits, 2 MPI ranks each)", "",
+        markdown_table(cost, floatfmt=".1f"), "",
+        "Reference-size runs of the trim check:", "",
+        markdown_table(ref_cost, floatfmt=".1f"), "",
+        f"## Trims: the atlas setting against the reference size (tolerance {cfg['atlas']['tolerance_rel']:.0%} in Cd)", "",
+        markdown_table(trims, floatfmt=".4g"), "",
+        "## Fits Cd = a Fr^-b (per-seed points; 95 % intervals of a and b)", "",
+        markdown_table(fits[["obstacle", "alpha_c", "range", "n", "a", "a_lo", "a_hi", "b", "b_lo", "b_hi",
+                             "r2", "resid_sd_log"]], floatfmt=".4g"), "",
+        "## Cohesion: Cd(alpha_c) / Cd(0) per range", "",
+        markdown_table(ratios, floatfmt=".3f"), "",
+        "## The alpha_c interpolation, left out and predicted from its neighbours", "",
+        markdown_table(interp[["alpha_c", "alpha_below", "alpha_above", "method", "Fr", "Cd_computed",
+                               "Cd_pred", "lo", "hi", "rel_err", "inside"]], floatfmt=".4g"), "",
+    ]
+    a.out.write_text("\n".join(parts))
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("record")
+    r.add_argument("summary", type=Path)
+    r.add_argument("out", type=Path)
+    r.add_argument("--spec", required=True)
+    r.add_argument("--key", required=True)
+    r.add_argument("--sample-provenance", type=Path)
+    b = sub.add_parser("build")
+    b.add_argument("out_dir", type=Path)
+    b.add_argument("records", nargs="+", type=Path)
+    b.add_argument("--ranges", required=True)
+    t = sub.add_parser("trims")
+    t.add_argument("out", type=Path)
+    t.add_argument("records", nargs="+", type=Path)
+    t.add_argument("--pairs", required=True)
+    t.add_argument("--tolerance", type=float, default=0.05)
+    s = sub.add_parser("summary")
+    s.add_argument("out", type=Path)
+    s.add_argument("--atlas-dir", type=Path, required=True)
+    s.add_argument("--records", nargs="+", type=Path, required=True)
+    s.add_argument("--trims", type=Path, required=True)
+    s.add_argument("--config", type=Path, required=True)
+    a = ap.parse_args(argv)
+    return {"record": cmd_record, "build": cmd_build, "trims": cmd_trims, "summary": cmd_summary}[a.cmd](a)
+
+
+if __name__ == "__main__":
+    from postproc.errors import install_warning_format
+    install_warning_format()
+    raise SystemExit(main())
