@@ -6,12 +6,23 @@
 # snakemake --profile workflow/profiles/slurm --configfile config/full.yaml
 # snakemake --cores 2 validation | speed_vs_error | stability | bench  (config/validation.yaml)
 # snakemake --cores 2 atlas                 (config/atlas.yaml: the Cd(Fr, alpha_c) atlas, data/)
+import os
 from snakemake.utils import min_version, validate
+from decks import param_check
 
 min_version("8.0")
 
 configfile: "config/config.yaml"
-validate(config, "config/schema.yaml")
+# Every input checked before the first job (config/README.md): the config's keys
+# against its schema, each unknown one with the nearest known keys, then the
+# schema's types and ranges (Snakemake fills in its defaults); the scene keys and
+# values against the scenes' own (decks/param_check.py, from common.smk on).
+CONFIG_SCHEMA = "workflow/schemas/config.schema.yaml"
+# the config files in the order they are merged (config/config.yaml first, then --configfile)
+CONFIG_NAME = "config (" + " + ".join(sorted((str(f) for f in workflow.configfiles), key=lambda f: f in
+                                             {str(g) for g in workflow.overwrite_configfiles})) + ")"
+param_check.check_keys(config, os.path.join(workflow.basedir, CONFIG_SCHEMA), CONFIG_NAME)
+validate(config, CONFIG_SCHEMA)
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/samples.smk"

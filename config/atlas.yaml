@@ -6,6 +6,8 @@
 # data/atlas/runs/ (commit them); a run whose record has the current key is
 # not run again. The trims (shorter slow-drag mould and cannon feed, the time
 # step, fewer dumps) are checked against the reference size (atlas.reference_size).
+# Checked as any sweep config, and its atlas section by workflow/schemas/atlas.schema.yaml
+# (config/README.md).
 ranks: 2
 gravity: 9.81
 

@@ -3,6 +3,7 @@
 # alpha_c in {0, 0.2, 0.5, 1} (cohesive-run stiffness E_n / 10 for all),
 # Fr 0.16-11.2: slow drag below 1.6, the granular cannon (V_i 1-7 m/s) above;
 # reference obstacle r44 and the screens of the experiments.
+# Merged over config/config.yaml; checked as it is (config/README.md).
 results: results_full
 ranks: 8
 gravity: 9.81

@@ -1,5 +1,6 @@
 # A tiny end-to-end sweep for the tests (about a minute on 2 cores): a small
 # sample in a 10 cm channel, three Froude numbers, dry grains.
+# Merged over config/config.yaml; checked as it is (config/README.md).
 results: results_tiny
 ranks: 2
 sweep:

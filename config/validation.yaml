@@ -7,6 +7,8 @@
 # Another file: snakemake ... --config validation_config=path.yaml
 # Values are the study's (../shared/reference/parameters.yaml) unless marked;
 # nothing here is tuned to a target.
+# Checked before any job starts: workflow/schemas/validation.schema.yaml, and its
+# scene overrides against the scenes' own parameter sets (config/README.md).
 results: results                  # tables, plots and validation.md go here
 workdir: results/validation       # samples and runs
 ranks: 2

@@ -24,7 +24,7 @@ from typing import Iterable
 import numpy as np
 import pandas as pd
 
-__all__ = ["record_key", "run_record", "load_records", "committed_key", "trim_table",
+__all__ = ["record_key", "run_record", "atlas_frame", "load_records", "committed_key", "trim_table",
            "cost_table", "RECORD_VERSION"]
 
 #: Bumped when a record's fields change meaning (old records are then stale).
@@ -86,6 +86,16 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
         "sample": spec["sample"], "sample_wall_time_s": _f(sample_provenance.get("wall_time_s")),
         "overrides": spec["overrides"],
     }
+
+
+def atlas_frame(records: list[dict]) -> pd.DataFrame:
+    """The per-run table of the atlas (postproc.atlas.runs_frame) from records.
+    A slow drag has no measured flow to speak of (the bed is at rest away from
+    the obstacle): its ``Fr_measured`` is left empty, not the bed's creep."""
+    from .atlas import runs_frame
+    df = runs_frame(records)
+    df.loc[df["method"] == "slow_drag", "Fr_measured"] = np.nan
+    return df
 
 
 def load_records(paths: Iterable) -> list[dict]:

@@ -9,9 +9,8 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 
-import sweep  # noqa: E402
+from decks import sweep  # noqa: E402
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 

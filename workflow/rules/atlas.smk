@@ -13,10 +13,14 @@ import yaml as _ayaml
 from snakemake.utils import validate as _avalidate
 from postproc import atlas_runs as _arec  # noqa: E402
 
-ACONFIG_FILE = config.get("atlas_config", "config/atlas.yaml")
-ACONF = _ayaml.safe_load(open(ACONFIG_FILE))
-_avalidate(ACONF, "../../config/schema.yaml")             # the sweep, as any config
+ACONFIG_FILE = config["atlas_config"]
+with open(ACONFIG_FILE) as _f:
+    ACONF = _ayaml.safe_load(_f)
+# checked as any sweep config (Snakefile, common.smk), before anything is expanded
+param_check.check_keys(ACONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), ACONFIG_FILE)
+_avalidate(ACONF, "../schemas/config.schema.yaml")
 _avalidate(ACONF["atlas"], "../schemas/atlas.schema.yaml")  # the atlas' own section
+param_check.check_config(ACONF, ACONFIG_FILE)
 check_postproc(ACONF.get("reduction", {}).get("postproc", {}))
 APUB = ACONF["atlas"]["publish"]
 AREC = f"{APUB}/atlas/runs"
@@ -44,6 +48,8 @@ AREF_IDS, _AREF_RUNS = _aregister(_aref_cfg, "atlasref_")
 _missing = sorted(set(_AREF_RUNS) - set(_ARUNS))
 if _missing:
     raise ValueError(f"{ACONFIG_FILE}: atlas.reference_size.check points not in the atlas sweep: {_missing}")
+param_check.check_sweep(ACONF, *sweep.expand(ACONF), ACONFIG_FILE)
+param_check.check_sweep(_aref_cfg, *sweep.expand(_aref_cfg), f"{ACONFIG_FILE} with atlas.reference_size.overrides")
 ATRIM_PAIRS = [["atlas_" + rid, "atlasref_" + rid] for rid in sorted(_AREF_RUNS)]
 
 AKEYS = {rid: _arec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], AREDUCTION)
@@ -57,6 +63,10 @@ def _arecord_spec(w):
     r = RUNS[w.run]
     return as_json({"run": w.run, **{k: r[k] for k in ("scene", "obstacle", "alpha_c", "seed", "Fr", "sample",
                                                        "overrides")}})
+
+
+# cheap bookkeeping: on a cluster (the SLURM profile) these run where Snakemake does
+localrules: atlas_record, atlas_build, atlas_trims, atlas_summary, atlas
 
 
 rule atlas_record:

@@ -1,20 +1,26 @@
-# The sweep, expanded from the config (workflow/scripts/sweep.py), and the
+# The sweep, expanded from the config (decks/sweep.py), and the
 # helpers the rules share.
 import json
 import sys
 
 sys.path.insert(0, str(workflow.basedir / "workflow" / "scripts") if hasattr(workflow.basedir, "__truediv__")
                 else f"{workflow.basedir}/workflow/scripts")
-import sweep  # noqa: E402
+from decks import param_check, sweep  # noqa: E402
 from postproc.run import check_postproc  # noqa: E402
 
-RESULTS = config.get("results", "results")
-RANKS = int(config.get("ranks", 2))
-MPI_LAUNCHER = config.get("mpi_launcher", "mpirun")   # or srun on SLURM
+# the schema (workflow/schemas/config.schema.yaml) has filled in the defaults
+RESULTS = config["results"]
+RANKS = int(config["ranks"])
+MPI_LAUNCHER = config["mpi_launcher"]   # or srun on SLURM
+# before any job starts: the scene keys of scene_defaults, samples and the
+# obstacles (the scenes' own), then every sample and run through the scenes'
+# own checks (decks/param_check.py); a ConfigError lists every problem
+param_check.check_config(config, CONFIG_NAME)
 SAMPLES, RUNS = sweep.expand(config)
+param_check.check_sweep(config, SAMPLES, RUNS, CONFIG_NAME)
 PY = sys.executable
 # the reduction's choices are checked before any run starts (the schema checks only types)
-check_postproc(config.get("reduction", {}).get("postproc", {}))
+check_postproc(config["reduction"]["postproc"])
 
 
 def as_json(obj):

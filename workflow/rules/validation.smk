@@ -12,17 +12,27 @@
 import yaml as _vyaml
 from pathlib import Path
 
-VCONFIG_FILE = config.get("validation_config", "config/validation.yaml")
+from snakemake.utils import validate as _vvalidate
+from decks import param_check as _vcheck  # noqa: E402
+
+VCONFIG_FILE = config["validation_config"]
 VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
+# checked before any job starts (config/README.md): its keys (the nearest known
+# ones named), the schema's types and ranges (its defaults filled in), and the
+# scene keys of its overrides against the scenes' own (decks/param_check.py)
+_vcheck.check_keys(VCONF, f"{workflow.basedir}/workflow/schemas/validation.schema.yaml", VCONFIG_FILE)
+_vvalidate(VCONF, "../schemas/validation.schema.yaml")
+_vcheck.check_validation(VCONF, VCONFIG_FILE)
 import validate_specs  # noqa: E402  (workflow/scripts is on sys.path: common.smk)
 from postproc.run import check_postproc  # noqa: E402
 
 VSAMPLES, VRUNS = validate_specs.expand(VCONF)
-VRES = VCONF.get("results", "results")
+# the schema has filled in the defaults (workdir: none, it follows results)
+VRES = VCONF["results"]
 VWORK = VCONF.get("workdir", f"{VRES}/validation")
-VRANKS = int(VCONF.get("ranks", 2))
-VLOCK = VCONF.get("cpu_lock") or ""
-VREF = VCONF.get("reference", "../shared/reference")
+VRANKS = int(VCONF["ranks"])
+VLOCK = VCONF["cpu_lock"] or ""
+VREF = VCONF["reference"]
 VFLOCK = f"flock {VLOCK} " if VLOCK else ""
 
 
@@ -51,7 +61,7 @@ def _vpostproc_of(run):
 
 def _vpostproc_dict(run):
     r = VRUNS[run]
-    pp = dict(VCONF.get("postproc", {}))
+    pp = dict(VCONF["postproc"])
     if r["group"] in ("flume", "flume_sensitivity", "flume_replica"):
         pp.update((VCONF.get("full_flume") or {}).get("postproc", {}))
     if r["group"] == "sve":

@@ -48,7 +48,7 @@ def cmd_record(a) -> int:
 
 
 def cmd_build(a) -> int:
-    runs = A.runs_frame(R.load_records(a.records))
+    runs = R.atlas_frame(R.load_records(a.records))
     ranges = json.loads(a.ranges)
     out = a.out_dir
     (out / "atlas").mkdir(parents=True, exist_ok=True)

@@ -26,7 +26,7 @@ from decks import LiggghtsError, liggghts_version  # noqa: E402
 from decks.materials import ParameterError  # noqa: E402
 from decks.render import deck_hash  # noqa: E402
 from decks.scenes import default_params, run_scene  # noqa: E402
-from sweep import deep_merge  # noqa: E402
+from decks.sweep import deep_merge  # noqa: E402
 
 
 def throughput(log: str) -> dict:

@@ -9,13 +9,10 @@ and seed) share it.  SI units.
 from __future__ import annotations
 
 import hashlib
-import sys
-from pathlib import Path
 import json
 import math
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-from decks.scenes import merge as _scene_merge  # noqa: E402
+from .scenes import merge as _scene_merge
 
 
 def deep_merge(base: dict, override: dict | None) -> dict:

@@ -1,0 +1,277 @@
+"""The atlas pipeline: run records and their keys, the skip of a committed run,
+the trim and cost tables, the build from records, and the committed atlas."""
+import json
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from decks import sweep
+from postproc import atlas as A
+from postproc import atlas_runs as R
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "data"
+
+
+def _dry(*args):
+    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=ROOT,
+                       capture_output=True, text=True)
+    return p.returncode, p.stdout + p.stderr
+
+
+def _counts(text):
+    block = text.split("Job stats:")[1] if "Job stats:" in text else ""
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
+
+
+def _small_atlas_config(tmp_path):
+    """config/atlas.yaml cut to 2 Fr per method, 2 alpha_c, 2 seeds, published in tmp_path."""
+    cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    cfg["sweep"]["Fr_by_method"] = {"slow_drag": [0.6, 1.6], "cannon": [2.5, 7.2]}
+    cfg["sweep"]["alpha_c"] = [0.0, 1.0]
+    cfg["sweep"]["seeds"] = [1, 2]
+    cfg["atlas"]["publish"] = str(tmp_path / "pub")
+    cfg["atlas"]["reference_size"]["check"]["seeds"] = [1, 2]
+    path = tmp_path / "atlas.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return cfg, path
+
+
+def _record(run, method, alpha, fr, seed, cd, wall=10.0, sample="s"):
+    return {"run": run, "key": "k", "method": method, "obstacle": "r44", "alpha_c": alpha, "seed": seed,
+            "Fr": fr, "Cd": cd, "Cd_block_sem": 0.01 * cd, "wall_time_s": wall, "sample": sample,
+            "sample_wall_time_s": 30.0, "commit": "abc"}
+
+
+# ---------------------------------------------------------------- records, keys
+
+
+def test_record_key_changes_with_what_the_result_depends_on():
+    cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    samples, runs = sweep.expand(cfg)
+    rid = "slow_drag_r44_a0_Fr0p6_s1"
+    run, sample = runs[rid], samples[runs[rid]["sample"]]
+    red = cfg["reduction"]["postproc"]
+    k = R.record_key(run, sample, red)
+    assert k == R.record_key(json.loads(json.dumps(run)), sample, dict(red))      # stable
+    assert len(k) == 16
+    other = dict(run, overrides=sweep.deep_merge(run["overrides"], {"time_step_fraction": 0.3}))
+    assert R.record_key(other, sample, red) != k
+    assert R.record_key(run, {"overrides": {**sample["overrides"], "seed": 9}}, red) != k
+    assert R.record_key(run, sample, {**red, "dt_s": 0.05}) != k
+
+
+def test_run_record_from_a_summary(tmp_path):
+    summary = {"Cd": 2.0, "Cd_rel_sem": 0.02, "F_palier_N": 10.0, "F_palier_sem_N": 0.2, "h_m": 0.04,
+               "U_m_s": 3.0, "Phi": 0.5, "measured": {"Fr": 4.7, "Cd": 2.1},
+               "reference_area": {"S_o_m2": 0.0016, "formula": "S_o = l_o * min(h_o, h_e)",
+                                  "width_correction": False},
+               "config": {"l_o": 0.04, "h_o": 0.04, "rho": 2500.0}, "plateau": {"t_start_s": 0.1},
+               "provenance": {"deck_sha256": "ab" * 32, "liggghts_version": "3.8.0", "plugin_version": "0.1.0",
+                              "ranks": 2, "wall_time_s": 12.5, "steps": 1000}}
+    spec = {"run": "atlas_x", "scene": "cannon", "obstacle": "r44", "alpha_c": 0.5, "seed": 2, "Fr": 4.8,
+            "sample": "atlas_s", "overrides": {"a": 1}}
+    rec = R.run_record(summary, "atlas_x", spec, "0123456789abcdef", {"wall_time_s": 40.0}, "deadbeef")
+    assert rec["Cd_block_sem"] == pytest.approx(0.04)
+    assert (rec["method"], rec["Fr"], rec["Fr_measured"], rec["seed"]) == ("cannon", 4.8, 4.7, 2)
+    assert rec["obstacle_width_m"] == 0.04 and rec["rho_kg_m3"] == 2500.0
+    assert rec["sample_wall_time_s"] == 40.0 and rec["commit"] == "deadbeef"
+    # the record is what the atlas reads
+    frame = A.runs_frame([rec])
+    assert frame.loc[0, "Cd"] == 2.0 and frame.loc[0, "area_rule"] == "S_o = l_o * min(h_o, h_e)"
+    p = tmp_path / "r.json"
+    p.write_text(json.dumps(rec))
+    assert R.committed_key(p) == "0123456789abcdef"
+    p.write_text('{"key": "trunc')
+    assert R.committed_key(p) is None                  # a truncated record is redone
+    assert R.committed_key(tmp_path / "none.json") is None
+    with pytest.raises(ValueError, match="r.json: not a readable run record"):
+        R.load_records([p])
+
+
+# ---------------------------------------------------------------- trims, cost
+
+
+def test_trim_table_compares_seed_means_and_judges_the_tolerance():
+    recs, pairs = [], []
+    for seed, (ca, cr) in enumerate([(10.0, 10.4), (10.2, 10.6), (9.8, 10.2)], start=1):
+        a, r = f"atlas_p{seed}", f"atlasref_p{seed}"
+        recs += [_record(a, "slow_drag", 0.0, 0.6, seed, ca, wall=10.0),
+                 _record(r, "slow_drag", 0.0, 0.6, seed, cr, wall=50.0)]
+        pairs.append((a, r))
+    recs += [_record("atlas_q1", "cannon", 1.0, 2.5, 1, 3.0), _record("atlasref_q1", "cannon", 1.0, 2.5, 1, 3.3),
+             _record("atlas_q2", "cannon", 1.0, 2.5, 2, 3.1), _record("atlasref_q2", "cannon", 1.0, 2.5, 2, 3.3)]
+    pairs += [("atlas_q1", "atlasref_q1"), ("atlas_q2", "atlasref_q2")]
+    t = R.trim_table(recs, pairs, 0.05).set_index("method")
+    sd = t.loc["slow_drag"]
+    assert sd["n_seeds"] == 3
+    assert sd["rel_diff"] == pytest.approx(10.0 / 10.4 - 1)
+    assert sd["Cd_atlas_sd"] == pytest.approx(0.2) and sd["speedup"] == pytest.approx(5.0)
+    assert sd["rel_noise"] == pytest.approx(math.hypot(0.2 / math.sqrt(3), 0.2 / math.sqrt(3)) / 10.4)
+    assert bool(sd["within"])                            # -3.8 %
+    assert not bool(t.loc["cannon", "within"])           # -7.6 %
+    with pytest.raises(ValueError, match="no record for atlasref_zz"):
+        R.trim_table(recs, [("atlas_q1", "atlasref_zz")], 0.05)
+
+
+def test_cost_table_counts_each_deposit_once():
+    recs = [_record(f"atlas_{i}", "cannon", 0.0, fr, 1, 2.0, wall=10.0, sample="c1")
+            for i, fr in enumerate([2.5, 4.8])]
+    recs += [_record("atlas_s", "slow_drag", 0.0, 0.6, 1, 9.0, wall=30.0, sample="s1")]
+    t = R.cost_table(recs).set_index("method")
+    assert t.loc["cannon", "run_wall_s"] == 20.0 and t.loc["cannon", "deposits"] == 1
+    assert t.loc["all", "run_wall_s"] == 50.0 and t.loc["all", "deposit_wall_s"] == 60.0
+    assert t.loc["all", "wall_s_per_point"] == pytest.approx(110.0 / 3)
+
+
+# ---------------------------------------------------------------- the DAG
+
+
+def test_atlas_dag_runs_every_point_and_the_reference_check(tmp_path):
+    cfg, path = _small_atlas_config(tmp_path)
+    rc, out = _dry("atlas", "--config", f"atlas_config={path}", f"results={tmp_path / 'res'}")
+    assert rc == 0, out
+    c = _counts(out)
+    n_atlas = 4 * 2 * 2              # (2 slow drag + 2 cannon) x 2 alpha_c x 2 seeds
+    n_ref = 4 * 2 * 2                # every point is a check point here
+    assert c["scene_run"] == c["atlas_record"] == n_atlas + n_ref
+    assert c["sample"] == 2 * 2 * 2  # 2 methods x 2 seeds, atlas and reference deposits
+    assert c["atlas_build"] == c["atlas_trims"] == c["atlas_summary"] == 1
+
+
+def test_a_committed_record_of_the_current_key_is_not_run_again(tmp_path):
+    cfg, path = _small_atlas_config(tmp_path)
+    samples, runs = sweep.expand(cfg)
+    rid = "cannon_r44_a1_Fr7p2_s2"
+    key = R.record_key(runs[rid], samples[runs[rid]["sample"]], cfg["reduction"]["postproc"])
+    rec_dir = tmp_path / "pub" / "atlas" / "runs"
+    rec_dir.mkdir(parents=True)
+    (rec_dir / f"atlas_{rid}.json").write_text(json.dumps({"run": f"atlas_{rid}", "key": key}))
+    args = ("atlas", "--config", f"atlas_config={path}", f"results={tmp_path / 'res'}")
+    rc, out = _dry(*args)
+    assert rc == 0, out
+    assert _counts(out)["scene_run"] == 31
+    assert f"runs/atlas_{rid}/provenance.json" not in out
+    # forced: run again
+    rc, out = _dry(*args, "atlas_force=true")
+    assert rc == 0, out
+    assert _counts(out)["scene_run"] == 32
+    # a record of another key (the run's parameters changed since) is stale
+    (rec_dir / f"atlas_{rid}.json").write_text(json.dumps({"run": f"atlas_{rid}", "key": "0" * 16}))
+    rc, out = _dry(*args)
+    assert _counts(out)["scene_run"] == 32
+
+
+def test_a_check_point_outside_the_atlas_sweep_is_refused(tmp_path):
+    cfg, path = _small_atlas_config(tmp_path)
+    cfg["atlas"]["reference_size"]["check"]["Fr_by_method"]["cannon"] = [3.0]
+    path.write_text(yaml.safe_dump(cfg))
+    rc, out = _dry("atlas", "--config", f"atlas_config={path}")
+    assert rc != 0
+    assert "atlas.reference_size.check points not in the atlas sweep" in out and "cannon_r44_a0_Fr3_s1" in out
+
+
+# ---------------------------------------------------------------- build
+
+
+def test_build_from_records_writes_the_products(tmp_path):
+    rng = np.random.default_rng(3)
+    paths = []
+    for alpha, a in ((0.0, 9.0), (1.0, 14.0)):
+        for fr in (1.6, 2.5, 3.4, 4.4):
+            for seed in (1, 2, 3):
+                rid = f"atlas_cannon_a{alpha}_Fr{fr}_s{seed}"
+                rec = _record(rid, "cannon", alpha, fr, seed, a * fr ** -1.2 * (1 + 0.02 * rng.standard_normal()))
+                rec.update(F_palier_N=10.0, h_m=0.04, U_m_s=2.0, Phi=0.5, S_o_m2=0.0016,
+                           area_rule="S_o = l_o * min(h_o, h_e)", obstacle_width_m=0.04, obstacle_height_m=0.04)
+                p = tmp_path / "rec" / f"{rid}.json"
+                p.parent.mkdir(exist_ok=True)
+                p.write_text(json.dumps(rec))
+                paths.append(str(p))
+    ranges = [{"name": "cannon_1", "method": "cannon", "Fr_lo": 1.6, "Fr_hi": 4.4}]
+    out = tmp_path / "pub"
+    subprocess.run([sys.executable, str(ROOT / "workflow" / "scripts" / "atlas.py"), "build", str(out), *paths,
+                    "--ranges", json.dumps(ranges)], check=True, cwd=ROOT)
+    atlas = pd.read_csv(out / "cd_atlas.csv")
+    assert len(atlas) == 8 and (atlas["n_seeds"] == 3).all()
+    fits = pd.read_csv(out / "cd_atlas_fits.csv").set_index("alpha_c")
+    assert fits.loc[0.0, "b"] == pytest.approx(1.2, abs=0.1) and fits.loc[1.0, "a"] == pytest.approx(14.0, rel=0.1)
+    assert (out / "cd_atlas.png").stat().st_size > 1000 and (out / "cd_atlas.svg").stat().st_size > 1000
+    assert (out / "atlas" / "interpolation_check.csv").exists()
+
+
+# ---------------------------------------------------------------- the committed atlas
+
+
+def _committed():
+    if not (DATA / "cd_atlas.csv").exists():
+        pytest.fail("data/cd_atlas.csv is not committed (make atlas)")
+    return pd.read_csv(DATA / "cd_atlas.csv"), pd.read_csv(DATA / "cd_atlas_fits.csv")
+
+
+def test_committed_atlas_has_its_columns_and_no_nan():
+    atlas, fits = _committed()
+    assert list(atlas.columns) == list(A.ATLAS_COLUMNS)
+    assert list(fits.columns) == list(A.FIT_COLUMNS)
+    for c in ("Cd", "Cd_sd", "Cd_sem", "Fr", "alpha_c", "n_seeds", "F_palier_N", "S_o_m2", "h_m", "U_m_s", "Phi"):
+        assert atlas[c].notna().all(), c
+    assert (atlas["n_seeds"] >= 3).all()
+    assert set(atlas["alpha_c"]) == {0.0, 0.2, 0.5, 1.0}
+    assert fits[["a", "b", "ln_a_var", "b_var", "resid_sd_log"]].notna().all().all()
+    cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    for m, frs in cfg["sweep"]["Fr_by_method"].items():
+        for alpha in cfg["sweep"]["alpha_c"]:
+            got = set(atlas[(atlas["method"] == m) & (atlas["alpha_c"] == alpha)]["Fr"])
+            assert got == set(frs), (m, alpha)
+
+
+def test_committed_records_rebuild_the_committed_atlas():
+    atlas, _ = _committed()
+    recs = R.load_records(sorted((DATA / "atlas" / "runs").glob("atlas_*.json")))
+    again = A.aggregate(R.atlas_frame(recs))
+    pd.testing.assert_frame_equal(again.reset_index(drop=True), atlas, check_dtype=False, rtol=1e-9)
+
+
+def test_committed_atlas_dry_cannon_near_the_validation_fr():
+    """The dry r44 point nearest the study's validation Fr (5.85) against the
+    study's cannon validation Cd (F_palier 15.52 N with h 3.05 cm, U 3.2 m/s,
+    Phi 0.5: Cd 1.99). The atlas injects h_i = 4 cm (h_o / h_e = 1, not 1.31)
+    with the cohesive-run stiffness, so agreement is expected within the
+    Fr-dependence between the two Fr and a 15 % allowance for h_o / h_e
+    (data/README.md gives the measured difference)."""
+    atlas, fits = _committed()
+    dry = atlas[(atlas["alpha_c"] == 0) & (atlas["method"] == "cannon")]
+    row = dry.iloc[(dry["Fr"] - 5.85).abs().argmin()]
+    cd_study = 15.52 / (0.5 * 2500 * 0.5 * 3.2 ** 2 * 0.04 * 0.0305)
+    # move the atlas point to Fr 5.85 along its own fit
+    f = fits[(fits["alpha_c"] == 0) & (fits["Fr_lo"] <= row["Fr"]) & (fits["Fr_hi"] >= row["Fr"])].iloc[0]
+    cd_at = row["Cd"] * (5.85 / row["Fr"]) ** (-f["b"])
+    assert cd_at == pytest.approx(cd_study, rel=0.15)
+
+
+# ---------------------------------------------------------------- the slow drag's plateau by travel
+
+
+def test_slow_drag_plateau_by_travel():
+    from postproc.errors import ParamsError
+    from postproc.run import slow_drag_plateau_option, slow_drag_plateau_window
+    opt = slow_drag_plateau_option({"slow_drag_plateau": {"start_travel_m": 0.06, "end_wall_gap_m": 0.09}})
+    # the 30 cm mould: face from 0.24 m to 0.09 m at 0.5 m/s; the 45 cm one: to 0.05 m
+    short = {"drag": {"speed": 0.5}, "obstacle": {"x_face": 0.24, "x_face_end": 0.09}}
+    long_ = {"drag": {"speed": 0.5}, "obstacle": {"x_face": 0.39, "x_face_end": 0.05}}
+    assert slow_drag_plateau_window(short, opt) == pytest.approx([0.12, 0.30])
+    assert slow_drag_plateau_window(long_, opt) == pytest.approx([0.12, 0.60])   # cut 9 cm from the wall
+    assert slow_drag_plateau_option({}) is None
+    with pytest.raises(ParamsError, match="end_wall_gap_m = -1"):
+        slow_drag_plateau_option({"slow_drag_plateau": {"start_travel_m": 0.06, "end_wall_gap_m": -1}})
+    with pytest.raises(ParamsError, match="must be {start_travel_m"):
+        slow_drag_plateau_option({"slow_drag_plateau": {"start": 0.06}})
+    with pytest.raises(ParamsError, match="before it starts"):
+        slow_drag_plateau_window({"drag": {"speed": 0.5}, "obstacle": {"x_face": 0.12, "x_face_end": 0.09}}, opt)
