@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run test verify bench atlas clean
+.PHONY: setup apt venv plugin run test verify bench atlas progress clean
 
 setup: apt venv plugin
 
@@ -51,6 +51,11 @@ atlas: setup
 	$(PY) -m snakemake atlas --cores $(NP) --rerun-incomplete --keep-going \
 	  --config ranks=$(NP) $(if $(FORCE),atlas_force=true --forcerun sample scene_run)
 	@echo; echo "atlas: $$(pwd)/data/cd_atlas.csv (fits, plots: data/; records: data/atlas/runs/)"
+
+# each run's state and how far it is (a running sweep's results folder: RESULTS=...)
+RESULTS ?= results
+progress:
+	@$(PY) workflow/scripts/progress.py $(RESULTS)
 
 # contact-law verification table (binary collisions, 1 vs NP ranks)
 verify: setup

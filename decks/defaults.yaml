@@ -55,10 +55,13 @@ cannon:
   sample: null                     # path to a deposit's sample.data (required)
   flume: {inclination_deg: 43.0, width: 0.20}
   obstacle:
-    screen: r44                    # r33 r44 r38 r48 c4 wide tall, or null and give shape/width/height
-    shape: flat                    # flat | disc | wedge | arc
-    width: 0.04
-    height: 0.04
+    # as written: shape / width / height (m) run as given; screen (r33 r44 r38 r48
+    # c4 wide tall) is a shorthand that fills in those not given (a conflicting
+    # value is an error); neither a screen nor a shape: the study's r44
+    screen: null
+    shape: null                    # flat | disc | wedge | arc (flat when width and height are given)
+    width: null
+    height: null
     depth: 0.01                    # length of the block behind the face (m)
     elevation: 0.0
     apex_deg: 90.0                 # wedge
@@ -86,10 +89,10 @@ slow_drag:
   sample: null                     # path to a deposit's sample.data (required; deposit with trim_walls [])
   mould: {length: 0.45, width: 0.20}
   obstacle:
-    screen: r44
-    shape: flat
-    width: 0.04
-    height: 0.04
+    screen: null                   # as in cannon.obstacle: neither a screen nor a shape gives r44
+    shape: null
+    width: null
+    height: null
     depth: 0.01
     elevation: 0.0
     z_centre: null
@@ -149,10 +152,10 @@ full_flume:
     check_every_s: 0.005
     max_time: 2.0
   obstacle:
-    screen: r44
-    shape: flat
-    width: 0.04
-    height: 0.04
+    screen: null                   # as in cannon.obstacle: neither a screen nor a shape gives r44
+    shape: null
+    width: null
+    height: null
     depth: 0.01
     elevation: 0.0
     z_centre: null

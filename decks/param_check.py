@@ -28,7 +28,6 @@ from __future__ import annotations
 import copy
 import difflib
 import json
-import math
 import re
 import tempfile
 from functools import lru_cache
@@ -308,6 +307,16 @@ def config_problems(config: dict) -> list[str]:
             out.append(f"sweep.obstacles[{i}].name = {_short(name)}: also the name of "
                        f"sweep.obstacles[{names[name]}] (names must be unique: they are part of the run ids)")
         names.setdefault(name, i)
+        # a name that is a screen's means that screen: the table's label must not lie
+        scr = scenes.meshes.SCREENS.get(name)
+        if scr is not None and ob.get("screen") != name:
+            given = {k: ob.get(k) for k in ("screen", "shape", "width", "height") if ob.get(k) is not None}
+            if given and given != {"screen": name}:
+                geom = dict(zip(("shape", "width", "height"), scr))
+                if ob.get("screen") or any(k in given and given[k] != v for k, v in geom.items()):
+                    out.append(f"sweep.obstacles[{i}].name = {_short(name)} is the screen {name} "
+                               f"({geom['shape']} {geom['width']:g} x {geom['height']:g} m), but the obstacle "
+                               f"given is {_short(given)}: rename it, or give screen: {name}")
     # each method's Fr range (Fr_by_method: the cannon from fr_cannon_min up, the slow drag below)
     fr_min = float(sw.get("fr_cannon_min", 1.6))
     if sw.get("Fr_by_method"):
@@ -415,25 +424,6 @@ def _sample_sources(config: dict, sample: dict) -> list:
             ("scene_defaults.common.", (), sd.get("common") or {})]
 
 
-def _screen_conflicts(run: dict, sources) -> list[str]:
-    """Shape, width or height given while a screen sets them (the screen wins)."""
-    ov = run["overrides"].get("obstacle") or {}
-    eff = scenes.merge(known_params(run["scene"])["obstacle"], ov)
-    scr = eff.get("screen")
-    if not scr or scr not in scenes.meshes.SCREENS:
-        return []
-    shape, width, height = scenes.meshes.SCREENS[scr]
-    out = []
-    for key, val in zip(SCREEN_KEYS, (shape, width, height)):
-        given = ov.get(key)
-        same = given == val or (isinstance(given, (int, float)) and math.isclose(float(given), val))
-        if key in ov and not same:
-            msg = f"obstacle.{key} = {_short(given)}"
-            out.append(f"{_locate(msg, sources) or msg}: not used, screen = {_short(scr)} sets shape {shape}, "
-                       f"width {width:g} m, height {height:g} m (give screen: null to set them)")
-    return out
-
-
 def _representatives(runs: dict, samples: dict) -> list[str]:
     """The runs to check: of those that differ only in their seed and speed
     (V_i, drag.speed: Fr), the slowest and the fastest (the scenes' checks of a
@@ -459,8 +449,9 @@ def _representatives(runs: dict, samples: dict) -> list[str]:
 def sweep_problems(config: dict, samples: dict, runs: dict) -> list[str]:
     """The problems of the expanded sweep (:func:`decks.sweep.expand`): the
     scenes' own checks of every sample and run, each error named by the config
-    key that set the value (else by the sample or run); shape, width or height
-    given with a screen; a slow-drag bed longer or wider than its mould."""
+    key that set the value (else by the sample or run; a screen with a
+    conflicting shape or size among them); a slow-drag bed longer or wider
+    than its mould."""
     out: list[str] = []
     if not runs:
         out.append("sweep: no run")
@@ -481,7 +472,6 @@ def sweep_problems(config: dict, samples: dict, runs: dict) -> list[str]:
         for rid in _representatives(runs, samples):
             r = runs[rid]
             src = _run_sources(config, r)
-            out += _screen_conflicts(r, src)
             try:
                 p = _scene_checks(r["scene"], r["overrides"], stand_in.path)
             except (ParameterError, KeyError, TypeError, ValueError) as e:

@@ -438,13 +438,40 @@ def _draw_radii(p: dict, n: int, rng) -> np.ndarray:
 # obstacles
 # ---------------------------------------------------------------------------
 
+#: the obstacle of a scene given neither a screen nor a shape: the study's r44
+DEFAULT_SCREEN = "r44"
+_SCREEN_FIELDS = ("shape", "width", "height")
+
+
 def _resolve_obstacle(p: dict, prefix: str = "obstacle") -> dict:
+    """The obstacle as written: ``shape`` / ``width`` / ``height`` (and
+    ``apex_deg``, ``curvature``, ``elevation``, ...) run as given; ``screen``
+    is a shorthand that fills in the shape and sizes not given, and a screen
+    with a conflicting value is an error naming both. Given neither a screen
+    nor any of shape, width, height: the study's r44."""
     o = dict(_get(p, prefix))
+    given = {k: o[k] for k in _SCREEN_FIELDS if o.get(k) is not None}
     scr = o.get("screen")
+    if not scr and not given:
+        scr = o["screen"] = DEFAULT_SCREEN
     if scr:
         if scr not in meshes.SCREENS:
             raise ParameterError(f"{prefix}.screen = {scr!r}, allowed {', '.join(meshes.SCREENS)}")
-        o["shape"], o["width"], o["height"] = meshes.SCREENS[scr]
+        for k, v in zip(_SCREEN_FIELDS, meshes.SCREENS[scr]):
+            g = given.get(k)
+            if g is not None and (g != v if isinstance(v, str) else
+                                  not (isinstance(g, (int, float)) and math.isclose(float(g), v))):
+                raise ParameterError(f"{prefix}.{k} = {g!r} conflicts with {prefix}.screen = {scr!r} "
+                                     f"(which sets {k} = {v!r}): give one or the other")
+            o[k] = v
+    else:
+        o.setdefault("shape", None)
+        if o["shape"] is None:
+            o["shape"] = "flat"
+        for k in ("width", "height"):
+            if o.get(k) is None:
+                raise ParameterError(f"{prefix}.{k}: missing (an obstacle without a screen needs "
+                                     f"its width and height, m)")
     q = {prefix: o}
     shape = _get(q, f"{prefix}.shape")
     if shape not in ("flat", "disc", "wedge", "arc"):

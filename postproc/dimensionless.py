@@ -11,14 +11,16 @@
   (the cannon chapter), h_o the obstacle height, h_e the flow thickness;
   ``l_eff = l_o`` or ``l_o + 2 R_m`` (correction when grains are not small
   compared with the obstacle). The choice is returned with the area so that
-  every table records it.
+  every table records it. Wedges and arcs use their projected face (l_o x
+  h_o, as flat); a disc its own area under h_ref (a circular segment: the
+  experiments' S_o of c4).
 """
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["froude", "reference_area", "drag_coefficient", "G_STANDARD"]
+__all__ = ["froude", "reference_area", "disc_area_below_m2", "drag_coefficient", "G_STANDARD"]
 
 #: Gravity magnitude used by the study (m/s^2).
 G_STANDARD = 9.81
@@ -31,8 +33,17 @@ def froude(U_m_s: float, h_m: float, g_m_s2: float = G_STANDARD) -> float:
     return U_m_s / math.sqrt(g_m_s2 * h_m)
 
 
+def disc_area_below_m2(diameter_m: float, height_m: float) -> float:
+    """Area (m^2) of a disc of ``diameter_m`` below a line ``height_m`` above its
+    lowest point (a circular segment; the whole disc from height >= diameter)."""
+    R = 0.5 * diameter_m
+    h = min(max(height_m, 0.0), diameter_m)
+    return R * R * math.acos((R - h) / R) - (R - h) * math.sqrt(max(2 * R * h - h * h, 0.0))
+
+
 def reference_area(l_o_m: float, h_o_m: float, h_e_m: float, choice: str = "min",
-                   width_correction: bool = False, R_m_m: float | None = None) -> dict:
+                   width_correction: bool = False, R_m_m: float | None = None,
+                   shape: str = "flat") -> dict:
     """Reference area S_o (m^2) of the drag coefficient, with the choice recorded.
 
     Parameters
@@ -61,13 +72,24 @@ def reference_area(l_o_m: float, h_o_m: float, h_e_m: float, choice: str = "min"
     else:
         l_eff = l_o_m
         lw = "l_o"
+    if shape == "disc":
+        # the disc's own projected area under h_ref (the experiments' S_o of c4,
+        # 10.18 cm2 under 3.02 cm), scaled by l_eff / l_o with the width correction
+        S = disc_area_below_m2(l_o_m, h_ref) * l_eff / l_o_m
+        formula = f"S_o = disc area under {choice}(h_o, h_e)" + (" * (l_o + 2 R_m) / l_o" if width_correction else "")
+    elif shape in ("flat", "wedge", "arc"):
+        S = l_eff * h_ref          # flat, wedge and arc: the projected face is l_o x h_o
+        formula = f"S_o = {lw} * {choice}(h_o, h_e)"
+    else:
+        raise ValueError(f"shape must be flat, disc, wedge or arc, got {shape!r}")
     return {
-        "S_o_m2": l_eff * h_ref,
+        "S_o_m2": S,
         "h_ref_m": h_ref,
         "l_eff_m": l_eff,
         "choice": choice,
         "width_correction": bool(width_correction),
-        "formula": f"S_o = {lw} * {choice}(h_o, h_e)",
+        "shape": shape,
+        "formula": formula,
     }
 
 

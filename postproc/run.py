@@ -208,6 +208,7 @@ class RunConfig:
         self.rho = float(_get(p, "grain.density"))
         self.l_o = float(_get(p, "obstacle.width"))
         self.h_o = float(_get(p, "obstacle.height"))
+        self.shape = _get(p, "obstacle.shape", None) or "flat"     # the reference area's rule per shape
         self.x_face = float(_get(p, "obstacle.x_face"))
         self.z_centre = float(_get(p, "obstacle.z_centre"))
         g = _get(p, "gravity")
@@ -478,7 +479,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     h_wall = float(hw_sum[k] / hw_n[k]) if hw_n[k] else float("nan")
     U_wall_own = depth_average(yw, cfg.direction * vw[:, 0], h_wall, cfg.base_y)
     Phi = mean_over_depth(yp, phi_prof, h, cfg.base_y)
-    area = reference_area(cfg.l_o, cfg.h_o, h, cfg.area_choice, cfg.width_correction, cfg.R_m)
+    area = reference_area(cfg.l_o, cfg.h_o, h, cfg.area_choice, cfg.width_correction, cfg.R_m, cfg.shape)
     Fp = out["F_palier_N"]
     out.update({
         "h_m": h, "h_sem_m": h_sem, "h_n_snapshots": int(h_n[k]),

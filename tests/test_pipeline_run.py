@@ -43,6 +43,11 @@ def test_tiny_sweep_gives_finite_cd(tiny_results):
     # the dense granular drag coefficient of the study is of order 1-4 at these Fr
     assert table["Cd"].between(0.5, 6.0).all(), table[["run", "Cd"]]
     assert (table["F_palier_N"] > 0).all()
+    # the table says which obstacle really ran and which area its Cd uses
+    assert (table["obstacle_shape"] == "flat").all()
+    assert (table["obstacle_width_m"] == 0.04).all() and (table["obstacle_height_m"] == 0.04).all()
+    assert table["obstacle_apex_deg"].isna().all() and table["obstacle_curvature"].isna().all()
+    assert (table["area_rule"] == "S_o = l_o * min(h_o, h_e)").all() and (~table["width_correction"]).all()
     # provenance travels with every run
     assert table["liggghts_version"].str.contains("3.8.0").all()
     assert table["deck_sha256"].str.len().eq(64).all()

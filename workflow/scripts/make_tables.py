@@ -6,7 +6,9 @@
 
 cd_table columns: run, scene, obstacle, alpha_c, seed, Fr_target, Fr, Cd,
 Cd_sem (uncertainty from the block-averaged F_palier), F_palier_N,
-F_palier_sem_N, U_m_s, h_m, Phi, D_c_m, reference_area, S_o_m2, wall time,
+F_palier_sem_N, U_m_s, h_m, Phi, D_c_m, reference_area (min / max),
+area_rule (the formula), width_correction, S_o_m2, the obstacle as run
+(obstacle_shape, _width_m, _height_m, _apex_deg, _curvature, _elevation_m), wall time,
 particle-steps/s, ranks, LIGGGHTS version, deck hash.  Fits: Cd = a Fr^-b by
 least squares in log space per (alpha_c, obstacle, Fr range), with R^2 and
 95 % confidence intervals (postproc.fits).
@@ -31,6 +33,7 @@ def row_of(summary: dict, name: str) -> dict:
     area = summary.get("reference_area") or {}
     cd = summary.get("Cd")
     cd_sem = summary.get("Cd_rel_sem")
+    geom = summary.get("obstacle_geometry") or {}
     return {
         "run": name, "scene": summary.get("scene"), "obstacle": summary.get("obstacle"),
         "alpha_c": summary.get("alpha_c"), "seed": summary.get("seed"),
@@ -43,7 +46,13 @@ def row_of(summary: dict, name: str) -> dict:
         "Fr_measured": (summary.get("measured") or {}).get("Fr"),
         "Cd_measured": (summary.get("measured") or {}).get("Cd"),
         "reference_area": area.get("choice") if isinstance(area, dict) else area,
+        "area_rule": area.get("formula") if isinstance(area, dict) else None,
+        "width_correction": area.get("width_correction") if isinstance(area, dict) else None,
         "S_o_m2": area.get("S_o_m2") if isinstance(area, dict) else None,
+        # the obstacle the run really had (its resolved parameters, as meshed)
+        "obstacle_shape": geom.get("shape"), "obstacle_width_m": geom.get("width"),
+        "obstacle_height_m": geom.get("height"), "obstacle_apex_deg": geom.get("apex_deg"),
+        "obstacle_curvature": geom.get("curvature"), "obstacle_elevation_m": geom.get("elevation"),
         "speed_m_s": summary.get("speed_m_s"),
         "wall_time_s": prov.get("wall_time_s"), "particle_steps_per_s": prov.get("particle_steps_per_s"),
         "ranks": prov.get("ranks"), "liggghts_version": prov.get("liggghts_version"),

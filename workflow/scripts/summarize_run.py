@@ -55,7 +55,7 @@ def imposed_values(summary: dict, params: dict, flow: dict) -> dict:
     o = params["obstacle"]
     area = reference_area(float(o["width"]), float(o["height"]), flow["h_m"],
                           pp.get("reference_area", "min"), bool(pp.get("width_correction", False)),
-                          float(params["grain"]["mean_radius"]))
+                          float(params["grain"]["mean_radius"]), o.get("shape") or "flat")
     g = float(params.get("gravity", 9.81))
     F = summary.get("F_palier_N")
     return {**flow, "Fr": froude(flow["U_m_s"], flow["h_m"], g),
@@ -93,6 +93,13 @@ def main(argv=None) -> int:
     summary["flow_values"] = basis if flow is not None else "measured"
     prov_path = args.run_dir / "provenance.json"
     prov = json.loads(prov_path.read_text()) if prov_path.exists() else {}
+    o = params.get("obstacle") or {}
+    summary["obstacle_geometry"] = {k: o.get(k) for k in ("screen", "shape", "width", "height", "depth",
+                                                         "elevation", "apex_deg", "curvature", "z_centre")}
+    # an apex is a wedge's, a curvature an arc's (the other shapes carry the defaults)
+    for k, shape in (("apex_deg", "wedge"), ("curvature", "arc")):
+        if o.get("shape") != shape:
+            summary["obstacle_geometry"][k] = None
     out = {**json.loads(args.labels), **summary, "provenance": prov}
     args.out.write_text(json.dumps(out, indent=1, default=float))
     if args.force_plot:

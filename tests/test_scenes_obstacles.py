@@ -1,0 +1,109 @@
+"""An obstacle runs as the user wrote it: shape and sizes through the sweep into
+the deck's meshes, a screen as a shorthand, and the reference area of each shape."""
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from decks import scenes, sweep
+from decks.materials import ParameterError
+from meshes import read_stl_triangles
+from postproc.dimensionless import disc_area_below_m2, reference_area
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+REF = ROOT.parent / "shared" / "reference"
+
+
+def _lattice_sample(path, L=0.30, W=0.20, H=0.045, r=2.466e-3):
+    """A deposit-like sample file: a body-centred cubic lattice of grains (solid
+    fraction about 0.64, as a deposit; no LIGGGHTS)."""
+    a = 1.01 * 4 * r / math.sqrt(3)
+    pts = []
+    for off in (0.0, a / 2):
+        xs, ys, zs = (np.arange(r + off, s - r + 1e-12, a) for s in (L, H, W))
+        X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
+        pts.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
+    pos = np.concatenate(pts)
+    return scenes.write_atoms_data(path, np.full(len(pos), r), 2500.0, pos,
+                                   [[0.0, L], [0.0, H], [0.0, W]], title="test lattice")
+
+
+OBSTACLES = [
+    {"name": "wedge90", "screen": None, "shape": "wedge", "width": 0.06, "height": 0.04, "apex_deg": 90},
+    {"name": "arc05", "shape": "arc", "width": 0.05, "height": 0.03, "curvature": 0.5},
+    {"name": "disc", "screen": "c4"},
+    {"name": "wide", "width": 0.10, "height": 0.04},
+]
+
+
+@pytest.mark.parametrize("obstacle", OBSTACLES, ids=[o["name"] for o in OBSTACLES])
+def test_the_obstacle_written_in_the_sweep_is_the_one_in_the_deck(tmp_path, obstacle):
+    cfg = {"sweep": {"Fr": [4.8], "alpha_c": [0.0], "obstacles": [obstacle], "seeds": [1]}}
+    _, runs = sweep.expand(cfg)
+    (rid, run), = runs.items()
+    assert rid == f"cannon_{obstacle['name']}_a0_Fr4p8_s1"
+    params = sweep.deep_merge(scenes.default_params("cannon"), run["overrides"])
+    params["sample"] = str(_lattice_sample(tmp_path / "sample.data"))
+    deck = scenes.render_scene("cannon", params, tmp_path / "run")
+    got = yaml.safe_load((tmp_path / "run" / "params.yaml").read_text())["obstacle"]
+    want = dict(zip(("shape", "width", "height"), scenes.meshes.SCREENS[obstacle["screen"]])) \
+        if obstacle.get("screen") else {"shape": obstacle.get("shape", "flat"), "width": obstacle["width"],
+                                        "height": obstacle["height"]}
+    for k, v in want.items():
+        assert got[k] == pytest.approx(v) if not isinstance(v, str) else got[k] == v, k
+    for k in ("apex_deg", "curvature"):
+        if k in obstacle:
+            assert got[k] == pytest.approx(obstacle[k])
+    # the meshes the deck loads: their extents are the obstacle's
+    files = sorted((tmp_path / "run" / "meshes").glob("obst*.stl"))
+    assert files and all(f.name in deck.read_text() for f in files)
+    tri = np.concatenate([read_stl_triangles(f) for f in files]).reshape(-1, 3)
+    z_span = tri[:, 2].max() - tri[:, 2].min()
+    y_span = tri[:, 1].max() - tri[:, 1].min()
+    # a disc is a 32-gon of the disc's area (its vertices 0.3 % outside the circle)
+    rel = 4e-3 if want["shape"] == "disc" else 1e-6
+    assert z_span == pytest.approx(want["width"], rel=rel)
+    assert y_span == pytest.approx(want["height"], rel=rel)
+    assert tri[:, 1].min() == pytest.approx(0.0, abs=1e-12)         # on the base
+    assert (tri[:, 2].max() + tri[:, 2].min()) / 2 == pytest.approx(0.10)   # at mid-width
+
+
+def test_a_screen_fills_in_what_is_not_given_and_refuses_a_conflict():
+    p = scenes.default_params("cannon")
+    o = scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "r48", "height": 0.04}}))
+    assert (o["shape"], o["width"], o["height"]) == ("flat", 0.08, 0.04)
+    with pytest.raises(ParameterError, match=r"obstacle.width = 0.06 conflicts with obstacle.screen = 'r44' "
+                                             r"\(which sets width = 0.04\)"):
+        scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "r44", "width": 0.06}}))
+    with pytest.raises(ParameterError, match="obstacle.shape = 'wedge' conflicts with obstacle.screen = 'c4'"):
+        scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "c4", "shape": "wedge"}}))
+    # neither a screen nor a shape or size: the study's r44
+    o = scenes._resolve_obstacle(p)
+    assert (o["screen"], o["shape"], o["width"], o["height"]) == ("r44", "flat", 0.04, 0.04)
+    # sizes without a screen: a flat plate of those sizes; a size missing is named
+    o = scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"width": 0.1, "height": 0.03}}))
+    assert (o["shape"], o["width"], o["height"]) == ("flat", 0.1, 0.03)
+    with pytest.raises(ParameterError, match="obstacle.height: missing"):
+        scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"shape": "wedge", "width": 0.06}}))
+
+
+def test_disc_reference_area_is_the_disc_under_the_flow_as_in_the_experiments():
+    """experiments_force.csv: r44's S_o 12.08 cm2 = 4 cm x h_e gives h_e = 3.02 cm;
+    the c4 disc's S_o under the same flow is 10.179 cm2."""
+    import csv
+    rows = {r["screen"]: r for r in csv.DictReader(open(REF / "experiments_force.csv"))
+            if r["bead_type"] == "B"}
+    h_e = float(rows["r44"]["S_o_m2"]) / 0.04
+    a = reference_area(0.04, 0.04, h_e, "min", shape="disc")
+    assert a["S_o_m2"] == pytest.approx(float(rows["c4"]["S_o_m2"]), rel=2e-3)
+    assert a["formula"] == "S_o = disc area under min(h_o, h_e)"
+    # a flow over the disc: the whole disc; a wedge and an arc: the projected face
+    assert reference_area(0.04, 0.04, 0.06, shape="disc")["S_o_m2"] == pytest.approx(math.pi * 0.02 ** 2)
+    assert disc_area_below_m2(0.04, 0.02) == pytest.approx(0.5 * math.pi * 0.02 ** 2)
+    for shape in ("wedge", "arc", "flat"):
+        assert reference_area(0.06, 0.04, 0.03, shape=shape)["S_o_m2"] == pytest.approx(0.06 * 0.03)
+    with pytest.raises(ValueError, match="shape must be"):
+        reference_area(0.04, 0.04, 0.03, shape="cone")
