@@ -29,9 +29,9 @@ venv:
 	    [ "$$(head -n1 $(VENV)/bin/pip 2>/dev/null)" != "#!$(PY)3" ]; }; then \
 	  echo "make venv: $(VENV) was not made here (or not finished); making it again"; rm -rf $(VENV); fi
 	@$(MAKE) -s --no-print-directory $(VENV)/.installed
-$(VENV)/.installed: requirements.txt pyproject.toml
+$(VENV)/.installed: requirements.lock pyproject.toml
 	@[ -x $(PY) ] || python3 -m venv $(VENV)
-	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements.lock
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e $(ROOT)
 	touch $@
 
