@@ -3,7 +3,7 @@
 #   snakemake --cores 2 validation          # cannon + reduced full flume vs the reference
 #   snakemake --cores 2 speed_vs_error      # fidelity knobs: error against wall time
 #   snakemake --cores 2 stability           # hard cases: energy, overlap, lost atoms, guard
-#   snakemake --cores 1 full_flume_validation   # the full-size flume (hours)
+#   snakemake --cores 2 full_flume_validation   # the full-size flume (hours)
 # Another file: snakemake ... --config validation_config=path.yaml
 # Values are the study's (../shared/reference/parameters.yaml) unless marked;
 # nothing here is tuned to a target.

@@ -82,6 +82,31 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
     return RunResult(workdir, out, loop, np)
 
 
+#: the Python packages whose versions a run's provenance records
+PROVENANCE_PACKAGES = ("numpy", "pandas", "scipy", "matplotlib", "PyYAML", "Jinja2", "numpy-stl",
+                       "snakemake", "jsonschema")
+
+
+def software_versions() -> dict:
+    """Python, the pipeline's Python packages and Open MPI, as installed (for
+    provenance.json; LIGGGHTS' own line is :func:`liggghts_version`)."""
+    import platform
+    from importlib import metadata
+    pkgs = {}
+    for name in PROVENANCE_PACKAGES:
+        try:
+            pkgs[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            pkgs[name] = None
+    try:
+        out = subprocess.run(["mpirun", "--version"], capture_output=True, text=True, timeout=30,
+                             env=mpi_env())
+        mpi = (out.stdout or out.stderr).strip().splitlines()[0]
+    except (OSError, subprocess.SubprocessError, IndexError):
+        mpi = "unknown"
+    return {"python": platform.python_version(), "mpi": mpi, "packages": pkgs}
+
+
 def liggghts_version() -> str:
     """Version line of the LIGGGHTS binary the launcher runs."""
     proc = subprocess.run([str(LAUNCHER), "-in", "/dev/null", "-log", "none", "-echo", "none"],

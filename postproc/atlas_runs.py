@@ -81,6 +81,7 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
         "plateau": summary.get("plateau"),
         "deck_sha256": prov.get("deck_sha256"), "liggghts_version": prov.get("liggghts_version"),
         "plugin_version": prov.get("plugin_version"), "commit": commit,
+        "software": prov.get("software"),          # Python, its packages and Open MPI
         "ranks": prov.get("ranks"), "wall_time_s": _f(prov.get("wall_time_s")),
         "steps": prov.get("steps"), "particle_steps_per_s": _f(prov.get("particle_steps_per_s")),
         "sample": spec["sample"], "sample_wall_time_s": _f(sample_provenance.get("wall_time_s")),

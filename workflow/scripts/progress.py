@@ -36,7 +36,7 @@ def run_state(run_dir: Path) -> dict:
         out["state"] = "running"
         if "ERROR" in text:
             out["state"] = "failed"
-    if (run_dir / "provenance.json").exists():
+    if (run_dir / "provenance.json").exists() or (run_dir / "result.json").exists():   # sweep / validation run
         out["state"] = "done"
     return out
 

@@ -23,6 +23,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 
 from decks import LiggghtsError, liggghts_version  # noqa: E402
+from decks.run import software_versions  # noqa: E402
 from decks.materials import ParameterError  # noqa: E402
 from decks.render import deck_hash  # noqa: E402
 from decks.scenes import default_params, run_scene  # noqa: E402
@@ -108,7 +109,8 @@ def main(argv=None) -> int:
     prov = {"scene": args.scene, "ranks": args.np, "wall_time_s": time.time() - t0,
             "deck_sha256": deck_hash(deck), "liggghts_version": liggghts_version(),
             "plugin_version": (ROOT / "contact_models" / "VERSION").read_text().strip(),
-            **throughput(res.log), "overrides": json.loads(args.overrides)}
+            **throughput(res.log), "overrides": json.loads(args.overrides),
+            "software": software_versions()}
     (args.outdir / "provenance.json").write_text(json.dumps(prov, indent=1))
     print(f"{args.scene} {args.outdir}: {prov.get('steps')} steps in {prov['wall_time_s']:.1f} s, "
           f"{prov.get('particle_steps_per_s', float('nan')) / 1e6:.2f} M particle-steps/s on {args.np} ranks")
