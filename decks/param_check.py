@@ -457,33 +457,30 @@ def sweep_problems(config: dict, samples: dict, runs: dict) -> list[str]:
         out.append("sweep: no run")
     unplaced: dict = {}
     deposits: dict = {}
+
+    def checked(scene, overrides, sample, src, label, what):
+        """The scene's checks; a problem named by its config key, else kept by label."""
+        try:
+            return _scene_checks(scene, overrides, sample)
+        except (ParameterError, KeyError, TypeError, ValueError) as e:
+            msg = str(e)
+            at = _locate(msg, src)
+            if at:
+                out.append(at)
+            else:
+                unplaced.setdefault(f"{label}: {msg}", []).append(what)
+            return None
+
     with _StandIn() as stand_in:
         for sid, s in samples.items():
-            src = _sample_sources(config, s)
-            try:
-                deposits[sid] = _scene_checks("deposit", s["overrides"], None)
-            except (ParameterError, KeyError, TypeError, ValueError) as e:
-                msg = str(e)
-                at = _locate(msg, src)
-                if at:
-                    out.append(at)
-                else:
-                    unplaced.setdefault(f"deposit: {msg}", []).append(f"sample {sid}")
+            dep = checked("deposit", s["overrides"], None, _sample_sources(config, s), "deposit", f"sample {sid}")
+            if dep is not None:
+                deposits[sid] = dep
         for rid in _representatives(runs, samples):
             r = runs[rid]
-            src = _run_sources(config, r)
-            try:
-                p = _scene_checks(r["scene"], r["overrides"], stand_in.path)
-            except (ParameterError, KeyError, TypeError, ValueError) as e:
-                msg = str(e)
-                at = _locate(msg, src)
-                if at:
-                    out.append(at)
-                else:
-                    unplaced.setdefault(f"{r['scene']}: {msg}", []).append(f"run {rid}")
-                continue
+            p = checked(r["scene"], r["overrides"], stand_in.path, _run_sources(config, r), r["scene"], f"run {rid}")
             dep = deposits.get(r.get("sample"))
-            if r["scene"] == "slow_drag" and dep is not None:
+            if p is not None and r["scene"] == "slow_drag" and dep is not None:
                 out += _bed_in_mould(config, r, p, dep)
     for msg, ids in unplaced.items():
         more = f" (and {len(ids) - 1} more)" if len(ids) > 1 else ""
