@@ -58,6 +58,14 @@ atlas:
     - {name: cannon_2, method: cannon, Fr_lo: 4.8, Fr_hi: 7.2}
     - {name: cannon_3, method: cannon, Fr_lo: 7.6, Fr_hi: 11.2}
   tolerance_rel: 0.05              # a trim must keep the mean Cd within 5 % of the reference size
+  # computed, not published (data/atlas/withheld.csv): the cohesive slow drag's
+  # force still rises through the 30 cm mould's window (its dead zone takes about
+  # 17 cm of travel to build at alpha_c 1, against 6 cm dry), so the trimmed
+  # setting misses the reference size by more than the tolerance at alpha_c 1
+  # (data/atlas/trims.csv); alpha_c 0.5 rises at 2 %/cm in the window, between
+  # the dry 1.2 %/cm (within 2 %) and alpha_c 1's 3 %/cm; alpha_c 0.2 as dry.
+  withhold:
+    - {method: slow_drag, alpha_c: [0.5, 1.0], reason: "trim check failed at alpha_c 1 (30 cm mould against 45 cm); alpha_c 0.5 rises in the window at 2 %/cm"}
   reference_size:
     # the reference value of every trimmed key (merged over this file's samples / scene_defaults)
     overrides:

@@ -24,7 +24,7 @@ from typing import Iterable
 import numpy as np
 import pandas as pd
 
-__all__ = ["record_key", "run_record", "atlas_frame", "load_records", "committed_key", "trim_table",
+__all__ = ["record_key", "run_record", "atlas_frame", "withhold", "load_records", "committed_key", "trim_table",
            "cost_table", "RECORD_VERSION"]
 
 #: Bumped when a record's fields change meaning (old records are then stale).
@@ -97,6 +97,22 @@ def atlas_frame(records: list[dict]) -> pd.DataFrame:
     df = runs_frame(records)
     df.loc[df["method"] == "slow_drag", "Fr_measured"] = np.nan
     return df
+
+
+def withhold(frame: pd.DataFrame, rules: list[dict]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(kept, withheld) rows of a per-run table. A rule ``{method, alpha_c:
+    [...], reason}`` withholds that method's runs at those alpha_c from the
+    published atlas (a setting that failed its check: the look-up then refuses
+    that part of the domain instead of answering from it); the withheld rows
+    keep their reason, for the record."""
+    mask = pd.Series(False, index=frame.index)
+    why = pd.Series("", index=frame.index, dtype=object)
+    for r in rules or []:
+        m = (frame["method"] == r["method"]) & frame["alpha_c"].isin([float(a) for a in r["alpha_c"]])
+        why[m & ~mask] = r["reason"]
+        mask |= m
+    withheld = frame[mask].assign(reason=why[mask])
+    return frame[~mask].reset_index(drop=True), withheld.reset_index(drop=True)
 
 
 def load_records(paths: Iterable) -> list[dict]:

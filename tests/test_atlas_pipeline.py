@@ -224,18 +224,26 @@ def test_committed_atlas_has_its_columns_and_no_nan():
         assert atlas[c].notna().all(), c
     assert (atlas["n_seeds"] >= 3).all()
     assert set(atlas["alpha_c"]) == {0.0, 0.2, 0.5, 1.0}
-    assert fits[["a", "b", "ln_a_var", "b_var", "resid_sd_log"]].notna().all().all()
     cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    withheld = {(r["method"], float(a)) for r in cfg["atlas"].get("withhold", []) for a in r["alpha_c"]}
     for m, frs in cfg["sweep"]["Fr_by_method"].items():
         for alpha in cfg["sweep"]["alpha_c"]:
             got = set(atlas[(atlas["method"] == m) & (atlas["alpha_c"] == alpha)]["Fr"])
-            assert got == set(frs), (m, alpha)
+            assert got == (set() if (m, alpha) in withheld else set(frs)), (m, alpha)
+    # every fit of a published (method, alpha_c) exists, the withheld ones are empty
+    for row in fits.itertuples():
+        assert np.isfinite(row.a) == ((row.method, row.alpha_c) not in withheld), row
+    listed = pd.read_csv(DATA / "atlas" / "withheld.csv")
+    assert {(m, a) for m, a in zip(listed["method"], listed["alpha_c"])} == withheld
+    assert listed["reason"].str.len().gt(10).all()
 
 
 def test_committed_records_rebuild_the_committed_atlas():
     atlas, _ = _committed()
     recs = R.load_records(sorted((DATA / "atlas" / "runs").glob("atlas_*.json")))
-    again = A.aggregate(R.atlas_frame(recs))
+    cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    kept, _ = R.withhold(R.atlas_frame(recs), cfg["atlas"].get("withhold", []))
+    again = A.aggregate(kept)
     pd.testing.assert_frame_equal(again.reset_index(drop=True), atlas, check_dtype=False, rtol=1e-9)
 
 
@@ -275,3 +283,30 @@ def test_slow_drag_plateau_by_travel():
         slow_drag_plateau_option({"slow_drag_plateau": {"start": 0.06}})
     with pytest.raises(ParamsError, match="before it starts"):
         slow_drag_plateau_window({"drag": {"speed": 0.5}, "obstacle": {"x_face": 0.12, "x_face_end": 0.09}}, opt)
+
+
+def test_cd_look_up_on_the_committed_atlas(capsys):
+    """The issue's example through the command line, and a refusal outside the domain."""
+    from postproc.cli import main
+    _committed()
+    assert main(["cd", "--Fr", "3.2", "--alpha-c", "0.35", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["lo"] < out["Cd"] < out["hi"] and out["fit_range"] == "cannon_1"
+    assert "between the computed 0.2 and 0.5" in out["interpolation"]
+    assert main(["cd", "--Fr", "12", "--alpha-c", "0"]) == 2
+    assert "0.32 <= Fr <= 11.2" in capsys.readouterr().err
+    # the force of a flow, from its U, h and Phi: Fr from them
+    assert main(["cd", "--alpha-c", "0", "--U", "2.5", "--h", "0.03", "--phi", "0.5", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["Fr"] == pytest.approx(2.5 / math.sqrt(9.81 * 0.03))
+    assert out["F_N"] == pytest.approx(out["Cd"] * 0.5 * 2500 * 0.5 * 2.5 ** 2 * 0.04 * 0.03)
+
+
+def test_withhold_keeps_the_rest_and_says_why():
+    frame = A.runs_frame([_record(f"r{i}", m, a, 1.0 if m == "slow_drag" else 3.0, 1, 2.0)
+                          for i, (m, a) in enumerate([("slow_drag", 0.0), ("slow_drag", 1.0), ("cannon", 1.0)])])
+    kept, out = R.withhold(frame, [{"method": "slow_drag", "alpha_c": [1.0], "reason": "failed check"}])
+    assert list(kept["run"]) == ["r0", "r2"] and list(out["run"]) == ["r1"]
+    assert list(out["reason"]) == ["failed check"]
+    kept, out = R.withhold(frame, [])
+    assert len(kept) == 3 and out.empty

@@ -96,12 +96,15 @@ rule atlas_build:
         png=f"{APUB}/cd_atlas.png",
         svg=f"{APUB}/cd_atlas.svg",
         interpolation=f"{APUB}/atlas/interpolation_check.csv",
+        withheld=f"{APUB}/atlas/withheld.csv",
     params:
         ranges=as_json(ACONF["atlas"]["fit_ranges"]),
+        withhold=as_json(ACONF["atlas"].get("withhold", [])),
     log:
         f"{RESULTS}/logs/atlas_build.log",
     shell:
-        "{PY} workflow/scripts/atlas.py build {APUB} {input} --ranges {params.ranges} > {log} 2>&1"
+        "{PY} workflow/scripts/atlas.py build {APUB} {input} --ranges {params.ranges} "
+        "--withhold {params.withhold} > {log} 2>&1"
 
 
 rule atlas_trims:

@@ -20,6 +20,18 @@ properties:
         method: {type: string, enum: [slow_drag, cannon], description: the runs the range takes}
         Fr_lo: {type: number, exclusiveMinimum: 0, description: lower bound}
         Fr_hi: {type: number, exclusiveMinimum: 0, description: upper bound}
+  withhold:
+    type: array
+    default: []
+    description: 'runs computed but not published (a setting that failed its check): the look-up refuses that part of the domain; listed in atlas/withheld.csv with the reason'
+    items:
+      type: object
+      additionalProperties: false
+      required: [method, alpha_c, reason]
+      properties:
+        method: {type: string, enum: [slow_drag, cannon], description: the runs' method}
+        alpha_c: {type: array, minItems: 1, items: {type: number, minimum: 0}, description: the alpha_c withheld}
+        reason: {type: string, description: why (the failed check and its figure)}
   tolerance_rel:
     type: number
     exclusiveMinimum: 0

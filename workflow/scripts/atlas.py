@@ -52,6 +52,8 @@ def cmd_build(a) -> int:
     ranges = json.loads(a.ranges)
     out = a.out_dir
     (out / "atlas").mkdir(parents=True, exist_ok=True)
+    runs, withheld = R.withhold(runs, json.loads(a.withhold))
+    withheld.to_csv(out / "atlas" / "withheld.csv", index=False)
     atlas = A.aggregate(runs)
     fits = A.fit_atlas(runs, ranges)
     atlas.to_csv(out / "cd_atlas.csv", index=False)
@@ -134,6 +136,7 @@ def main(argv=None) -> int:
     b.add_argument("out_dir", type=Path)
     b.add_argument("records", nargs="+", type=Path)
     b.add_argument("--ranges", required=True)
+    b.add_argument("--withhold", default="[]", help="JSON: atlas.withhold rules")
     t = sub.add_parser("trims")
     t.add_argument("out", type=Path)
     t.add_argument("records", nargs="+", type=Path)
