@@ -16,13 +16,17 @@ rule bench:
         md=f"{RESULTS}/bench.md",
         table=f"{RESULTS}/bench_cannon.csv",
     threads: 2
+    log:
+        f"{RESULTS}/logs/bench.log",
     shell:
-        "{PY} workflow/scripts/bench_all.py --results {RESULTS}"
+        "{PY} workflow/scripts/bench_all.py --results {RESULTS} 2>&1 | tee {log}"
 
 
 rule bench_quick:
     input:
         BENCH_DEPS,
     threads: 2
+    log:
+        f"{RESULTS}/logs/bench_quick.log",
     shell:
-        "{PY} workflow/scripts/bench_all.py --quick --results {RESULTS}"
+        "{PY} workflow/scripts/bench_all.py --quick --results {RESULTS} 2>&1 | tee {log}"

@@ -8,6 +8,8 @@ rule report:
         sides=expand(f"{RESULTS}/plots/side_{{run}}.png", run=sorted(RUNS)),
     output:
         f"{RESULTS}/report.md",
+    log:
+        f"{RESULTS}/logs/report.log",
     shell:
         "{PY} workflow/scripts/make_report.py {output} --table {input.table} --fits {input.fits} "
-        "--cd-plot {input.plot} --force-plots {input.forces} --side-views {input.sides}"
+        "--cd-plot {input.plot} --force-plots {input.forces} --side-views {input.sides} > {log} 2>&1"

@@ -52,8 +52,11 @@ rule vtk_run:
     params:
         run_dir=lambda w: f"{RESULTS}/runs/{w.run}",
         tmp=lambda w: f"{RESULTS}/vtk/{w.run}.summary.json",
+    log:
+        f"{RESULTS}/logs/vtk_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/summarize_run.py {params.run_dir} {params.tmp} --vtk {output} && rm {params.tmp}"
+        "{PY} workflow/scripts/summarize_run.py {params.run_dir} {params.tmp} --vtk {output} > {log} 2>&1 "
+        "&& rm {params.tmp}"
 
 
 rule vtk:

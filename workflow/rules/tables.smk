@@ -4,8 +4,10 @@ rule cd_table:
         expand(f"{RESULTS}/runs/{{run}}/summary.json", run=sorted(RUNS)),
     output:
         f"{RESULTS}/cd_table.csv",
+    log:
+        f"{RESULTS}/logs/cd_table.log",
     shell:
-        "{PY} workflow/scripts/make_tables.py table {output} {input}"
+        "{PY} workflow/scripts/make_tables.py table {output} {input} > {log} 2>&1"
 
 
 rule cd_fits:
@@ -16,6 +18,8 @@ rule cd_fits:
         plot=f"{RESULTS}/plots/cd_fr.png",
     params:
         ranges=as_json(config.get("reduction", {}).get("fit_ranges", [[0.16, 1.6], [1.6, 4.4], [4.8, 7.2], [7.6, 11.2]])),
+    log:
+        f"{RESULTS}/logs/cd_fits.log",
     shell:
         "{PY} workflow/scripts/make_tables.py fits {output.fits} {input} --ranges {params.ranges} "
-        "--plot {output.plot}"
+        "--plot {output.plot} > {log} 2>&1"
