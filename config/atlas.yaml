@@ -65,7 +65,7 @@ atlas:
   # (data/atlas/trims.csv); alpha_c 0.5 rises at 2 %/cm in the window, between
   # the dry 1.2 %/cm (within 2 %) and alpha_c 1's 3 %/cm; alpha_c 0.2 as dry.
   withhold:
-    - {method: slow_drag, alpha_c: [0.5, 1.0], reason: "trim check failed at alpha_c 1: the 30 cm mould gives Cd -7.8 % (+-1.9 %) against the 45 cm one at Fr 0.6 (-2.8 % at Fr 1.6); alpha_c 0.5's force rises through the window at 2 %/cm, dry and alpha_c 0.2 at 1.2 %/cm"}
+    - {method: slow_drag, alpha_c: [0.5, 1.0], reason: "trim check failed at alpha_c 1: the 30 cm mould gives Cd -7.8 % (+-1.9 %) against the 45 cm one at Fr 0.6 (-2.8 % at Fr 1.6); the force at alpha_c 0.5 rises through the window at 2 %/cm, dry and alpha_c 0.2 at 1.2 %/cm"}
   reference_size:
     # the reference value of every trimmed key (merged over this file's samples / scene_defaults)
     overrides:
