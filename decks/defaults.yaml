@@ -57,9 +57,9 @@ cannon:
   obstacle:
     # as written: shape / width / height (m) run as given; screen (r33 r44 r38 r48
     # c4 wide tall) is a shorthand that fills in those not given (a conflicting
-    # value is an error); neither a screen nor a shape: the study's r44
+    # value is an error); without a screen, what is not given is r44's (flat 4 x 4 cm)
     screen: null
-    shape: null                    # flat | disc | wedge | arc (flat when width and height are given)
+    shape: null                    # flat | disc | wedge | arc
     width: null
     height: null
     depth: 0.01                    # length of the block behind the face (m)
@@ -89,7 +89,7 @@ slow_drag:
   sample: null                     # path to a deposit's sample.data (required; deposit with trim_walls [])
   mould: {length: 0.45, width: 0.20}
   obstacle:
-    screen: null                   # as in cannon.obstacle: neither a screen nor a shape gives r44
+    screen: null                   # as in cannon.obstacle
     shape: null
     width: null
     height: null
@@ -152,7 +152,7 @@ full_flume:
     check_every_s: 0.005
     max_time: 2.0
   obstacle:
-    screen: null                   # as in cannon.obstacle: neither a screen nor a shape gives r44
+    screen: null                   # as in cannon.obstacle
     shape: null
     width: null
     height: null

@@ -447,8 +447,8 @@ def _resolve_obstacle(p: dict, prefix: str = "obstacle") -> dict:
     """The obstacle as written: ``shape`` / ``width`` / ``height`` (and
     ``apex_deg``, ``curvature``, ``elevation``, ...) run as given; ``screen``
     is a shorthand that fills in the shape and sizes not given, and a screen
-    with a conflicting value is an error naming both. Given neither a screen
-    nor any of shape, width, height: the study's r44."""
+    with a conflicting value is an error naming both. Without a screen, what
+    is not given is the study's reference obstacle's (flat, 4 x 4 cm: r44)."""
     o = dict(_get(p, prefix))
     given = {k: o[k] for k in _SCREEN_FIELDS if o.get(k) is not None}
     scr = o.get("screen")
@@ -465,13 +465,11 @@ def _resolve_obstacle(p: dict, prefix: str = "obstacle") -> dict:
                                      f"(which sets {k} = {v!r}): give one or the other")
             o[k] = v
     else:
-        o.setdefault("shape", None)
-        if o["shape"] is None:
-            o["shape"] = "flat"
-        for k in ("width", "height"):
+        # without a screen, what is not given is the study's reference obstacle's:
+        # a flat face of 4 x 4 cm (its wedges and arcs have that projected face too)
+        for k, v in zip(_SCREEN_FIELDS, meshes.SCREENS[DEFAULT_SCREEN]):
             if o.get(k) is None:
-                raise ParameterError(f"{prefix}.{k}: missing (an obstacle without a screen needs "
-                                     f"its width and height, m)")
+                o[k] = v
     q = {prefix: o}
     shape = _get(q, f"{prefix}.shape")
     if shape not in ("flat", "disc", "wedge", "arc"):

@@ -196,7 +196,8 @@ def test_a_bad_validation_config_stops_the_dry_run(tmp_path, path, value, messag
 def test_the_project_configs_pass_with_no_schema_note(tmp_path, args):
     rc, out = dry_run(*args, "--config", f"results={tmp_path / 'results'}")
     assert rc == 0, out[-3000:]
-    assert "Job stats" in out
+    # a DAG was built: jobs to run, or (the atlas, its runs all recorded) none
+    assert "Job stats" in out or "Nothing to be done" in out
     assert SCHEMA_NOTE not in out and "No validator found" not in out
 
 

@@ -83,11 +83,12 @@ def test_a_screen_fills_in_what_is_not_given_and_refuses_a_conflict():
     # neither a screen nor a shape or size: the study's r44
     o = scenes._resolve_obstacle(p)
     assert (o["screen"], o["shape"], o["width"], o["height"]) == ("r44", "flat", 0.04, 0.04)
-    # sizes without a screen: a flat plate of those sizes; a size missing is named
+    # sizes without a screen: a flat plate of those sizes; what is not given is
+    # the reference obstacle's (4 x 4 cm)
     o = scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"width": 0.1, "height": 0.03}}))
     assert (o["shape"], o["width"], o["height"]) == ("flat", 0.1, 0.03)
-    with pytest.raises(ParameterError, match="obstacle.height: missing"):
-        scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"shape": "wedge", "width": 0.06}}))
+    o = scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"shape": "wedge", "width": 0.06}}))
+    assert (o["shape"], o["width"], o["height"], o.get("screen")) == ("wedge", 0.06, 0.04, None)
 
 
 def test_disc_reference_area_is_the_disc_under_the_flow_as_in_the_experiments():
