@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+from conftest import load_script
+from postproc.synth import write_dump
 
-import run_scene  # noqa: E402
-from postproc.synth import write_dump  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
+run_scene = load_script("run_scene")
 
 
 def test_bad_parameter_fails_before_liggghts(tmp_path):
@@ -56,7 +56,7 @@ Loop time of 2.0 on 2 procs for 200 steps with 500 atoms
 
 
 def test_progress_reads_the_live_log(tmp_path):
-    import progress
+    progress = load_script("progress")
     run = tmp_path / "runs" / "r1"
     run.mkdir(parents=True)
     (run / "params.yaml").write_text("time_step: 1.0e-5\nderived: {n_steps: 4000}\n")

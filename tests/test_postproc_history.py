@@ -2,7 +2,6 @@
 on a synthetic run whose thickness, solid depth and flux are known per snapshot."""
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -10,11 +9,11 @@ import pandas as pd
 import pytest
 import yaml
 
+from conftest import load_script
 from postproc.history import HISTORY_FIELDS, flow_history, window_stats
 from postproc.synth import PARTICLE_COLUMNS, cubic_lattice, write_dump
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 
 R = 0.0025
 X_FACE = 0.5
@@ -112,7 +111,7 @@ def test_bad_stations_are_refused(run_dir):
 
 
 def test_report_script(run_dir, tmp_path):
-    import validate_flume_history as vfh
+    vfh = load_script("validate_flume_history")
     ref = tmp_path / "experiments_flow.csv"
     pd.DataFrame({"bead_type": ["B", "B", "A"], "mean_diameter_mm": [4.9, 4.9, 0.6],
                   "D_o_cm": [10, 20, 10], "wall_velocity_depth_mean_m_s": [2.7, 2.5, 1.9],

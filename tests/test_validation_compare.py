@@ -1,6 +1,5 @@
 """postproc.compare and the validation specs: pure functions on small data."""
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -8,10 +7,10 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-
-import validate_specs  # noqa: E402
+from conftest import load_script  # noqa: E402
 from postproc import compare  # noqa: E402
+
+validate_specs = load_script("validate_specs")
 
 
 def test_rel_diff_and_rows():
@@ -178,8 +177,7 @@ def test_a_departure_must_be_a_sensitivity_variant():
 
 
 def test_departure_rows_are_labelled_with_what_they_change():
-    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-    import validate_table
+    validate_table = load_script("validate_table")
     full = {"run": "flume_full", "spec": {"overrides": {"rest": {"min_time": 0.4}}}}
     res = {"run": "flume_full_fill_22kg",
            "spec": {"overrides": {"fill": {"friction_deg": 6.0, "from_data": None}, "rest": {"min_time": 0.4}}}}
@@ -316,8 +314,7 @@ def _flume_result(D_c_m: float) -> dict:
 
 def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     import pandas as pd
-    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-    import validate_table
+    validate_table = load_script("validate_table")
     # the digest's entries flume_rows reads (values of numerical_results.yaml)
     ref = {"full_flume_simulation": {
         "force_plateau": {"value": 14.67}, "influence_length_D_c": {"value": 0.15},
@@ -358,8 +355,7 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
 
 
 def test_layer_rows_read_the_digest_figures_and_the_profiles_at_D_c():
-    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-    import validate_table
+    validate_table = load_script("validate_table")
     ref = yaml.safe_load((ROOT.parent / "shared" / "reference" / "numerical_results.yaml").read_text()) \
         if (ROOT.parent / "shared" / "reference" / "numerical_results.yaml").exists() else {
             "experiments": {"velocity_base_vs_surface_B": "base about 0.7 m/s below the free surface",
@@ -415,8 +411,7 @@ def test_fill_packing_runs_are_fill_only_with_the_deposit_friction(tmp_path):
 
 
 def test_flume_scatter_rows_statistics_over_the_runs_that_finished():
-    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-    import validate_flume_scatter as vsc
+    vsc = load_script("validate_flume_scatter")
 
     def run(F, h10, D_c, vertex):
         return {"status": "ok", "summary": {"F_palier_N": F, "D_c_m": D_c,

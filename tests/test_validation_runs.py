@@ -2,7 +2,6 @@
 the energy ledger closes, nothing is lost, and both time-step guards stop
 an unsafe step with their messages.  About 20 s."""
 import json
-import sys
 import time
 from pathlib import Path
 
@@ -10,10 +9,11 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+from conftest import load_script  # noqa: E402
 
-import validate_run  # noqa: E402
 from decks import scenes  # noqa: E402
+
+validate_run = load_script("validate_run")
 
 R = 2.466e-3
 W = 0.06
@@ -135,8 +135,7 @@ def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_pa
 
 
 def test_wall_time_text_sums_segments():
-    sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-    import validate_table
+    validate_table = load_script("validate_table")
     one = {"wall_time_s": 12.0, "wall_time_segments": [{"wall_s": 12.0}]}
     assert validate_table.wall_time_text(one) == "12 s wall"
     three = {"wall_time_s": 3600.0, "resumed_from": "flow.b.restart",
