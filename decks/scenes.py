@@ -388,7 +388,7 @@ def remove_overlaps(pos, radius, lo, hi, iterations: int = 5000, tol: float = 1e
     hi = np.asarray(hi, dtype=float)
     # A Verlet list: the pairs within 2 r_max + skin, searched again only
     # once a grain has moved by skin / 2 (the moves are ~1e-5 m, so a few
-    # searches instead of one per iteration: 40 s -> 2 s for a 43 000-grain bed)
+    # searches instead of one per iteration: 37 s -> 15 s for a 43 000-grain bed)
     skin = 0.1 * float(r.max())
     pairs, ref = None, None
     moved = np.ones(len(r), dtype=bool)   # only a pair with a moved grain can newly overlap

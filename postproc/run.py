@@ -179,10 +179,10 @@ def slow_drag_plateau_window(params: dict, opt: dict) -> list:
     """[t_start_s, t_end_s] of the travel-based slow-drag plateau (above)."""
     V = float(_get(params, "drag.speed"))
     x0 = float(_get(params, "obstacle.x_face"))                # face at t = 0
-    x1 = max(float(_get(params, "obstacle.x_face_end")), opt["end_wall_gap_m"])  # wall at x = 0
-    s0, s1 = opt["start_travel_m"], x0 - x1
+    x_end = float(_get(params, "obstacle.x_face_end"))         # at the run's end (wall at x = 0)
+    s0, s1 = opt["start_travel_m"], x0 - max(x_end, opt["end_wall_gap_m"])
     if s1 <= s0:
-        raise ParamsError(f"postproc.slow_drag_plateau: the run travels {x0 - float(_get(params, 'obstacle.x_face_end')):.4g} m, "
+        raise ParamsError(f"postproc.slow_drag_plateau: the run travels {x0 - x_end:.4g} m, "
                           f"its plateau would end at {s1:.4g} m, before it starts at {s0:.4g} m")
     return [s0 / V, s1 / V]
 
