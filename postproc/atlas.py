@@ -30,9 +30,17 @@ Interpolation rules (never any extrapolation: outside -> :class:`OutOfDomain`)
   (the study uses the cannon from Fr = 1.6 on). In a gap between two adjacent
   ranges (4.4 < Fr < 4.8, 7.2 < Fr < 7.6), ln Cd and both ln bounds are linear
   in ln Fr between the two fits' predictions at the gap's ends.
-* alpha_c: exactly at a computed value, that fit alone; between two computed
-  values, ln Cd, ln lo and ln hi linear in alpha_c between the two predictions
-  (the two errors taken as fully correlated: a conservative band).
+* alpha_c: exactly at a computed value, that fit alone. Between computed
+  values, ln Cd is quadratic in alpha_c through three computed values: the two
+  that bracket the asked one and the nearer next one (Lagrange weights w_i, sum
+  1; ln Cd of the atlas is convex in alpha_c, so the linear rule overestimated
+  Cd by up to 11 % at alpha_c 0.5; the quadratic one is within 5.4 %, left one
+  out, data/atlas/interpolation_check.csv). The half-width of the interval is
+  ``sum |w_i| h_i`` (the nodes' errors fully correlated: conservative), plus,
+  in quadrature, ``z sd`` with ``sd`` the rms ln error of this rule left one
+  out (``alpha_interp_sd_log`` of the fits table, per obstacle and method,
+  :func:`with_alpha_interpolation_error`). With only two computed values the
+  rule is linear and has no such estimate (said in ``interpolation``).
 """
 
 from __future__ import annotations
@@ -50,7 +58,8 @@ from .fits import STUDY_FR_RANGES, fit_power_law
 __all__ = [
     "OutOfDomain", "RUN_COLUMNS", "REQUIRED_RUN_COLUMNS", "ATLAS_COLUMNS", "FIT_COLUMNS",
     "STUDY_ATLAS_RANGES", "PUBLISHED_REFERENCES", "runs_frame", "aggregate", "fit_atlas",
-    "predict", "force", "parse_area_rule", "interpolation_check", "plot_atlas",
+    "predict", "lagrange_weights", "force", "parse_area_rule", "interpolation_check",
+    "with_alpha_interpolation_error", "plot_atlas",
 ]
 
 #: Columns of the per-run table (one row per LIGGGHTS run).
@@ -76,6 +85,7 @@ FIT_COLUMNS = (
     "obstacle", "alpha_c", "range", "method", "Fr_lo", "Fr_hi", "Fr_min", "Fr_max", "n",
     "n_Fr", "a", "b", "a_lo", "a_hi", "b_lo", "b_hi", "ln_a_var", "b_var", "ln_a_b_cov",
     "resid_sd_log", "r2", "dof", "obstacle_width_m", "obstacle_height_m", "area_rule",
+    "alpha_interp_sd_log",
 )
 _FIT_NUMERIC = ("a", "b", "ln_a_var", "b_var", "ln_a_b_cov", "resid_sd_log", "dof")
 
@@ -288,7 +298,7 @@ def fit_atlas(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES) -> pd.DataFrame
             row = {"obstacle": obst, "alpha_c": float(alpha), "range": r["name"],
                    "method": r["method"], "Fr_lo": r["Fr_lo"], "Fr_hi": r["Fr_hi"]}
             row.update(_fit_row(g.loc[m, "Fr"].to_numpy(float), g.loc[m, "Cd"].to_numpy(float)))
-            row.update(geom)
+            row.update(geom, alpha_interp_sd_log=float("nan"))
             rows.append(row)
     out = pd.DataFrame(rows, columns=list(FIT_COLUMNS))
     return out.sort_values(["obstacle", "alpha_c", "Fr_lo"]).reset_index(drop=True)
@@ -316,7 +326,8 @@ def _predict_fit(row, Fr: float, level: float, extra_rel_sd: float, where: str) 
            - 2 * x * float(row["ln_a_b_cov"]) + float(row["resid_sd_log"]) ** 2
            + extra_rel_sd ** 2)
     half = float(stats.t.ppf(0.5 + level / 2, float(row["dof"]))) * math.sqrt(max(var, 0.0))
-    return {"y": y, "ylo": y - half, "yhi": y + half, "ln_a": ln_a, "b": b,
+    isd = float(row["alpha_interp_sd_log"]) if "alpha_interp_sd_log" in row.index else math.nan
+    return {"y": y, "ylo": y - half, "yhi": y + half, "ln_a": ln_a, "b": b, "interp_sd": isd,
             "used": [{"range": row["range"], "method": row["method"],
                       "Fr_lo": float(row["Fr_lo"]), "Fr_hi": float(row["Fr_hi"]),
                       "a": float(row["a"]), "b": b, "n": int(row["n"]),
@@ -326,8 +337,53 @@ def _predict_fit(row, Fr: float, level: float, extra_rel_sd: float, where: str) 
 def _mix(p: dict, q: dict, w: float) -> dict:
     """(1 - w) p + w q of the log quantities (the local power law mixes the same way)."""
     out = {k: (1 - w) * p[k] + w * q[k] for k in ("y", "ylo", "yhi", "ln_a", "b")}
+    out["interp_sd"] = float(np.nanmax([p["interp_sd"], q["interp_sd"]])) \
+        if np.isfinite([p["interp_sd"], q["interp_sd"]]).any() else math.nan
     out["used"] = ([dict(u, weight=u["weight"] * (1 - w)) for u in p["used"]]
                    + [dict(u, weight=u["weight"] * w) for u in q["used"]])
+    return out
+
+
+def _alpha_nodes(alphas: np.ndarray, alpha_c: float) -> np.ndarray:
+    """The computed alpha_c an interpolation at ``alpha_c`` uses: the bracketing
+    two and, if there is one, the nearer next one outside them."""
+    a1 = alphas[alphas < alpha_c].max()
+    a2 = alphas[alphas > alpha_c].min()
+    below, above = alphas[alphas < a1], alphas[alphas > a2]
+    extra = [c for c in (below.max() if below.size else None,
+                         above.min() if above.size else None) if c is not None]
+    if not extra:
+        return np.array([a1, a2])
+    a3 = min(extra, key=lambda c: (abs(c - alpha_c), c))
+    return np.sort(np.array([a1, a2, a3]))
+
+
+def lagrange_weights(nodes: np.ndarray, x: float) -> np.ndarray:
+    """Weights w_i of the polynomial through ``nodes`` at x (sum 1)."""
+    nodes = np.asarray(nodes, float)
+    w = np.ones(nodes.size)
+    for i, xi in enumerate(nodes):
+        for j, xj in enumerate(nodes):
+            if i != j:
+                w[i] *= (x - xj) / (xi - xj)
+    return w
+
+
+def _combine(preds: list, w: np.ndarray, level: float) -> dict:
+    """sum w_i p_i of ln Cd and the local power law; half-width sum |w_i| h_i
+    (fully correlated), plus z * the rule's own sd in quadrature when known."""
+    y = float(sum(wi * p["y"] for wi, p in zip(w, preds)))
+    half = float(sum(abs(wi) * (p["yhi"] - p["ylo"]) / 2 for wi, p in zip(w, preds)))
+    sds = [p["interp_sd"] for p in preds if np.isfinite(p["interp_sd"])]
+    isd = max(sds) if sds else math.nan
+    if sds and len(preds) > 2:
+        z = float(stats.norm.ppf(0.5 + level / 2))
+        half = math.sqrt(half ** 2 + (z * isd) ** 2)
+    out = {"y": y, "ylo": y - half, "yhi": y + half, "interp_sd": isd,
+           "ln_a": float(sum(wi * p["ln_a"] for wi, p in zip(w, preds))),
+           "b": float(sum(wi * p["b"] for wi, p in zip(w, preds))), "used": []}
+    for wi, p in zip(w, preds):
+        out["used"] += [dict(u, weight=u["weight"] * float(wi)) for u in p["used"]]
     return out
 
 
@@ -421,19 +477,26 @@ def predict(fits: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str = "r44"
             u["alpha_c"] = float(exact[0])
         text = f"none in alpha_c (computed value {_fmt(exact[0])}); {p['text']}"
     else:
-        a1 = alphas[alphas < alpha_c].max()
-        a2 = alphas[alphas > alpha_c].min()
-        p1, p2 = at(a1), at(a2)
-        for u in p1["used"]:
-            u["alpha_c"] = float(a1)
-        for u in p2["used"]:
-            u["alpha_c"] = float(a2)
-        w = float((alpha_c - a1) / (a2 - a1))
-        p = _mix(p1, p2, w)
-        text = (f"alpha_c between the computed {_fmt(a1)} and {_fmt(a2)}: ln Cd, ln lo and "
-                f"ln hi linear in alpha_c (weight {w:.3g} on {_fmt(a2)}; errors taken as fully "
-                f"correlated); at alpha_c {_fmt(a1)}: {p1['text']}; at alpha_c {_fmt(a2)}: "
-                f"{p2['text']}")
+        nodes = _alpha_nodes(alphas, alpha_c)
+        preds = [at(a) for a in nodes]
+        for a, q in zip(nodes, preds):
+            for u in q["used"]:
+                u["alpha_c"] = float(a)
+        w = lagrange_weights(nodes, alpha_c)
+        p = _combine(preds, w, level)
+        each = "; ".join(f"at alpha_c {_fmt(a)}: {q['text']}" for a, q in zip(nodes, preds))
+        weights = ", ".join(f"{wi:.3g} on {_fmt(a)}" for a, wi in zip(nodes, w))
+        if nodes.size == 2:
+            text = (f"alpha_c between the computed {_fmt(nodes[0])} and {_fmt(nodes[1])}: "
+                    f"ln Cd linear in alpha_c (only two computed values, no estimate of "
+                    f"the rule's error; weights {weights}; errors fully correlated); {each}")
+        else:
+            sd = (f"plus the rule's left-one-out sd {p['interp_sd']:.3g} in ln Cd"
+                  if np.isfinite(p["interp_sd"]) else "no left-one-out estimate of the rule's error")
+            text = (f"alpha_c between the computed {_fmt(alphas[alphas < alpha_c].max())} and "
+                    f"{_fmt(alphas[alphas > alpha_c].min())}: ln Cd quadratic in alpha_c through "
+                    f"{', '.join(_fmt(a) for a in nodes)} (weights {weights}; errors fully "
+                    f"correlated, {sd}); {each}")
     names = list(dict.fromkeys(u["range"] for u in p["used"]))
     methods = list(dict.fromkeys(u["method"] for u in p["used"]))
     return {
@@ -527,6 +590,21 @@ def interpolation_check(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES) -> pd
     cols = ["obstacle", "alpha_c", "alpha_below", "alpha_above", "method", "Fr", "n_seeds",
             "Cd_computed", "Cd_pred", "lo", "hi", "rel_err", "inside", "fit_range", "note"]
     return pd.DataFrame(rows, columns=cols)
+
+
+def with_alpha_interpolation_error(fits: pd.DataFrame, check: pd.DataFrame) -> pd.DataFrame:
+    """``fits`` with ``alpha_interp_sd_log`` set per (obstacle, method): the rms of
+    ln(Cd_pred / Cd_computed) of :func:`interpolation_check`'s predicted points
+    (NaN where none could be predicted). :func:`predict` adds it in quadrature
+    when it interpolates in alpha_c, so a look-up between computed values carries
+    the rule's measured error, not only the fits'."""
+    out = fits.copy()
+    out["alpha_interp_sd_log"] = float("nan")
+    ok = check[np.isfinite(check["rel_err"].to_numpy(float))]
+    for (obst, method), g in ok.groupby(["obstacle", "method"]):
+        sd = float(np.sqrt(np.mean(np.log1p(g["rel_err"].to_numpy(float)) ** 2)))
+        out.loc[(out["obstacle"] == obst) & (out["method"] == method), "alpha_interp_sd_log"] = sd
+    return out
 
 
 # ----------------------------------------------------------------------------- plot

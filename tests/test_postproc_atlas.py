@@ -15,7 +15,8 @@ from scipy import stats
 
 from postproc.atlas import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES, RUN_COLUMNS,
                             STUDY_ATLAS_RANGES, OutOfDomain, aggregate, fit_atlas, force,
-                            interpolation_check, plot_atlas, predict, runs_frame)
+                            interpolation_check, lagrange_weights, plot_atlas, predict,
+                            runs_frame, with_alpha_interpolation_error)
 from postproc.cli import find_atlas, main
 
 A = {"slow_drag": 3.6, "cannon_1": 2.5, "cannon_2": 2.2, "cannon_3": 2.0}
@@ -297,18 +298,24 @@ def test_gap_interpolation_in_ln_fr(noisy_fits):
 
 
 def test_alpha_interpolation(noisy_fits, sym_fits):
+    """Between computed alpha_c: ln Cd quadratic through 0, 0.2, 0.4 (Lagrange
+    weights), the half-width sum |w_i| h_i of the three nodes'."""
     for fr in (0.8, 3.2, 4.6, 9.0):
-        p2, p4 = predict(noisy_fits, fr, 0.2), predict(noisy_fits, fr, 0.4)
-        assert "none in alpha_c" in p2["interpolation"]
-        assert len(p2["fits_used"]) in (1, 2) and p2["fits_used"][0]["alpha_c"] == 0.2
-        for alpha in (0.25, 0.3, 0.39):
-            w = (alpha - 0.2) / 0.2
+        nodes = [predict(noisy_fits, fr, a) for a in (0.0, 0.2, 0.4)]
+        assert "none in alpha_c" in nodes[1]["interpolation"]
+        assert len(nodes[1]["fits_used"]) in (1, 2) and nodes[1]["fits_used"][0]["alpha_c"] == 0.2
+        for alpha in (0.05, 0.25, 0.3, 0.39):
+            w = lagrange_weights(np.array([0.0, 0.2, 0.4]), alpha)
+            # by hand: w_0 = (x - .2)(x - .4) / ((0 - .2)(0 - .4)), ...
+            assert w[0] == pytest.approx((alpha - 0.2) * (alpha - 0.4) / 0.08, rel=1e-12)
             p = predict(noisy_fits, fr, alpha)
-            for k in ("Cd", "lo", "hi"):
-                expect = math.exp((1 - w) * math.log(p2[k]) + w * math.log(p4[k]))
-                assert p[k] == pytest.approx(expect, rel=1e-12)
-                assert min(p2[k], p4[k]) <= p[k] <= max(p2[k], p4[k])
-            assert "between the computed 0.2 and 0.4" in p["interpolation"]
+            y = sum(wi * math.log(q["Cd"]) for wi, q in zip(w, nodes))
+            half = sum(abs(wi) * math.log(q["hi"] / q["lo"]) / 2 for wi, q in zip(w, nodes))
+            assert p["Cd"] == pytest.approx(math.exp(y), rel=1e-12)
+            assert p["lo"] == pytest.approx(math.exp(y - half), rel=1e-12)
+            assert p["hi"] == pytest.approx(math.exp(y + half), rel=1e-12)
+            assert "quadratic in alpha_c through 0, 0.2, 0.4" in p["interpolation"]
+            assert "no left-one-out estimate" in p["interpolation"]
             assert p["a"] * fr ** -p["b"] == pytest.approx(p["Cd"], rel=1e-12)
             assert sum(u["weight"] for u in p["fits_used"]) == pytest.approx(1.0)
     # at a computed alpha_c: that fit alone, exactly
@@ -317,6 +324,49 @@ def test_alpha_interpolation(noisy_fits, sym_fits):
     # ln Cd linear in alpha_c in the truth: the interpolation is exact there
     assert predict(sym_fits, 3.2, 0.3)["Cd"] == pytest.approx(truth("cannon_1", 0.3, 3.2),
                                                               rel=1e-10)
+
+
+def test_alpha_nodes_and_two_value_fallback(sym_fits):
+    from postproc.atlas import _alpha_nodes
+    al = np.array([0.0, 0.2, 0.5, 1.0])
+    assert list(_alpha_nodes(al, 0.1)) == [0.0, 0.2, 0.5]
+    assert list(_alpha_nodes(al, 0.35)) == [0.0, 0.2, 0.5]      # 0 nearer than 1
+    assert list(_alpha_nodes(al, 0.7)) == [0.2, 0.5, 1.0]
+    assert list(_alpha_nodes(np.array([0.0, 1.0]), 0.3)) == [0.0, 1.0]
+    two = sym_fits[sym_fits["alpha_c"] != 0.2]
+    p = predict(two, 3.2, 0.1)
+    assert "linear in alpha_c (only two computed values" in p["interpolation"]
+    assert p["Cd"] == pytest.approx(truth("cannon_1", 0.1, 3.2), rel=1e-10)
+
+
+def test_quadratic_rule_exact_on_a_convex_law():
+    """ln Cd quadratic in alpha_c (convex, as the atlas'): the rule recovers it
+    where the linear one would overestimate."""
+    conv = {0.0: 1.0, 0.2: math.exp(0.04 * 2.0), 0.4: math.exp(0.16 * 2.0)}  # exp(2 alpha^2)
+    fits = fit_atlas(runs_frame(records(scale=conv)), STUDY_ATLAS_RANGES)
+    for fr, name in ((3.2, "cannon_1"), (9.0, "cannon_3")):
+        p = predict(fits, fr, 0.3)
+        assert p["Cd"] == pytest.approx(truth(name, 0.3, fr) * math.exp(2 * 0.09), rel=1e-9)
+        lin = math.sqrt(predict(fits, fr, 0.2)["Cd"] * predict(fits, fr, 0.4)["Cd"])
+        assert lin / p["Cd"] - 1 > 0.015                      # the linear rule's error here
+
+
+def test_alpha_interpolation_error_widens_only_between_values(noisy_fits):
+    chk = pd.DataFrame({"obstacle": ["r44"] * 2, "method": ["cannon"] * 2,
+                        "rel_err": [0.05, -0.03]})
+    fits = with_alpha_interpolation_error(noisy_fits, chk)
+    sd = math.sqrt((math.log(1.05) ** 2 + math.log(0.97) ** 2) / 2)
+    assert fits.loc[fits["method"] == "cannon", "alpha_interp_sd_log"].tolist() == pytest.approx([sd] * 9)
+    assert fits.loc[fits["method"] == "slow_drag", "alpha_interp_sd_log"].isna().all()
+    for alpha in (0.2, 0.3):
+        p0, p1 = predict(noisy_fits, 3.2, alpha), predict(fits, 3.2, alpha)
+        assert p1["Cd"] == pytest.approx(p0["Cd"], rel=1e-12)
+        h0, h1 = math.log(p0["hi"] / p0["Cd"]), math.log(p1["hi"] / p1["Cd"])
+        if alpha == 0.2:                                      # a computed value: no term
+            assert h1 == pytest.approx(h0, rel=1e-12)
+        else:
+            assert h1 == pytest.approx(math.hypot(h0, 1.959963984540054 * sd), rel=1e-9)
+            assert "left-one-out sd" in p1["interpolation"]
 
 
 @pytest.mark.parametrize("kw, words", [

@@ -55,10 +55,11 @@ def cmd_build(a) -> int:
     runs, withheld = R.withhold(runs, json.loads(a.withhold))
     withheld.to_csv(out / "atlas" / "withheld.csv", index=False)
     atlas = A.aggregate(runs)
-    fits = A.fit_atlas(runs, ranges)
+    check = A.interpolation_check(runs, ranges)
+    fits = A.with_alpha_interpolation_error(A.fit_atlas(runs, ranges), check)
     atlas.to_csv(out / "cd_atlas.csv", index=False)
     fits.to_csv(out / "cd_atlas_fits.csv", index=False)
-    A.interpolation_check(runs, ranges).to_csv(out / "atlas" / "interpolation_check.csv", index=False)
+    check.to_csv(out / "atlas" / "interpolation_check.csv", index=False)
     A.plot_atlas(atlas, fits, out / "cd_atlas.png", out / "cd_atlas.svg")
     return 0
 
