@@ -32,7 +32,7 @@ Optional:
   ``dt_s`` [0.1] smoothing width (s); ``rel_band`` [0.10] plateau band;
   ``block_s`` [dt_s] block length for the F_palier error (s);
   ``plateau`` [auto] imposed ``[t_start_s, t_end_s]``;
-  ``slow_drag_plateau`` [none] ``{start_travel_m, end_wall_gap_m}``: a slow
+  ``slow_drag_plateau`` [none] ``{start_travel_m, end_wall_gap_m[, end_travel_m]}``: a slow
   drag's plateau by the obstacle's travel (``slow_drag_plateau_option``);
   ``reference_area`` ["min"] or "max"; ``width_correction`` [false];
   ``D_c`` ["auto"] or a distance (m); ``D_o_grid`` [[0.02, 0.50, 0.02]]
@@ -157,21 +157,27 @@ def station_window_option(pp: dict) -> str:
 
 def slow_drag_plateau_option(pp: dict):
     """``slow_drag_plateau`` of a ``postproc`` section, checked: None (the
-    plateau found in the force history) or ``{start_travel_m, end_wall_gap_m}``,
-    the plateau of a slow drag by the obstacle's travel: from ``start_travel_m``
-    of travel (past the start-up peak and the slow rise, scenes.md section 4)
-    until its face is ``end_wall_gap_m`` from the far wall (before the steep
-    rise), the same window for a mould of any length."""
+    plateau found in the force history) or ``{start_travel_m, end_wall_gap_m
+    [, end_travel_m]}``, the plateau of a slow drag by the obstacle's travel:
+    from ``start_travel_m`` of travel (past the start-up peak and the slow rise,
+    scenes.md section 4) until its face is ``end_wall_gap_m`` from the far wall
+    (before the steep rise) or, if given and sooner, until ``end_travel_m`` of
+    travel: then the window is the same for a mould of any length, which a
+    force that still rises (a cohesive bed's) needs for its Cd to be one
+    quantity."""
     opt = pp.get("slow_drag_plateau")
     if opt is None:
         return None
-    if not isinstance(opt, dict) or set(opt) != {"start_travel_m", "end_wall_gap_m"}:
-        raise ParamsError("postproc.slow_drag_plateau must be {start_travel_m: m, end_wall_gap_m: m}, "
-                          f"got {opt!r}")
-    for k in ("start_travel_m", "end_wall_gap_m"):
-        v = opt[k]
+    keys = {"start_travel_m", "end_wall_gap_m"}
+    if not isinstance(opt, dict) or not keys <= set(opt) <= keys | {"end_travel_m"}:
+        raise ParamsError("postproc.slow_drag_plateau must be {start_travel_m: m, end_wall_gap_m: m"
+                          f"[, end_travel_m: m]}}, got {opt!r}")
+    for k, v in opt.items():
         if not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
             raise ParamsError(f"postproc.slow_drag_plateau.{k} = {v!r}: must be in [0, 1] m")
+    if "end_travel_m" in opt and float(opt["end_travel_m"]) <= float(opt["start_travel_m"]):
+        raise ParamsError(f"postproc.slow_drag_plateau.end_travel_m = {opt['end_travel_m']!r}: must be "
+                          f"above start_travel_m = {opt['start_travel_m']!r}")
     return {k: float(v) for k, v in opt.items()}
 
 
@@ -184,6 +190,12 @@ def slow_drag_plateau_window(params: dict, opt: dict) -> list:
     if s1 <= s0:
         raise ParamsError(f"postproc.slow_drag_plateau: the run travels {x0 - x_end:.4g} m, "
                           f"its plateau would end at {s1:.4g} m, before it starts at {s0:.4g} m")
+    if "end_travel_m" in opt:
+        if s1 < opt["end_travel_m"] - 1e-9:
+            raise ParamsError(f"postproc.slow_drag_plateau.end_travel_m = {opt['end_travel_m']:.4g} m: "
+                              f"the run reaches {opt['end_wall_gap_m']:.4g} m from the far wall "
+                              f"after {s1:.4g} m of travel (a longer mould or a smaller drag.end_gap)")
+        s1 = opt["end_travel_m"]
     return [s0 / V, s1 / V]
 
 

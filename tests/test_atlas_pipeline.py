@@ -285,6 +285,16 @@ def test_slow_drag_plateau_by_travel():
         slow_drag_plateau_option({"slow_drag_plateau": {"start": 0.06}})
     with pytest.raises(ParamsError, match="before it starts"):
         slow_drag_plateau_window({"drag": {"speed": 0.5}, "obstacle": {"x_face": 0.12, "x_face_end": 0.09}}, opt)
+    # a fixed travel window: the same in both moulds
+    fixed = slow_drag_plateau_option({"slow_drag_plateau": {"start_travel_m": 0.06, "end_travel_m": 0.15,
+                                                            "end_wall_gap_m": 0.09}})
+    assert slow_drag_plateau_window(short, fixed) == pytest.approx([0.12, 0.30])
+    assert slow_drag_plateau_window(long_, fixed) == pytest.approx([0.12, 0.30])
+    with pytest.raises(ParamsError, match="end_travel_m = 0.2 m: the run reaches 0.09 m from the far wall after 0.15"):
+        slow_drag_plateau_window(short, dict(fixed, end_travel_m=0.2))
+    with pytest.raises(ParamsError, match="end_travel_m = 0.05: must be above start_travel_m"):
+        slow_drag_plateau_option({"slow_drag_plateau": {"start_travel_m": 0.06, "end_travel_m": 0.05,
+                                                        "end_wall_gap_m": 0.09}})
 
 
 def test_cd_look_up_on_the_committed_atlas(capsys):

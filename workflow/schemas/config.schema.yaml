@@ -220,6 +220,7 @@ $defs:
         properties:
           start_travel_m: {type: number, minimum: 0, maximum: 1, description: 'travel (m) past the start-up peak and the slow rise; required'}
           end_wall_gap_m: {type: number, minimum: 0, maximum: 1, description: 'the plateau ends when the face is this far (m) from the far wall; required'}
+          end_travel_m: {type: number, minimum: 0, maximum: 1, description: 'the plateau ends at this travel (m), the same window in every mould (a run that reaches end_wall_gap_m sooner is refused); default none: end_wall_gap_m alone'}
       reference_area: {type: string, enum: [min, max], description: 'S_o = l_o min(h_o, h) or l_o max(h_o, h); default min'}
       width_correction: {type: boolean, description: 'the reference area''s width correction; default false'}
       D_c:
