@@ -2,7 +2,6 @@
 (workflow/schemas/) and the scenes' own parameter sets and checks
 (decks/param_check.py), through Snakemake's dry run (no LIGGGHTS run)."""
 import copy
-import importlib.util
 import json
 import subprocess
 import sys
@@ -14,6 +13,7 @@ from snakemake.utils import update_config, validate
 
 from decks import param_check, sweep
 from postproc import atlas_runs
+from postproc.validation import specs
 
 ROOT = Path(__file__).resolve().parent.parent
 SCHEMAS = ROOT / "workflow" / "schemas"
@@ -232,14 +232,11 @@ def test_the_filled_in_defaults_change_no_run(name):
 
 
 def test_the_validation_defaults_change_no_run():
-    spec = importlib.util.spec_from_file_location("validate_specs", ROOT / "workflow" / "scripts" / "validate_specs.py")
-    validate_specs = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(validate_specs)
     raw = _load("validation.yaml")
     filled = copy.deepcopy(raw)
     validate(filled, str(SCHEMAS / "validation.schema.yaml"))
-    assert json.dumps(validate_specs.expand(filled), sort_keys=True, default=str) == \
-        json.dumps(validate_specs.expand(raw), sort_keys=True, default=str)
+    assert json.dumps(specs.expand(filled), sort_keys=True, default=str) == \
+        json.dumps(specs.expand(raw), sort_keys=True, default=str)
     param_check.check_validation(filled)
 
 

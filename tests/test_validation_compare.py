@@ -1,4 +1,4 @@
-"""postproc.compare and the validation specs: pure functions on small data."""
+"""postproc.compare and postproc.validation (specs, tables): pure functions on small data."""
 import math
 from pathlib import Path
 
@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-from conftest import load_script  # noqa: E402
-from postproc import compare  # noqa: E402
+from conftest import load_script
+from postproc import compare
+from postproc.validation import report, scatter, sensitivity, specs, table
 
-validate_specs = load_script("validate_specs")
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_rel_diff_and_rows():
@@ -108,7 +108,7 @@ def test_wall_overlaps():
 
 def test_validation_config_expands():
     vc = yaml.safe_load((ROOT / "config" / "validation.yaml").read_text())
-    samples, runs = validate_specs.expand(vc)
+    samples, runs = specs.expand(vc)
     assert {"cannon_r44", "cannon_tall", "cannon_wide", "flume_reduced", "flume_full"} <= set(runs)
     c = runs["cannon_r44"]["overrides"]["cannon"]
     assert (c["V_i"], c["h_i"], c["Phi_i"], c["D_tir"]) == (3.2, 0.0305, 0.5, 0.15)
@@ -133,7 +133,7 @@ def test_validation_config_expands():
     E = 1.0e7 / st["stiff_kn2p5e6"]["overrides"]["materials"]["E_n_divided_by"]
     assert E * 2.466e-3 == pytest.approx(2.5e6, rel=0.02)
     # runs_of skips the duplicates
-    names = validate_specs.runs_of(runs, "sve")
+    names = specs.runs_of(runs, "sve")
     assert len(names) < len(sve) and all(runs[n]["same_as"] == n for n in names)
     # full-flume variants: the full run's overrides plus the variant's own
     gl = runs["flume_full_gate_lift_025"]
@@ -154,7 +154,7 @@ def test_wall_ks_table_variant_gives_the_study_table_stiffness():
     the default is the formula's 526 N/m (reference README)."""
     from decks import scenes, timestep
     vc = yaml.safe_load((ROOT / "config" / "validation.yaml").read_text())
-    run = validate_specs.expand(vc)[1]["flume_full_wall_ks_table"]
+    run = specs.expand(vc)[1]["flume_full_wall_ks_table"]
     assert run["own_fill"] is False          # a flow parameter: from the base's fill
     base = scenes.default_params("full_flume")
     ks = {}
@@ -171,25 +171,24 @@ def test_a_departure_must_be_a_sensitivity_variant():
     vc = {"full_flume": {"full": {}, "sensitivity": {"a": {"fill": {"friction_deg": 6.0}}},
                          "departures": ["a", "b"]}}
     with pytest.raises(KeyError, match=r"full_flume.departures = \['b'\]: not variants"):
-        validate_specs.expand(vc)
+        specs.expand(vc)
     vc["full_flume"]["departures"] = ["a"]
-    assert validate_specs.expand(vc)[1]["flume_full_a"]["own_fill"] is True
+    assert specs.expand(vc)[1]["flume_full_a"]["own_fill"] is True
 
 
 def test_departure_rows_are_labelled_with_what_they_change():
-    validate_table = load_script("validate_table")
     full = {"run": "flume_full", "spec": {"overrides": {"rest": {"min_time": 0.4}}}}
     res = {"run": "flume_full_fill_22kg",
            "spec": {"overrides": {"fill": {"friction_deg": 6.0, "from_data": None}, "rest": {"min_time": 0.4}}}}
-    assert validate_table.departure_label(res, full) == "full size, fill_22kg, departure: fill.friction_deg 6.0"
+    assert table.departure_label(res, full) == "full size, fill_22kg, departure: fill.friction_deg 6.0"
     # any parameter, not only the fill's: what differs from the untuned run
     ks = {"run": "flume_full_wall_ks_table", "spec": {"overrides": {
         "rest": {"min_time": 0.4}, "materials": {"wall": {"nu": 0.59862}}, "fill": {"from_data": "f/fill.data"}}}}
-    assert validate_table.departure_label(ks, full) == "full size, wall_ks_table, departure: materials.wall.nu 0.59862"
+    assert table.departure_label(ks, full) == "full size, wall_ks_table, departure: materials.wall.nu 0.59862"
 
 
 def test_changes_the_fill():
-    ch = validate_specs.changes_the_fill
+    ch = specs.changes_the_fill
     base = {"rest": {"min_time": 0.4}, "output": {"dump_every_s": 0.05}}
     assert ch({"fill": {"friction_deg": 6.0}}, base)
     assert ch({"reservoir": {"height_upper": 0.12}}, base)
@@ -201,7 +200,6 @@ def test_changes_the_fill():
 
 
 def test_flume_sensitivity_rows():
-    import validate_flume_sensitivity as vfs
     base = {"run": "flume_full", "status": "ok", "summary": {"F_palier_N": 20.0, "Cd": 2.0},
             "at_D_o": {"0.15": {"h_m": 0.06, "U_m_s": 3.0, "Phi": 0.5}},
             "hydrograph": {"peak_N": 24.0, "duration_s": 0.6}, "reservoir_discharge": {"t_half_empty_s": 0.5, "peak_mass_flux_at_section_kg_s": 50.0}}
@@ -209,9 +207,9 @@ def test_flume_sensitivity_rows():
            "reservoir_discharge": {"t_half_empty_s": 0.6, "peak_mass_flux_at_section_kg_s": 25.0},
            "at_D_o": {"0.15": {"h_m": 0.03, "U_m_s": 3.0, "Phi": 0.5}},
            "spec": {"overrides": {"gate": {"opening": "lift"}, "rest": {}}}}
-    m = vfs.flume_measures(base, 2500.0, 0.2)
+    m = sensitivity.flume_measures(base, 2500.0, 0.2)
     assert m[("mass flux at D_o = 15 cm", "kg/s")] == pytest.approx(2500 * 0.5 * 0.06 * 3.0 * 0.2)
-    rows = {r["quantity"]: r for r in vfs.sensitivity_rows(base, [var, {"run": "bad", "status": "failed"}],
+    rows = {r["quantity"]: r for r in sensitivity.sensitivity_rows(base, [var, {"run": "bad", "status": "failed"}],
                                                              2500.0, 0.2)}
     assert rows["F_palier"]["rel_diff"] == pytest.approx(-0.25)
     assert rows["mass flux at D_o = 15 cm"]["rel_diff"] == pytest.approx(-0.5)
@@ -221,7 +219,7 @@ def test_flume_sensitivity_rows():
     assert compare.centre_mass_flux({"Phi": 0.5, "h_m": 0.03}, 2500.0, 0.2) is None
     # the profile stations of the experiments, in D_o order
     base["at_D_o"]["0.1"] = {"h_m": 0.034, "U_wall_m_s": 2.85}
-    m = vfs.flume_measures(base, 2500.0, 0.2)
+    m = sensitivity.flume_measures(base, 2500.0, 0.2)
     keys = [k[0] for k in m if k[0].startswith(("thickness", "wall velocity"))]
     assert keys == ["thickness at D_o = 10 cm", "wall velocity at D_o = 10 cm"]   # 15 cm: "h at"
     assert m[("thickness at D_o = 10 cm", "m")] == 0.034
@@ -231,7 +229,6 @@ def test_flume_variant_that_differs_from_its_base_beyond_its_change_is_flagged()
     """A variant run before its base was redone: a default it took (here
     reservoir.cut, absent from its params) and the fill it started from are not
     the base's; its own change (the gate) and per-run entries are not flagged."""
-    import validate_flume_sensitivity as vfs
     base_p = {"reservoir": {"lid": True, "cut": "grain_top"}, "gate": {"opening": "instant"},
               "rest": {"min_time": 0.4}, "derived": {"n_grains_initial": 10}, "deck_sha256": "a",
               "fill": {"from_data": None, "initial_speed": 1.0}}
@@ -240,19 +237,19 @@ def test_flume_variant_that_differs_from_its_base_beyond_its_change_is_flagged()
     same = {**base_p, "gate": {"opening": "lift"}, "deck_sha256": "b",
             "fill": {"from_data": "f/fill.data", "initial_speed": 1.0},
             "derived": {"n_grains_initial": None, "fill_from_sha256": "s1"}}
-    assert vfs.differs_from_base(base_p, "s1", same, var_over, base_over) == []
+    assert sensitivity.differs_from_base(base_p, "s1", same, var_over, base_over) == []
     # a default added since the base ran, null (off) in the variant, is no difference
     later = {**same, "fill": {**same["fill"], "friction_deg": None}}
-    assert vfs.differs_from_base(base_p, "s1", later, var_over, base_over) == []
+    assert sensitivity.differs_from_base(base_p, "s1", later, var_over, base_over) == []
     on = {**same, "fill": {**same["fill"], "friction_deg": 6.0}}
-    assert vfs.differs_from_base(base_p, "s1", on, var_over, base_over) == [
+    assert sensitivity.differs_from_base(base_p, "s1", on, var_over, base_over) == [
         "fill.friction_deg: base (absent), variant 6.0"]
     old = {**same, "reservoir": {"lid": True}, "derived": {"fill_from_sha256": "s0"}}
-    got = vfs.differs_from_base(base_p, "s1", old, var_over, base_over)
+    got = sensitivity.differs_from_base(base_p, "s1", old, var_over, base_over)
     assert got[0] == "reservoir.cut: base grain_top, variant (absent)"
     assert "another fill" in got[1] and len(got) == 2
     base = {"run": "flume_full", "status": "ok", "summary": {"F_palier_N": 20.0}}
-    rows = vfs.sensitivity_rows(base, [{**base, "run": "v", "spec": {"overrides": var_over}}], 2500.0, 0.2,
+    rows = sensitivity.sensitivity_rows(base, [{**base, "run": "v", "spec": {"overrides": var_over}}], 2500.0, 0.2,
                                 {"v": got})
     assert "NOT a one-change comparison" in rows[0]["note"] and "reservoir.cut" in rows[0]["note"]
     # with the earlier base (archived) beside the current one, the old variant is compared with it
@@ -260,9 +257,9 @@ def test_flume_variant_that_differs_from_its_base_beyond_its_change_is_flagged()
     b_old = {"path": "old", "res": {"spec": {"overrides": base_over}},
              "params": {**base_p, "reservoir": {"lid": True}}, "fill_sha": "s0"}
     v_old = {"spec": {"overrides": var_over}}
-    assert vfs.pick_base([b_new, b_old], v_old, old) == (b_old, [])
-    assert vfs.pick_base([b_new, b_old], v_old, same) == (b_new, [])
-    b, mm = vfs.pick_base([b_new], v_old, old)
+    assert sensitivity.pick_base([b_new, b_old], v_old, old) == (b_old, [])
+    assert sensitivity.pick_base([b_new, b_old], v_old, same) == (b_new, [])
+    b, mm = sensitivity.pick_base([b_new], v_old, old)
     assert b is b_new and mm == got
 
 
@@ -286,10 +283,10 @@ def test_section_mass_flux_of_a_uniform_slab():
 
 
 def test_value_tag_and_set_key():
-    assert validate_specs.value_tag(0.25) == "0p25"
-    assert validate_specs.value_tag(2.466e-3) == "0p002466"
-    assert validate_specs.value_tag(0.0) == "0"
-    d = validate_specs.set_key({"a": {"b": 1}}, "a.c.d", 2)
+    assert specs.value_tag(0.25) == "0p25"
+    assert specs.value_tag(2.466e-3) == "0p002466"
+    assert specs.value_tag(0.0) == "0"
+    d = specs.set_key({"a": {"b": 1}}, "a.c.d", 2)
     assert d == {"a": {"b": 1, "c": {"d": 2}}}
 
 
@@ -314,7 +311,6 @@ def _flume_result(D_c_m: float) -> dict:
 
 def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     import pandas as pd
-    validate_table = load_script("validate_table")
     # the digest's entries flume_rows reads (values of numerical_results.yaml)
     ref = {"full_flume_simulation": {
         "force_plateau": {"value": 14.67}, "influence_length_D_c": {"value": 0.15},
@@ -326,7 +322,7 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     exp_flow = pd.DataFrame({"bead_type": ["B"] * 2, "D_o_cm": [10, 40], "h_palier_cm": [3.02, 3.26],
                              "wall_velocity_depth_mean_m_s": [2.72, 2.21]})
     exp_force = pd.DataFrame({"bead_type": ["B"], "screen": ["r44"], "F_palier_N": [15.0]})
-    rows = {r["quantity"]: r for r in validate_table.flume_rows(
+    rows = {r["quantity"]: r for r in table.flume_rows(
         _flume_result(0.14), ref, exp_flow, exp_force, "t", params)}
     assert rows["full flume (t): h at D_o = 15 cm"]["pass"] is True
     dc = rows["full flume (t): h at our D_c"]
@@ -340,7 +336,7 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     res["at_D_o"]["0.1"] = {"h_m": 0.031, "h_sem_m": 0.000302, "h_n_snapshots": 14, "U_wall_m_s": 2.9,
                             "U_wall_own_depth_m_s": 2.72 * 0.98, "h_wall_m": 0.0205}
     res["summary"]["thickness_vs_D_o"] = {"D_o_m": [0.1, 0.4], "h_m": [0.031, 0.033]}
-    rows = {r["quantity"]: r for r in validate_table.flume_rows(res, ref, exp_flow, exp_force, "t", params)}
+    rows = {r["quantity"]: r for r in table.flume_rows(res, ref, exp_flow, exp_force, "t", params)}
     vx = rows["full flume (t): basal-velocity maximum vs the study's D_c"]
     assert vx["rel_diff"] == pytest.approx(0.137 / 0.15 - 1) and vx["pass"] is None
     th = rows["full flume (t): thickness at D_o = 10 cm"]
@@ -349,21 +345,20 @@ def test_flume_rows_h_U_Phi_at_our_D_c_as_well_as_at_15_cm():
     assert uw["ours"] == 2.9 and uw["note"].endswith(
         "over the wall column's own depth (2.05 cm), a diagnostic: 2.666 m/s (-2.0%)")
     # D_c = 15 cm: the rows at 15 cm are the rows at D_c; no duplicates
-    rows15 = [r["quantity"] for r in validate_table.flume_rows(
+    rows15 = [r["quantity"] for r in table.flume_rows(
         _flume_result(0.15), ref, exp_flow, exp_force, "t", params)]
     assert not [q for q in rows15 if q.endswith("at our D_c")]
 
 
 def test_layer_rows_read_the_digest_figures_and_the_profiles_at_D_c():
-    validate_table = load_script("validate_table")
     ref = yaml.safe_load((ROOT.parent / "shared" / "reference" / "numerical_results.yaml").read_text()) \
         if (ROOT.parent / "shared" / "reference" / "numerical_results.yaml").exists() else {
             "experiments": {"velocity_base_vs_surface_B": "base about 0.7 m/s below the free surface",
                             "velocity_wall_vs_centre_base_B": "at the centre about 0.2 m/s above the wall"},
             "full_flume_simulation": {"solid_fraction_layers_near_obstacle":
                                       "about 0.45 in the basal layer, about 0.55 in the middle layers"}}
-    assert validate_table.about_values(ref["experiments"]["velocity_base_vs_surface_B"]) == [0.7]
-    assert validate_table.about_values(
+    assert table.about_values(ref["experiments"]["velocity_base_vs_surface_B"]) == [0.7]
+    assert table.about_values(
         ref["full_flume_simulation"]["solid_fraction_layers_near_obstacle"]) == [0.45, 0.55]
     # a wall profile 2.5 -> 3.0 m/s over h = 3 cm, the centre 0.3 m/s faster; Phi 0.45 / 0.55
     y = [0.0005 + 0.001 * i for i in range(40)]
@@ -373,7 +368,7 @@ def test_layer_rows_read_the_digest_figures_and_the_profiles_at_D_c():
     phi = [0.45 if v < 0.005 else 0.55 for v in yp]
     s = {"h_m": 0.03, "profiles_at_D_c": {"y_m": y, "u_centre_m_s": uc, "u_wall_m_s": uw,
                                           "y_phi_m": yp, "phi": phi}}
-    rows = {r["quantity"]: r for r in validate_table.layer_rows(s, ref, "t", {"grains": {"mean_radius": 0.0025}})}
+    rows = {r["quantity"]: r for r in table.layer_rows(s, ref, "t", {"grains": {"mean_radius": 0.0025}})}
     top = rows["full flume (t): wall profile at our D_c: top-layer minus basal-layer velocity"]
     assert top["reference"] == 0.7 and top["ours"] == pytest.approx(0.5 * 0.025 / 0.03) and top["pass"] is None
     cw = rows["full flume (t): basal-layer velocity at our D_c: centre minus side wall"]
@@ -381,17 +376,18 @@ def test_layer_rows_read_the_digest_figures_and_the_profiles_at_D_c():
     assert rows["full flume (t): Phi of the basal layer at our D_c"]["ours"] == pytest.approx(0.45)
     assert rows["full flume (t): Phi of the middle layers at our D_c"]["rel_diff"] == pytest.approx(0.0)
     # a result without profiles: no rows
-    assert validate_table.layer_rows({"h_m": 0.03}, ref, "t", {}) == []
+    assert table.layer_rows({"h_m": 0.03}, ref, "t", {}) == []
 
 
 def test_validation_report_keeps_the_sections_order_and_skips_missing_ones(tmp_path):
-    import validate_report
     for name in ("b", "a"):
         (tmp_path / f"{name}.md").write_text(f"## section {name}\n")
     out = tmp_path / "validation.md"
+    validate_report = load_script("validate_report")
     assert validate_report.main([str(out), str(tmp_path / "b.md"), str(tmp_path / "gone.md"),
                                  str(tmp_path / "a.md")]) == 0
     text = out.read_text()
+    assert text == report.validation_report([tmp_path / "b.md", tmp_path / "gone.md", tmp_path / "a.md"])[0]
     assert text.startswith("# Validation, speed against error, stability")
     assert text.index("## section b") < text.index("## section a") and "gone" not in text
 
@@ -399,10 +395,10 @@ def test_validation_report_keeps_the_sections_order_and_skips_missing_ones(tmp_p
 def test_fill_packing_runs_are_fill_only_with_the_deposit_friction(tmp_path):
     """workflow/scripts/fill_packing.py: a valid full-flume parameter set whose
     deck deposits with the given friction and stops just after the opening."""
-    import fill_packing
+    fill_packing = load_script("fill_packing")
     from decks import scenes
     p = fill_packing.fill_params(0.30, 0.065, 0.05, 5.0)
-    v = scenes.validate_full_flume(p)
+    v = scenes.check_full_flume(p)
     assert v["reservoir"]["volume"] == pytest.approx(0.30 * 0.20 * 0.0575)
     deck = scenes.render_scene("full_flume", p, tmp_path / "f").read_text()
     assert "label rest_loop" in deck and f"{math.tan(math.radians(5.0)):.10g}" in deck
@@ -411,7 +407,6 @@ def test_fill_packing_runs_are_fill_only_with_the_deposit_friction(tmp_path):
 
 
 def test_flume_scatter_rows_statistics_over_the_runs_that_finished():
-    vsc = load_script("validate_flume_scatter")
 
     def run(F, h10, D_c, vertex):
         return {"status": "ok", "summary": {"F_palier_N": F, "D_c_m": D_c,
@@ -419,14 +414,14 @@ def test_flume_scatter_rows_statistics_over_the_runs_that_finished():
                 "at_D_o": {"0.1": {"h_m": h10, "U_wall_m_s": 2.8}}}
     runs = [("seed 1", run(10.0, 0.030, 0.12, 0.137)), ("seed 2", run(12.0, 0.032, 0.14, 0.141)),
             ("seed 3", run(11.0, 0.031, 0.12, None)), ("seed 4", {"status": "failed"})]
-    rows = {r["quantity"]: r for r in vsc.scatter_rows(runs, 2500.0, 0.2)}
+    rows = {r["quantity"]: r for r in scatter.scatter_rows(runs, 2500.0, 0.2)}
     F = rows["F_palier"]
     assert F["n_runs"] == 3 and F["mean"] == pytest.approx(11.0) and F["sd"] == pytest.approx(1.0)
     assert F["sd_rel"] == pytest.approx(1 / 11) and F["spread_rel"] == pytest.approx(2 / 11)
     assert F["seed 2"] == 12.0 and "seed 4" not in F
     v = rows["basal-velocity maximum (sub-grid)"]
     assert v["n_runs"] == 2 and v["mean"] == pytest.approx(0.139)
-    one = {r["quantity"]: r for r in vsc.scatter_rows(runs[:1], 2500.0, 0.2)}["F_palier"]
+    one = {r["quantity"]: r for r in scatter.scatter_rows(runs[:1], 2500.0, 0.2)}["F_palier"]
     assert one["n_runs"] == 1 and math.isnan(one["sd"])
-    assert vsc.run_label({"spec": {"overrides": {"seed": 3}}}, None) == "seed 3"
-    assert vsc.run_label({}, {"seed": 20090101}) == "seed 20090101"
+    assert scatter.run_label({"spec": {"overrides": {"seed": 3}}}, None) == "seed 3"
+    assert scatter.run_label({}, {"seed": 20090101}) == "seed 20090101"

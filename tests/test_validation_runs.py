@@ -1,17 +1,16 @@
-"""validate_run.py on one short real cannon (a lattice sample, no deposit):
+"""validate_run.py (postproc.validation.runner) on one short real cannon (a
+lattice sample, no deposit):
 the energy ledger closes, nothing is lost, and both time-step guards stop
 an unsafe step with their messages.  About 20 s."""
 import json
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-from conftest import load_script  # noqa: E402
-
-from decks import scenes  # noqa: E402
+from conftest import load_script
+from decks import scenes
+from postproc.validation import instrument, segments, table
 
 validate_run = load_script("validate_run")
 
@@ -85,12 +84,12 @@ def test_guards_stop_the_unsafe_step(lattice_sample, tmp_path):
 
 def test_ledger_goes_before_the_flow_run_and_gives_gravity_back():
     chunked = "fix grav active gravity 9.81 vector 1 0 0\n# flow run\nlabel feed_chunk\nrun ${target} upto\n"
-    out = validate_run.insert_before_last_run(validate_run.gravity_on_all(chunked), "LEDGER\n")
+    out = instrument.insert_before_last_run(instrument.gravity_on_all(chunked), "LEDGER\n")
     assert out.index("LEDGER") < out.index("# flow run") and "fix grav all gravity" in out
     plain = "run 100 pre no post no\nrun 500 upto\n"
-    assert validate_run.insert_before_last_run(plain, "L\n") == "run 100 pre no post no\nL\nrun 500 upto\n"
+    assert instrument.insert_before_last_run(plain, "L\n") == "run 100 pre no post no\nL\nrun 500 upto\n"
     with pytest.raises(ValueError):
-        validate_run.insert_before_last_run("no run\n", "L\n")
+        instrument.insert_before_last_run("no run\n", "L\n")
 
 
 def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_path):
@@ -105,7 +104,7 @@ def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_pa
     assert first["resumed_from"] is None and len(first["wall_time_segments"]) == 1
     assert len(list((tmp_path / "restart").glob("flow.*.restart"))) == 2
     # what open_segment leaves behind when the run is killed
-    validate_run.open_segment(tmp_path, time.time())
+    segments.open_segment(tmp_path, time.time())
     code, res = _run(spec, tmp_path, lattice_sample, *window)
     assert code == 0 and res["status"] == "ok", res["message"]
     assert res["resumed_from"] in ("flow.a.restart", "flow.b.restart")
@@ -128,17 +127,16 @@ def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_pa
     assert code == 0 and res["resumed_from"] is None and len(res["wall_time_segments"]) == 1
     assert res["steps"] == first["steps"]
     # killed, but the deck changed meanwhile: not resumed from the other deck's restarts
-    validate_run.open_segment(tmp_path, time.time())
+    segments.open_segment(tmp_path, time.time())
     spec2 = dict(spec, overrides=scenes.merge(over, {"cannon": {"V_i": 2.5}}))
     code, res = _run(spec2, tmp_path, lattice_sample, *window)
     assert code == 0 and res["resumed_from"] is None and len(res["wall_time_segments"]) == 1
 
 
 def test_wall_time_text_sums_segments():
-    validate_table = load_script("validate_table")
     one = {"wall_time_s": 12.0, "wall_time_segments": [{"wall_s": 12.0}]}
-    assert validate_table.wall_time_text(one) == "12 s wall"
+    assert table.wall_time_text(one) == "12 s wall"
     three = {"wall_time_s": 3600.0, "resumed_from": "flow.b.restart",
              "wall_time_segments": [{"wall_s": 3000.0}, {"wall_s": 600.0}, {"wall_s": 3600.0}]}
-    text = validate_table.wall_time_text(three)
+    text = table.wall_time_text(three)
     assert text.startswith("7200 s wall in 3 segments (2.00 h") and "flow.b.restart" in text

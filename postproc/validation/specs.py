@@ -1,5 +1,6 @@
 """The validation runs as data: config/validation.yaml -> samples and runs
-(pure functions, imported by workflow/rules/validation.smk and the tests).
+(pure functions, imported by workflow/rules/validation.smk, the validation
+tables and the tests).
 
 Every run is ``{"group", "scene", "sample", "overrides", ...}``:
 
@@ -19,11 +20,9 @@ Every run is ``{"group", "scene", "sample", "overrides", ...}``:
 from __future__ import annotations
 
 import copy
-import sys
-from pathlib import Path
+import json
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-from decks.scenes import merge as deep_merge  # noqa: E402,F401  (the scenes' own merge)
+from decks.scenes import merge as deep_merge  # the scenes' own merge
 
 
 #: the full flume's parameters read before the gate opens: a variant changing one
@@ -161,7 +160,6 @@ def expand(vc: dict) -> tuple[dict, dict]:
 
 
 def _canon(d) -> str:
-    import json
     return json.dumps(d, sort_keys=True, default=float)
 
 

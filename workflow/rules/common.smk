@@ -3,10 +3,8 @@
 import json
 import sys
 
-sys.path.insert(0, str(workflow.basedir / "workflow" / "scripts") if hasattr(workflow.basedir, "__truediv__")
-                else f"{workflow.basedir}/workflow/scripts")
-from decks import param_check, sweep  # noqa: E402
-from postproc.run import check_postproc  # noqa: E402
+from decks import param_check, sweep
+from postproc.run import check_postproc
 
 # the schema (workflow/schemas/config.schema.yaml) has filled in the defaults
 RESULTS = config["results"]

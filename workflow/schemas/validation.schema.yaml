@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   The validation runs' config (config/validation.yaml, or --config
   validation_config=FILE): workflow/rules/validation.smk,
-  workflow/scripts/validate_specs.py. Snakemake fills in every `default` (the
+  postproc/validation/specs.py. Snakemake fills in every `default` (the
   value the code uses when the key is absent); keys without one are required
   or mean something by their absence (their description says what). The scene
   overrides (samples, overrides, base, reduced, full, sensitivity) are checked

@@ -36,30 +36,21 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+from postproc.benchmarks import MODELS
+from postproc.tables import fmt
+from postproc.cpulock import cpu_lock
 
+ROOT = Path(__file__).resolve().parents[2]
 LOCK = "/tmp/cpu.lock"
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from cpulock import cpu_lock  # noqa: E402
 R_MEAN = 2.466e-3
 SPREAD = 0.02
 DENSITY = 2500.0
 GRAINS_PER_M = 63250.0   # placed cannon sample (h_i 4 cm, W 20 cm, Phi 0.5) per metre of feed
 
-MODELS = {
-    "walton": ("walton/walton_coulomb (plugin)", "walton", "walton_coulomb"),
-    "hooke": ("hooke/history (built-in)", "hooke", "history"),
-    "hysteresis": ("hooke/hysteresis (built-in)", "hooke/hysteresis", "history"),
-    # the same deck without cannon.feed_exclusion: every feed grain in the neighbour
-    # lists and walls, as before the exclusion (like-for-like with YADE's script)
-    "walton_nofx": ("walton/walton_coulomb (plugin), no feed exclusion", "walton", "walton_coulomb"),
-}
 BASELINE = "hooke"
 BREAKDOWN_KEYS = ("Pair", "Neigh", "Comm", "Outpt", "Other")
 
@@ -180,8 +171,9 @@ def scene_params(sample: Path, size: int, d_tir: float, overrides: dict) -> dict
 def render(outdir: Path, params: dict, steps: int) -> tuple[str, dict]:
     """The cannon deck (walton) for ``steps`` steps, and the scene record."""
     import yaml
-    from decks.scenes import _with_defaults, merge, render_cannon, scene_time_step
-    dt = scene_time_step(_with_defaults("cannon", params))["time_step"]
+    from decks.params import with_defaults
+    from decks.scenes import merge, render_cannon, scene_time_step
+    dt = scene_time_step(with_defaults("cannon", params))["time_step"]
     params = merge(params, {"cannon": {"duration": steps * dt}})    # the scene's own run lines
     deck = render_cannon(params, outdir).read_text()
     record = yaml.safe_load((outdir / "params.yaml").read_text())
@@ -196,8 +188,7 @@ def builtin_deck(deck: str, model: str, record: dict) -> str:
     built-in property lines (youngsModulus 9.6519e7 Pa, Poisson 0.25,
     characteristic velocity 3 m/s: k_n ~ 25 000 N/m for the mean grain pair;
     same e_n and grain-grain friction as the scene, one value for all types)."""
-    from decks.materials import builtin_hooke_lines
-    from decks.scenes import scene_materials, material_lines
+    from decks.materials import builtin_hooke_lines, material_lines, scene_materials
     _, normal, tangential = MODELS[model]
     m = scene_materials(record)
     walton_lines = material_lines(m, time_step_factor=float(record["materials"]["critical_time_step_factor"]))
@@ -300,23 +291,6 @@ def yade_available() -> bool:
 COLS = ["variant", "size", "engine", "model", "ranks", "grains", "steps", "loop_time_s", "pts_per_s",
         "ratio_to_hooke", "parallel_efficiency", "peak_rss_mb_per_rank", "pair", "neigh", "comm",
         "outpt", "other", "neigh_builds", "nlocal_max_over_avg"]
-
-
-def fmt(v, spec):
-    return "–" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
-
-
-def table_md(rows: list[dict]) -> str:
-    head = ("| variant | grains | model | ranks | M pts/s | /hooke | par. eff. | peak MB/rank | "
-            "pair % | neigh % | comm % | output % | other (fixes) % | neigh builds |")
-    lines = [head, "|" + "---|" * (head.count("|") - 1)]
-    for r in rows:
-        lines.append(f"| {r['variant']} | {r['grains']} | {r['model']} | {r['ranks']} | "
-                     f"{fmt(r['pts_per_s'] / 1e6, '.2f')} | {fmt(r['ratio_to_hooke'], '.3f')} | "
-                     f"{fmt(r['parallel_efficiency'], '.3f')} | {fmt(r['peak_rss_mb_per_rank'], '.0f')} | "
-                     f"{fmt(r['pair'], '.1f')} | {fmt(r['neigh'], '.1f')} | {fmt(r['comm'], '.1f')} | "
-                     f"{fmt(r['outpt'], '.1f')} | {fmt(r['other'], '.1f')} | {fmt(r['neigh_builds'], 'd')} |")
-    return "\n".join(lines)
 
 
 def print_table(rows):

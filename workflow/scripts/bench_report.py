@@ -11,13 +11,10 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from bench_cannon import MODELS, table_md  # noqa: E402
+from postproc.benchmarks import MODELS, table_md
 
 NUM = ("size", "ranks", "grains", "steps", "neigh_builds")
 

@@ -8,60 +8,16 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+import numpy as np
 
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
-
-from decks.scenes import sample_path  # noqa: E402
-from postproc.dimensionless import drag_coefficient, froude, reference_area  # noqa: E402
-from postproc.dumpio import read_force_series  # noqa: E402
-from postproc.forces import moving_average_centered  # noqa: E402
-from postproc.plots import plot_force_history  # noqa: E402
-from postproc.run import load_params, reduce_run  # noqa: E402
-from postproc.views import side_view, snapshot_near, write_vtk_points  # noqa: E402
-
-
-def imposed_flow(params: dict, run_dir: Path | None = None) -> dict | None:
-    """U (m/s), h (m), Phi of the flow the scene imposes: the cannon's
-    injection (V_i, h_i, Phi_i: the study sets Fr through V_i) or the slow
-    drag's obstacle speed through the bed (thickness and solid fraction of
-    the bed)."""
-    scene = params.get("scene")
-    if scene == "cannon":
-        c = params["cannon"]
-        return {"U_m_s": float(c["V_i"]), "h_m": float(c["h_i"]), "Phi": float(c["Phi_i"]),
-                "source": "cannon injection (V_i, h_i, Phi_i)"}
-    if scene == "slow_drag":
-        # the bed is the deposit sample: its description sits next to it
-        # (params.yaml names the sample from the run folder)
-        desc = sample_path(params, run_dir).with_name("sample.yaml")
-        if not desc.exists():
-            return None
-        bed = yaml.safe_load(desc.read_text())
-        return {"U_m_s": float(params["drag"]["speed"]), "h_m": float(bed["thickness"]),
-                "Phi": float(bed["solid_fraction"]),
-                "source": f"slow drag (obstacle speed, bed {Path(params['sample']).with_name('sample.yaml')})"}
-    return None
-
-
-def imposed_values(summary: dict, params: dict, flow: dict) -> dict:
-    """Fr and Cd from the imposed flow, with the same reference-area rule."""
-    pp = params.get("postproc", {})
-    o = params["obstacle"]
-    area = reference_area(float(o["width"]), float(o["height"]), flow["h_m"],
-                          pp.get("reference_area", "min"), bool(pp.get("width_correction", False)),
-                          float(params["grain"]["mean_radius"]), o.get("shape") or "flat")
-    g = float(params.get("gravity", 9.81))
-    F = summary.get("F_palier_N")
-    return {**flow, "Fr": froude(flow["U_m_s"], flow["h_m"], g),
-            "Cd": drag_coefficient(F, float(params["grain"]["density"]), flow["Phi"], flow["U_m_s"],
-                                   area["S_o_m2"]) if F else None,
-            "reference_area": area}
+from postproc.dumpio import read_force_series
+from postproc.forces import moving_average_centered
+from postproc.imposed import imposed_flow, imposed_values
+from postproc.plots import plot_force_history
+from postproc.run import load_params, reduce_run
+from postproc.views import side_view, snapshot_near, write_vtk_points
 
 
 def main(argv=None) -> int:

@@ -1,62 +1,24 @@
 #!/usr/bin/env python3
-"""The stability table of the hard cases (config stability).
+"""The stability table of the hard cases (postproc.validation.stability).
 
     validate_stability.py OUT.csv --md OUT.md --config config/validation.yaml --results RESULT.json...
 
-Per case: outcome (ran / stopped by the guard / failed), the expected
-outcome, the energy balance (input, dissipated fraction, most negative
-dissipation: energy created), the largest overlap / R (grain-grain every
-ledger line; walls and obstacle from the dumps), grains deleted and grains
-lost away from the exits, the largest speed against the free-fall bound,
-F_palier, wall time, and the guard's message.
+A case that is not accepted is a row that says why, not a failed rule.
 """
 from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 import pandas as pd
 import yaml
 
-
-def verdict(res: dict, limits: dict) -> tuple[bool, str]:
-    """(accepted, reason): the outcome is the expected one and, for a run,
-    no blow-up sign (energy created, NaN, lost atoms, overlap above the limit,
-    speed above speed_blowup_factor x the free-fall bound; a few
-    grains squeezed out at the obstacle's edge do exceed the bound itself)."""
-    expect = res["spec"].get("expect", "ok")
-    st = res.get("status")
-    if expect != "ok":
-        ok = st == "guard_stopped"
-        return ok, ("guard stopped the step as expected" if ok else f"expected the guard to stop it: {st}")
-    if st != "ok":
-        return False, f"run failed: {res.get('message', '')[:200]}"
-    s = res.get("stability") or {}
-    e, at = s.get("energy", {}), s.get("atoms", {})
-    why = []
-    if not e.get("finite", True) or at.get("non_finite_snapshots", 0):
-        why.append("non-finite values")
-    if e.get("min_dissipated_frac", 0) < -float(limits.get("energy_creation_frac", 0.01)):
-        why.append(f"energy created ({e['min_dissipated_frac']:.2%} of the input)")
-    if at.get("unexplained", 0) or at.get("appeared", 0):
-        why.append(f"{at.get('unexplained')} grains lost away from the exits")
-    if s.get("max_overlap_over_R", 0) > float(limits.get("max_overlap_over_R", 0.5)):
-        why.append(f"overlap {s['max_overlap_over_R']:.3f} R above the limit")
-    if (s.get("leaks") or {}).get("count", 0):
-        lk = s["leaks"]
-        why.append(f"{lk['count']} grains through the base/side walls (first at t = {lk.get('first_time_s', 0):.3f} s)")
-    elif s.get("max_overlap_soft_walls_over_R", 0) > float(limits.get("max_wall_overlap_over_R", 1.0)):
-        why.append(f"a grain centre through a wall ({s['max_overlap_soft_walls_over_R']:.2f} R)")
-    fac = float(limits.get("speed_blowup_factor", 10.0))
-    if s.get("max_speed_m_s", 0) > fac * s.get("speed_bound_m_s", math.inf):
-        why.append(f"a grain faster than {fac:g} x the free-fall bound")
-    return (not why), ("; ".join(why) if why else "stable")
+from postproc.validation.stability import stability_markdown, stability_row
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser()
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out", type=Path)
     ap.add_argument("--md", type=Path, required=True)
     ap.add_argument("--config", type=Path, required=True)
@@ -64,63 +26,13 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     vc = yaml.safe_load(a.config.read_text())
     limits = vc["stability"].get("limits", {})
-    rows = []
-    for p in a.results:
-        res = json.loads(Path(p).read_text())
-        s = res.get("stability") or {}
-        e, at = s.get("energy", {}), s.get("atoms", {})
-        ok, why = verdict(res, limits)
-        summ = res.get("summary") or {}
-        ov = res["spec"]["overrides"]
-        rows.append({
-            "case": res["spec"]["case"], "expect": res["spec"].get("expect", "ok"), "status": res.get("status"),
-            "accepted": ok, "verdict": why,
-            "V_i_m_s": ov.get("cannon", {}).get("V_i"),
-            "Fr": (summ.get("imposed") or {}).get("Fr"),
-            "time_step_s": res.get("time_step_s") or (res.get("timestep") or {}).get("run_s"),
-            "energy_input_J": e.get("input_J"), "dissipated_frac": e.get("dissipated_frac"),
-            "min_dissipated_frac": e.get("min_dissipated_frac"), "ledger_window_s": e.get("t_end_s"),
-            "max_overlap_over_R": s.get("max_overlap_over_R"),
-            "max_overlap_gg_over_R": s.get("max_overlap_grain_grain_over_R"),
-            "max_overlap_obstacle_over_R": (s.get("max_overlap_walls_over_R") or {}).get("obstacle"),
-            "max_overlap_soft_walls_over_R": s.get("max_overlap_soft_walls_over_R"),
-            "grains": s.get("n_grains_initial"), "deleted": at.get("deleted"),
-            "leaked_through_walls": (s.get("leaks") or {}).get("count"),
-            "lost_unexplained": at.get("unexplained"),
-            "max_speed_m_s": s.get("max_speed_m_s"), "speed_bound_m_s": s.get("speed_bound_m_s"),
-            "F_palier_N": summ.get("F_palier_N"), "wall_time_s": res.get("wall_time_s"),
-            "message": res.get("message", "") if res.get("status") != "ok" else "",
-        })
-    df = pd.DataFrame(rows)
+    df = pd.DataFrame([stability_row(json.loads(Path(p).read_text()), limits) for p in a.results])
     a.out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(a.out, index=False)
-
-    def f(v, spec):
-        return "–" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
-    L = ["## Stability on hard cases", "",
-         "Short reduced cannons (10 cm channel, r44), no deletion before the ledger ends. Energy: input = "
-         "initial kinetic energy + gravity work + work of the feeding zone's constraint; dissipated = input "
-         "- (translational + rotational kinetic energy), over the window before the first grain is deleted; "
-         "a negative value would be energy created. Overlap / R: grain-grain every 50 steps, obstacle and "
-         "walls at each dump; the soft PVC base and side walls (k1 about 1700 N/m, 15 times softer than a "
-         "grain pair) are listed apart: a grain pressed into them near the obstacle keeps its walton plastic "
-         "overlap delta_c while it slides on, so 0.4-0.6 R there is the law, not a blow-up (the limit there "
-         "is 1 R: a centre through the wall). Lost: grains that vanished away from the exits.", "",
-         "| case | expected | outcome | accepted | dt (s) | dissipated / input | min (energy created if < 0) "
-         "| max overlap / R (grain, obstacle) | base/side walls | deleted / lost / through walls | max speed / bound (m/s) | F_palier (N) | wall (s) | verdict |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for _, r in df.iterrows():
-        L.append(f"| {r.case} | {r.expect} | {r.status} | {'yes' if r.accepted else '**no**'} | "
-                 f"{f(r.time_step_s, '.3g')} | {f(r.dissipated_frac, '.3f')} | {f(r.min_dissipated_frac, '.4f')} | "
-                 f"{f(r.max_overlap_over_R, '.4f')} | {f(r.max_overlap_soft_walls_over_R, '.3f')} | {f(r.deleted, '.0f')} / {f(r.lost_unexplained, '.0f')} / {f(r.leaked_through_walls, '.0f')} | "
-                 f"{f(r.max_speed_m_s, '.2f')} / {f(r.speed_bound_m_s, '.2f')} | {f(r.F_palier_N, '.3f')} | "
-                 f"{f(r.wall_time_s, '.0f')} | {r.verdict} |")
-    msgs = [(r.case, r.message) for _, r in df.iterrows() if r.message]
-    if msgs:
-        L += ["", "Messages:", ""] + [f"- `{c}`: `{m}`" for c, m in msgs]
-    a.md.write_text("\n".join(L) + "\n")
-    print("\n".join(L))
-    return 0 if df.accepted.all() else 0
+    text = stability_markdown(df)
+    a.md.write_text(text)
+    print(text, end="")
+    return 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,101 @@
+# The validation's config and the helpers its rules share (workflow/rules/validation.smk).
+# Its own config: config/validation.yaml (or --config validation_config=FILE),
+# checked before any job starts (config/README.md): its keys (the nearest known
+# ones named), the schema's types and ranges (its defaults filled in), and the
+# scene keys of its overrides against the scenes' own (decks/param_check.py).
+import os
+from pathlib import Path
+
+import yaml as _vyaml
+from snakemake.utils import validate as _vvalidate
+
+from decks import param_check as _vcheck
+from postproc.run import check_postproc
+from postproc.validation import specs as vspecs
+
+VCONFIG_FILE = config["validation_config"]
+VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
+_vcheck.check_keys(VCONF, f"{workflow.basedir}/workflow/schemas/validation.schema.yaml", VCONFIG_FILE)
+_vvalidate(VCONF, "../schemas/validation.schema.yaml")
+_vcheck.check_validation(VCONF, VCONFIG_FILE)
+
+VSAMPLES, VRUNS = vspecs.expand(VCONF)
+# the schema has filled in the defaults (workdir: none, it follows results)
+VRES = VCONF["results"]
+VWORK = VCONF.get("workdir", f"{VRES}/validation")
+VRANKS = int(VCONF["ranks"])
+VLOCK = VCONF["cpu_lock"] or ""
+VREF = VCONF["reference"]
+VFLOCK = f"flock {VLOCK} " if VLOCK else ""
+VFULL_RANKS = int((VCONF.get("full_flume") or {}).get("full_ranks", 2))
+# full-size variants that reach one of the study's inputs by a departure: the
+# full-flume table lists those that have been run (hours each: not required)
+VDEPARTURES = [f"{VWORK}/runs/flume_full_{v}/result.json"
+               for v in (VCONF.get("full_flume") or {}).get("departures", [])]
+
+# results/validation.md: the table of the short runs, then the other sections
+# that have been made (their targets are run on request), in this order
+VSECTIONS = [f"{VRES}/{name}.md" for name in (
+    "validation_full_flume", "flume_history", "flume_sensitivity", "flume_scatter", "speed_vs_error",
+    "stability")]
+
+
+def vreport_sections(wildcards):
+    """The report's sections: the short runs' table, and each other section
+    already made (gathered as they are: ancient, so that gathering them asks
+    for no rerun of the hours-long runs behind them)."""
+    return [f"{VRES}/validation_table.md"] + [ancient(s) for s in VSECTIONS if os.path.exists(s)]
+
+
+def vrun_json(name):
+    return as_json(VRUNS[name])
+
+
+def vrun_sample(w):
+    s = VRUNS[w.run].get("sample")
+    return [f"{VWORK}/samples/{s}/sample.data"] if s else []
+
+
+def vsample_arg(w):
+    s = vrun_sample(w)
+    return f"--sample {s[0]}" if s else ""
+
+
+def vpostproc_dict(run):
+    r = VRUNS[run]
+    pp = dict(VCONF["postproc"])
+    if r["group"] in ("flume", "flume_sensitivity", "flume_replica"):
+        pp.update((VCONF.get("full_flume") or {}).get("postproc", {}))
+    if r["group"] == "sve":
+        pp.update((VCONF.get("speed_vs_error") or {}).get("postproc", {}))
+    return pp
+
+
+def vpostproc_of(run):
+    return as_json(vpostproc_dict(run))
+
+
+def vflume_variant_json(w):
+    # the variant starts from the full-size run's fill, unless it changes the fill
+    spec = dict(VRUNS[f"flume_full_{w.variant}"])
+    if spec["own_fill"]:
+        return as_json(spec)
+    spec["overrides"] = {**spec["overrides"],
+                         "fill": {**spec["overrides"].get("fill", {}),
+                                  "from_data": f"{VWORK}/runs/flume_full/fill.data"}}
+    return as_json(spec)
+
+
+def vresults(group):
+    return [f"{VWORK}/runs/{r}/result.json" for r in vspecs.runs_of(VRUNS, group)]
+
+
+def varchived_full_runs(wildcards):
+    """Earlier full-size runs kept in the archive: a variant run from one of
+    them is compared with it (the first of which it is a one-change comparison)."""
+    return sorted(str(p) for p in Path(VWORK, "archive").glob("flume_full*/result.json"))
+
+
+# a bad D_c rule or station window is refused when the DAG is built, not after an hour-long run
+for _run in VRUNS:
+    check_postproc(vpostproc_dict(_run))
