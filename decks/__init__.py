@@ -1,9 +1,16 @@
 """Templated LIGGGHTS input decks of the study's scenes, and how to run them.
 
+- :mod:`decks.scenes`     the scenes (one module each, a registry), rendered and run
+- :mod:`decks.params`     parameter sets: defaults, merging, checked reads, ParameterError
 - :mod:`decks.materials`  contact parameters -> ``fix property/global`` lines
-- :mod:`decks.timestep`   critical time step of the walton law (SI units)
+- :mod:`decks.timestep`   critical time step of the walton law, a scene's step (SI units)
+- :mod:`decks.datafile`   LAMMPS data files (samples, lattices, beds)
+- :mod:`decks.samples`    deposit samples: location, description, overlap removal, lattices
+- :mod:`decks.obstacles`  obstacles: screens, placement, meshes and force variables
 - :mod:`decks.render`     Jinja2 templates in ``decks/templates`` -> deck text
 - :mod:`decks.run`        run a deck with ``bin/liggghts`` (optionally mpirun)
+- :mod:`decks.sweep`, :mod:`decks.param_check`, :mod:`decks.verification`: the
+  sweep as data, the config checks, the contact-law verification decks
 """
 from .materials import Materials, material_lines
 from .timestep import critical_time_step

@@ -1,5 +1,5 @@
 # Defaults of the study's scenes (../shared/reference/parameters.yaml), SI units.
-# decks.scenes.default_params(scene) = deep merge of `common` and `<scene>`.
+# decks.params.default_params(scene) = deep merge of `common` and `<scene>`.
 # Keys marked "derived" are computed at render time and written to params.yaml.
 
 common:

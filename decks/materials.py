@@ -1,5 +1,6 @@
 """Contact parameters of the walton / walton_coulomb laws, per atom type and
-per type pair, and their LIGGGHTS ``fix property/global`` form.
+per type pair, and their LIGGGHTS ``fix property/global`` form; the materials
+and grain sizes of a scene's parameter set.
 
 Units: stiffness modulus E_n in Pa, stiffness ratio nu, restitution e_n,
 friction as an angle in degrees (written to the deck as tan(phi)), adhesion
@@ -10,9 +11,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+# ParameterError lives with the parameter helpers; importable from here as before
+from .params import ParameterError, number, positive, value
 
-class ParameterError(ValueError):
-    """A parameter is missing or outside its allowed range (names it)."""
+#: atom types of the scene decks, in deck order (type 1 grain, 2 wall, 3 obstacle)
+TYPES = ("grain", "wall", "obstacle")
 
 
 @dataclass
@@ -131,3 +134,51 @@ def builtin_hooke_lines(n_types: int, youngs_Pa: float = 9.6519e7, poisson: floa
                   f"fix m_kc all property/global coefficientAdhesionStiffness peratomtypepair {n} {mat(0.0)}",
                   f"fix m_phi all property/global coefficientPlasticityDepth peratomtypepair {n} {mat(0.05)}"]
     return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------
+# the materials and grains of a scene's parameter set
+# ---------------------------------------------------------------------------
+
+def scene_materials(p: dict) -> Materials:
+    """Materials (types grain, wall, obstacle) of a parameter set."""
+    mp = value(p, "materials")
+    div = number(p, "materials.E_n_divided_by", 0.0, lo_open=True)
+    # the study lowers every stiffness (walls included) in its cohesive runs;
+    # wall_E_n_divided_by keeps the PVC walls stiffer (a documented departure:
+    # at E_n/10 grains under a cohesive dead zone sink up to 2 R into the base)
+    wall_div = div if mp.get("wall_E_n_divided_by") is None else \
+        number(p, "materials.wall_E_n_divided_by", 0.0, lo_open=True)
+    per_type = {}
+    for t in TYPES:
+        positive(p, f"materials.{t}.E_n")
+        number(p, f"materials.{t}.nu", 0.0)
+        per_type[t] = {"E_n": float(mp[t]["E_n"]) / (wall_div if t == "wall" else div),
+                       "nu": float(mp[t]["nu"])}
+    pairs = {}
+    for key, v in value(p, "materials.pairs").items():
+        pairs[key] = dict(v)
+    for key in ("grain-grain", "grain-wall", "grain-obstacle"):
+        if key not in pairs:
+            raise ParameterError(f"materials.pairs.{key}: missing value")
+        number(p, f"materials.pairs.{key}.e_n", 0.0, 1.0, lo_open=True)
+        number(p, f"materials.pairs.{key}.friction_deg", 0.0, 90.0, hi_open=True)
+        if key != "grain-grain" and float(pairs[key].get("alpha_c", 0.0)) != 0.0:
+            raise ParameterError(f"materials.pairs.{key}.alpha_c = {pairs[key]['alpha_c']}: "
+                                 "only grain-grain contacts are adhesive in the study")
+    number({"a": pairs["grain-grain"].get("alpha_c", 0.0)}, "a", 0.0)
+    # wall/obstacle pairs never touch each other: any valid value
+    for a, b in (("wall", "wall"), ("wall", "obstacle"), ("obstacle", "obstacle")):
+        pairs.setdefault(f"{a}-{b}", {"e_n": 0.5, "friction_deg": 0.0})
+    m = Materials(list(TYPES), per_type, pairs)
+    m.validate()
+    return m
+
+
+def grain_radii(p: dict) -> tuple[float, float, float, float]:
+    """(R_mean, R_min, R_max) in m and the density in kg/m^3 of the grains (radii uniform in R_mean (1 +- spread))."""
+    r = positive(p, "grain.mean_radius")
+    s = number(p, "grain.radius_spread", 0.0, 0.5, hi_open=True)
+    rho = positive(p, "grain.density")
+    return r, r * (1 - s), r * (1 + s), rho
+

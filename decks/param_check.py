@@ -3,15 +3,14 @@
 The pipeline's configs hold scene parameters (``scene_defaults``, ``samples``,
 the sweep's obstacles; the validation config's overrides) that the JSON
 schemas (workflow/schemas/) leave free: here every key must be a parameter of
-the scene it goes to (decks/defaults.yaml, :func:`decks.scenes.default_params`)
+the scene it goes to (decks/defaults.yaml, :func:`decks.params.default_params`)
 and every value of a sweep's runs passes the scenes' own checks, those that
-need no deposit made yet: :func:`decks.scenes.validate_deposit` for each
-sample, :func:`~decks.scenes.validate_cannon` and
-:func:`~decks.scenes.validate_slow_drag` for each run (given a stand-in sample
-of one grain, so their checks of the deposit itself pass; the deposit is made
-later), and the materials, time step and output intervals of every deck
-(``decks.scenes._common``).  Each problem is named by its dotted key in the
-config, with its value, e.g.::
+need no deposit made yet (:func:`decks.scenes.check_params`): the deposit's
+for each sample, the cannon's and the slow drag's for each run (given a
+stand-in sample of one grain, so their checks of the deposit itself pass; the
+deposit is made later), and the materials, time step and output intervals of
+every deck (:func:`decks.scenes.common.common_deck_vars`).  Each problem is
+named by its dotted key in the config, with its value, e.g.::
 
     scene_defaults.cannon.cannon.feed_lenght = 0.45: unknown key (did you mean feed_length?)
     scene_defaults.cannon.materials.pairs.grain-grain.e_n = 1.5, allowed <= 1
@@ -35,8 +34,11 @@ from pathlib import Path
 
 import yaml
 
+import meshes
 from . import scenes
-from .materials import ParameterError
+from .datafile import write_atoms_data
+from .params import DEFAULTS_FILE, ParameterError, default_params, merge
+from .scenes.common import common_deck_vars
 
 __all__ = ["ConfigError", "unknown_keys", "check_keys", "config_problems", "check_config",
            "sweep_problems", "check_sweep", "validation_problems", "check_validation", "known_params"]
@@ -45,7 +47,7 @@ __all__ = ["ConfigError", "unknown_keys", "check_keys", "config_problems", "chec
 PAIRS = ("grain-grain", "grain-wall", "grain-obstacle")
 PAIR_KEYS = ("e_n", "friction_deg", "alpha_c")
 METHODS = ("cannon", "slow_drag")
-#: what a given screen sets (scenes.meshes.SCREENS: shape, width, height)
+#: what a given screen sets (meshes.SCREENS: shape, width, height)
 SCREEN_KEYS = ("shape", "width", "height")
 
 
@@ -94,9 +96,9 @@ def _hint(key, known) -> str:
 @lru_cache(maxsize=None)
 def _known(scene: str) -> dict:
     if scene == "common":
-        p = yaml.safe_load(Path(scenes.DEFAULTS_FILE).read_text())["common"]
+        p = yaml.safe_load(Path(DEFAULTS_FILE).read_text())["common"]
     else:
-        p = scenes.default_params(scene)
+        p = default_params(scene)
     pairs = p.get("materials", {}).get("pairs")
     if pairs is not None:
         # every pair takes e_n, friction_deg and alpha_c (0 but grain-grain: scene_materials)
@@ -308,7 +310,7 @@ def config_problems(config: dict) -> list[str]:
                        f"sweep.obstacles[{names[name]}] (names must be unique: they are part of the run ids)")
         names.setdefault(name, i)
         # a name that is a screen's means that screen: the table's label must not lie
-        scr = scenes.meshes.SCREENS.get(name)
+        scr = meshes.SCREENS.get(name)
         if scr is not None and ob.get("screen") != name:
             given = {k: ob.get(k) for k in ("screen", "shape", "width", "height") if ob.get(k) is not None}
             if given and given != {"screen": name}:
@@ -373,9 +375,9 @@ class _StandIn:
     def __enter__(self):
         self._dir = tempfile.TemporaryDirectory(prefix="param_check_")
         r = 1e-4
-        self.path = scenes.write_atoms_data(Path(self._dir.name) / "sample.data", [r], 2500.0,
-                                            [[r, r, r]], [[0.0, 1.0], [0.0, 1.0], [0.0, 1.0]],
-                                            title="param_check stand-in")
+        self.path = write_atoms_data(Path(self._dir.name) / "sample.data", [r], 2500.0,
+                                     [[r, r, r]], [[0.0, 1.0], [0.0, 1.0], [0.0, 1.0]],
+                                     title="param_check stand-in")
         return self
 
     def __exit__(self, *exc):
@@ -385,14 +387,12 @@ class _StandIn:
 def _scene_checks(scene: str, params: dict, stand_in: Path | None) -> dict:
     """The scene's checks of ``params`` (ParameterError); the checked set."""
     if scene == "deposit":
-        p = scenes.validate_deposit(params)
-    elif scene == "cannon":
-        p = scenes.validate_cannon(scenes.merge(params, {"sample": str(stand_in)}))
-    elif scene == "slow_drag":
-        p = scenes.validate_slow_drag(scenes.merge(params, {"sample": str(stand_in)}))
+        p = scenes.check_params(scene, params)
+    elif scene in ("cannon", "slow_drag"):
+        p = scenes.check_params(scene, merge(params, {"sample": str(stand_in)}))
     else:
         raise ParameterError(f"scene = {scene!r}: not a scene of the sweep")
-    scenes._common(p)             # materials, time step, skin, output intervals, gravity
+    common_deck_vars(p)           # materials, time step, skin, output intervals, gravity
     return p
 
 

@@ -12,12 +12,12 @@ import hashlib
 import json
 import math
 
-from .scenes import merge as _scene_merge
+from .params import merge as _scene_merge
 
 
 def deep_merge(base: dict, override: dict | None) -> dict:
     """``base`` updated recursively with ``override`` (a new dict): the
-    scenes' own merge, so overrides behave as in decks.scenes."""
+    scenes' own merge (decks.params.merge), so overrides behave as in the scenes."""
     return _scene_merge(base, override)
 
 

@@ -1,4 +1,5 @@
-"""Critical time step of the walton law (contact_laws.md section 5).
+"""Critical time step of the walton law (contact_laws.md section 5), and the
+step of a scene's parameter set.
 
 Same rule as the plugin's guard (contact_models/normal_model_walton.h), so a
 deck can be checked and its step chosen before LIGGGHTS starts:
@@ -15,7 +16,8 @@ from __future__ import annotations
 
 import math
 
-from .materials import Materials
+from .materials import Materials, grain_radii, scene_materials
+from .params import ParameterError, number, positive
 
 
 def harmonic(a: float, b: float) -> float:
@@ -57,3 +59,24 @@ def critical_time_step(m: Materials, grains: dict[str, tuple[float, float, float
                 if dt < best[0]:
                     best = (dt, f"{a}-{b}")
     return best
+
+
+def scene_time_step(p: dict) -> dict:
+    """{time_step, dt_crit, safe_step, limiting_pair} in s; checks the step."""
+    m = scene_materials(p)
+    r, rmin, rmax, rho = grain_radii(p)
+    dt_crit, pair = critical_time_step(m, {"grain": (rmin, rmax, rho)})
+    factor = number(p, "materials.critical_time_step_factor", 0.0, 1.0, lo_open=True)
+    safe = factor * dt_crit
+    if p.get("time_step") is not None:
+        dt = positive(p, "time_step")
+        key = "time_step"
+    else:
+        dt = number(p, "time_step_fraction", 0.0, lo_open=True) * dt_crit
+        key = "time_step_fraction"
+    if dt > safe * (1 + 1e-12):
+        raise ParameterError(
+            f"{key}: time step {dt:.4g} s is above the safe step {safe:.4g} s "
+            f"(= {factor:g} x dt_crit {dt_crit:.4g} s, pair {pair})")
+    return {"time_step": dt, "dt_crit": dt_crit, "safe_step": safe, "limiting_pair": pair}
+

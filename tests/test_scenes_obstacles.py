@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 import yaml
 
+import meshes
 from decks import scenes, sweep
-from decks.materials import ParameterError
+from decks.obstacles import resolve_obstacle
+from decks.params import ParameterError
 from meshes import read_stl_triangles
 from postproc.dimensionless import disc_area_below_m2, reference_area
 
@@ -49,7 +51,7 @@ def test_the_obstacle_written_in_the_sweep_is_the_one_in_the_deck(tmp_path, obst
     params["sample"] = str(_lattice_sample(tmp_path / "sample.data"))
     deck = scenes.render_scene("cannon", params, tmp_path / "run")
     got = yaml.safe_load((tmp_path / "run" / "params.yaml").read_text())["obstacle"]
-    want = dict(zip(("shape", "width", "height"), scenes.meshes.SCREENS[obstacle["screen"]])) \
+    want = dict(zip(("shape", "width", "height"), meshes.SCREENS[obstacle["screen"]])) \
         if obstacle.get("screen") else {"shape": obstacle.get("shape", "flat"), "width": obstacle["width"],
                                         "height": obstacle["height"]}
     for k, v in want.items():
@@ -73,21 +75,21 @@ def test_the_obstacle_written_in_the_sweep_is_the_one_in_the_deck(tmp_path, obst
 
 def test_a_screen_fills_in_what_is_not_given_and_refuses_a_conflict():
     p = scenes.default_params("cannon")
-    o = scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "r48", "height": 0.04}}))
+    o = resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "r48", "height": 0.04}}))
     assert (o["shape"], o["width"], o["height"]) == ("flat", 0.08, 0.04)
     with pytest.raises(ParameterError, match=r"obstacle.width = 0.06 conflicts with obstacle.screen = 'r44' "
                                              r"\(which sets width = 0.04\)"):
-        scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "r44", "width": 0.06}}))
+        resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "r44", "width": 0.06}}))
     with pytest.raises(ParameterError, match="obstacle.shape = 'wedge' conflicts with obstacle.screen = 'c4'"):
-        scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "c4", "shape": "wedge"}}))
+        resolve_obstacle(scenes.merge(p, {"obstacle": {"screen": "c4", "shape": "wedge"}}))
     # neither a screen nor a shape or size: the study's r44
-    o = scenes._resolve_obstacle(p)
+    o = resolve_obstacle(p)
     assert (o["screen"], o["shape"], o["width"], o["height"]) == ("r44", "flat", 0.04, 0.04)
     # sizes without a screen: a flat plate of those sizes; what is not given is
     # the reference obstacle's (4 x 4 cm)
-    o = scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"width": 0.1, "height": 0.03}}))
+    o = resolve_obstacle(scenes.merge(p, {"obstacle": {"width": 0.1, "height": 0.03}}))
     assert (o["shape"], o["width"], o["height"]) == ("flat", 0.1, 0.03)
-    o = scenes._resolve_obstacle(scenes.merge(p, {"obstacle": {"shape": "wedge", "width": 0.06}}))
+    o = resolve_obstacle(scenes.merge(p, {"obstacle": {"shape": "wedge", "width": 0.06}}))
     assert (o["shape"], o["width"], o["height"], o.get("screen")) == ("wedge", 0.06, 0.04, None)
 
 

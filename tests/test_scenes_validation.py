@@ -100,13 +100,13 @@ def test_slow_drag_sample_must_fit_mould(sample, tmp_path):
 
 def test_full_flume_and_deposit_ranges(tmp_path):
     with pytest.raises(ParameterError, match="reservoir.length"):
-        scenes.validate_full_flume({"reservoir": {"length": 1.5}})
+        scenes.check_full_flume({"reservoir": {"length": 1.5}})
     with pytest.raises(ParameterError, match="reservoir.height_upper"):
-        scenes.validate_full_flume({"reservoir": {"height_upper": 0.2}})
+        scenes.check_full_flume({"reservoir": {"height_upper": 0.2}})
     with pytest.raises(ParameterError, match="sample.thickness"):
-        scenes.validate_deposit({"sample": {"thickness": -0.01}})
+        scenes.check_deposit({"sample": {"thickness": -0.01}})
     with pytest.raises(ParameterError, match="trim"):
-        scenes.validate_deposit({"trim": 0.001})
+        scenes.check_deposit({"trim": 0.001})
     with pytest.raises(ParameterError, match="scene"):
         scenes.default_params("avalanche")
 
@@ -215,16 +215,16 @@ def test_full_flume_fill_gravity(tmp_path):
 def test_full_flume_gate_and_fill_source_errors(tmp_path):
     small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05}}
     with pytest.raises(ParameterError, match="gate.opening"):
-        scenes.validate_full_flume(scenes.merge(small, {"gate": {"opening": "swing"}}))
+        scenes.check_full_flume(scenes.merge(small, {"gate": {"opening": "swing"}}))
     with pytest.raises(ParameterError, match="gate.lift_speed"):
-        scenes.validate_full_flume(scenes.merge(small, {"gate": {"opening": "lift", "lift_speed": 0.0}}))
+        scenes.check_full_flume(scenes.merge(small, {"gate": {"opening": "lift", "lift_speed": 0.0}}))
     with pytest.raises(ParameterError, match="the lift must end before flow.duration"):
-        scenes.validate_full_flume(scenes.merge(small, {"gate": {"opening": "lift", "lift_height": 0.2,
+        scenes.check_full_flume(scenes.merge(small, {"gate": {"opening": "lift", "lift_height": 0.2,
                                                                  "lift_speed": 0.1}}))
     with pytest.raises(ParameterError, match="fill.from_data"):
-        scenes.validate_full_flume(scenes.merge(small, {"fill": {"from_data": str(tmp_path / "none.data")}}))
+        scenes.check_full_flume(scenes.merge(small, {"fill": {"from_data": str(tmp_path / "none.data")}}))
     with pytest.raises(ParameterError, match="reservoir.lid"):
-        scenes.validate_full_flume(scenes.merge(small, {"reservoir": {"lid": "yes"}}))
+        scenes.check_full_flume(scenes.merge(small, {"reservoir": {"lid": "yes"}}))
     # the default: the gate removed at once, no lift in the deck
     deck = scenes.render_scene("full_flume", small, tmp_path / "d").read_text()
     assert "move/mesh" not in deck and "unfix gate" in deck
@@ -289,7 +289,7 @@ def test_full_flume_fill_friction_only_during_the_deposit(tmp_path):
     the gate opens; absent by default and in a deck that reads its fill."""
     small = {"reservoir": {"length": 0.06, "height_upper": 0.053, "height_at_gate": 0.05}}
     with pytest.raises(ParameterError, match="fill.friction_deg"):
-        scenes.validate_full_flume(scenes.merge(small, {"fill": {"friction_deg": 90.0}}))
+        scenes.check_full_flume(scenes.merge(small, {"fill": {"friction_deg": 90.0}}))
     deck = scenes.render_scene("full_flume", scenes.merge(small, {"fill": {"friction_deg": 5.0}}),
                                tmp_path / "f").read_text()
     mu = [ln for ln in deck.splitlines() if ln.startswith("fix m_mu ")]
@@ -306,13 +306,13 @@ def test_full_flume_fill_friction_only_during_the_deposit(tmp_path):
     # a fill read back deposits nothing: a deposit friction with it is refused, not dropped
     (tmp_path / "fill.data").write_text("placeholder\n")
     with pytest.raises(ParameterError, match=r"fill.friction_deg = 5: .* fill.from_data reads a fill"):
-        scenes.validate_full_flume(scenes.merge(small, {"fill": {
+        scenes.check_full_flume(scenes.merge(small, {"fill": {
             "friction_deg": 5.0, "from_data": str(tmp_path / "fill.data")}}))
 
 
 def test_full_flume_reservoir_cut_is_checked(tmp_path):
     with pytest.raises(ParameterError, match="reservoir.cut = 'centre': must be one of grain_top, grain_centre"):
-        scenes.validate_full_flume({"reservoir": {"cut": "centre"}})
+        scenes.check_full_flume({"reservoir": {"cut": "centre"}})
 
 
 @pytest.mark.parametrize("scene, over", [

@@ -14,13 +14,17 @@ box (solid fraction 0.587).
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
-import pandas as pd
-import yaml
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
 
-from decks import scenes
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+from decks import scenes  # noqa: E402
 
 
 def fill_params(length_m: float, height_upper_m: float, height_at_gate_m: float,

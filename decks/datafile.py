@@ -1,0 +1,79 @@
+"""LAMMPS data files of atom_style granular (id type diameter density x y z):
+the samples, lattices and beds the scene decks read, and the samples and
+fills LIGGGHTS writes back (``write_data``). 16 significant digits, so a file
+read back gives the same positions.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .params import ParameterError
+
+
+def write_atoms_data(path, radius, density, pos, box, vel=None, omega=None,
+                     ntypes: int = 3, title: str = "sample") -> Path:
+    """A LAMMPS data file (atom_style granular: id type diameter density x y z)."""
+    path = Path(path)
+    n = len(radius)
+    lines = [f"LIGGGHTS data file: {title}", "", f"{n} atoms", f"{ntypes} atom types", ""]
+    for (lo, hi), ax in zip(box, "xyz"):
+        lines.append(f"{lo:.16e} {hi:.16e} {ax}lo {ax}hi")
+    lines += ["", "Atoms", ""]
+    body = np.column_stack([np.arange(1, n + 1), np.ones(n), 2 * np.asarray(radius),
+                            np.broadcast_to(density, (n,)), np.asarray(pos)])
+    out = ["\n".join(lines), "\n"]
+    out.append("\n".join(f"{int(a)} {int(b)} {c:.16e} {d:.16e} {x:.16e} {y:.16e} {z:.16e}"
+                         for a, b, c, d, x, y, z in body))
+    out.append("\n")
+    if vel is not None:
+        vel = np.broadcast_to(np.asarray(vel, dtype=float), (n, 3))
+        om = np.zeros((n, 3)) if omega is None else np.asarray(omega, dtype=float)
+        out.append("\nVelocities\n\n")
+        out.append("\n".join(f"{i + 1} {v[0]:.16e} {v[1]:.16e} {v[2]:.16e} {w[0]:.16e} "
+                             f"{w[1]:.16e} {w[2]:.16e}" for i, (v, w) in enumerate(zip(vel, om))))
+        out.append("\n")
+    path.write_text("".join(out))
+    return path
+
+
+def read_sample(path) -> dict:
+    """Atoms of a data file (written by LIGGGHTS write_data or
+    :func:`write_atoms_data`): ``{id, type, radius, density, pos (n,3), box}``."""
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"sample = {str(path)!r}: no such file")
+    text = path.read_text().splitlines()
+    box = [[0.0, 0.0] for _ in range(3)]
+    n = None
+    start = None
+    for i, line in enumerate(text):
+        s = line.split("#")[0].strip()
+        if s.endswith(" atoms") and n is None:
+            n = int(s.split()[0])
+        for k, ax in enumerate("xyz"):
+            if s.endswith(f"{ax}lo {ax}hi"):
+                lo, hi = s.split()[:2]
+                box[k] = [float(lo), float(hi)]
+        if s == "Atoms" or s.startswith("Atoms "):
+            start = i + 1
+            break
+    if n is None or start is None:
+        raise ParameterError(f"sample = {str(path)!r}: not a LAMMPS data file with Atoms")
+    rows = []
+    for line in text[start:]:
+        s = line.strip()
+        if not s:
+            if rows:
+                break
+            continue
+        rows.append(s.split()[:7])
+        if len(rows) == n:
+            break
+    a = np.array(rows, dtype=float).reshape(-1, 7)
+    order = np.argsort(a[:, 0])
+    a = a[order]
+    return {"id": a[:, 0].astype(int), "type": a[:, 1].astype(int), "radius": a[:, 2] / 2,
+            "density": a[:, 3], "pos": a[:, 4:7].copy(), "box": box}
+

@@ -1,0 +1,181 @@
+"""The granular cannon on an inclined flume (cannon.j2).
+
+Choices where the reference is silent: the deposit sample is cut at ``h_i``
+(grains whose centre is above a cut height are dropped, the cut height chosen
+so that the cut sample's thickness, as :func:`decks.samples.describe_sample`
+measures it, is h_i), stretched along X (flow direction only, so its
+thickness and lateral structure are kept) to the solid fraction ``Phi_i``
+(which must not exceed the sample's), tiled along X to ``feed_length`` and
+placed with its front at ``D_tir`` upstream of the obstacle's most upstream
+point (``x_face``: the face of a flat obstacle, the apex of a wedge, the
+vertex of an arc). The feeding zone is ``x < x_face - D_tir`` (grain
+centres): there ``fix setforce 0 0 0 region feed`` (defined after gravity and
+walls) cancels gravity and contact forces, so those grains keep V_i exactly;
+a grain leaves the zone once and for all (the zone is fixed, the grains move
+downstream). Idle feed grains are left out of the neighbour lists, ghosts,
+walls and gravity (:func:`feed_exclusion_plan`, ``cannon.feed_exclusion``).
+Gravity g (sin a, -cos a, 0).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..datafile import read_sample, write_atoms_data
+from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacle_meshes
+from ..params import ParameterError, number, positive, with_defaults
+from ..samples import describe_sample, remove_overlaps, sample_file, sample_seen_from_run
+from ..timestep import scene_time_step
+from .common import common_deck_vars, gravity_vector, step_count, write_deck
+
+
+def place_cannon_sample(sample: dict, h_i: float, phi_i: float, feed_length: float,
+                        width: float, r_mean: float) -> dict:
+    """Cut, stretch, tile and centre a deposit sample for the cannon.
+
+    Returns ``{radius, density, pos}`` with the sample's back at x = 0 (grain
+    surfaces), its front at x = feed_length, centred in z on width / 2.
+    Raises ParameterError when the sample cannot give h_i, Phi_i or width.
+    """
+    r = sample["radius"]
+    pos = sample["pos"]
+    desc = describe_sample(sample)
+    if desc["thickness"] < h_i - 1e-9:
+        raise ParameterError(f"cannon.h_i = {h_i:g} m: the sample is only "
+                             f"{desc['thickness']:.4g} m thick (deposit a thicker one)")
+    if desc["width"] > width + 1e-9:
+        raise ParameterError(f"sample: {desc['width']:.4g} m wide (grain surfaces), does not fit "
+                             f"the flume width {width:g} m")
+    # cut height of the centres such that the cut sample's thickness (the
+    # describe_sample estimator) is h_i
+    lo, hi = h_i - 3 * r_mean, h_i + r_mean
+    for _ in range(30):
+        yc = 0.5 * (lo + hi)
+        keep = pos[:, 1] <= yc
+        sub = {"radius": r[keep], "pos": pos[keep], "density": sample["density"][keep]}
+        if describe_sample(sub)["thickness"] > h_i:
+            hi = yc
+        else:
+            lo = yc
+    keep = pos[:, 1] <= lo
+    r, pos, dens = r[keep], pos[keep].copy(), sample["density"][keep]
+    vol = float((4.0 / 3.0 * np.pi * r ** 3).sum())
+    rmax = float(r.max())
+    E = float(pos[:, 0].max() - pos[:, 0].min())
+    seam = 2.04 * rmax
+    # N V / ((s E + seam) W h) = Phi_i
+    s = (vol / (phi_i * width * h_i) - seam) / E
+    phi_cut = vol / ((E + seam) * width * h_i)
+    if s < 1.0:
+        raise ParameterError(f"cannon.Phi_i = {phi_i:g}: above the sample's solid fraction "
+                             f"{phi_cut:.4g} at h_i = {h_i:g} m")
+    pos[:, 0] = (pos[:, 0] - pos[:, 0].min()) * s + rmax
+    period = s * E + seam
+    ntile = int(math.ceil(feed_length / period))
+    P, R, D = [], [], []
+    for k in range(ntile):
+        q = pos.copy()
+        q[:, 0] += k * period
+        P.append(q), R.append(r), D.append(dens)
+    P, R, D = np.concatenate(P), np.concatenate(R), np.concatenate(D)
+    keep = P[:, 0] + R <= feed_length
+    P, R, D = P[keep], R[keep], D[keep]
+    P[:, 2] += width / 2 - 0.5 * (sample["pos"][:, 2].min() + sample["pos"][:, 2].max())
+    P = remove_overlaps(P, R, [-np.inf, 0.0, 0.0], [np.inf, np.inf, width])
+    return {"radius": R, "density": D, "pos": P, "stretch": s, "solid_fraction_cut": phi_cut,
+            "period": period, "cut_height": float(lo)}
+
+
+def feed_exclusion_plan(x_feed_m: float, V_i_m_s: float, dt_s: float, n_steps: int,
+                        r_max_m: float, skin_m: float, chunk_travel_m: float) -> dict:
+    """Chunks of the cannon's idle-feed exclusion.
+
+    Feed grains move rigidly at V_i with every force cancelled; one can touch
+    a free grain (x > x_feed) only within 2 R_max (+ skin, to be in the
+    neighbour list) of x_feed.  A grain upstream of x_active at the start of a
+    chunk of N steps cannot get there before the chunk ends:
+    x_active = x_feed - 2 R_max - skin - 1.1 V_i dt N.  N is the number of
+    steps for the feed to travel ``chunk_travel_m``.
+    """
+    n = max(1, int(chunk_travel_m / (V_i_m_s * dt_s)))
+    x_active = x_feed_m - 2.0 * r_max_m - skin_m - 1.1 * V_i_m_s * dt_s * n
+    return {"chunk_steps": n, "n_chunks": max(1, -(-n_steps // n)), "x_active": x_active}
+
+
+def check_cannon(params: dict, run_dir=None) -> dict:
+    """Checked cannon parameter set (obstacle resolved, derived values added);
+    ``run_dir``: the run folder a relative ``sample`` is read from."""
+    p = with_defaults("cannon", params)
+    scene_time_step(p)
+    W = positive(p, "flume.width")
+    number(p, "flume.inclination_deg", 0.0, 90.0, hi_open=True)
+    o = check_obstacle_in_flume(resolve_obstacle(p), W)
+    p["obstacle"] = o
+    V = positive(p, "cannon.V_i")
+    h = positive(p, "cannon.h_i")
+    number(p, "cannon.Phi_i", 0.0, 0.74, lo_open=True)
+    positive(p, "cannon.D_tir")
+    L = positive(p, "cannon.feed_length")
+    number(p, "cannon.tail", 0.0)
+    positive(p, "cannon.pass_margin")
+    roi = positive(p, "cannon.roi_height")
+    positive(p, "cannon.upstream_margin")
+    if not isinstance(p["cannon"].get("feed_exclusion", True), bool):
+        raise ParameterError(f"cannon.feed_exclusion = {p['cannon']['feed_exclusion']!r}: must be true or false")
+    number(p, "cannon.feed_exclusion_chunk", 0.0, 0.05, lo_open=True)
+    if roi <= max(h, o["height"] + o["elevation"]):
+        raise ParameterError(f"cannon.roi_height = {roi:g} m: must be above the flow and the obstacle")
+    if p["cannon"].get("duration") is None:
+        p["cannon"]["duration"] = L / V + float(p["cannon"]["tail"])
+    positive(p, "cannon.duration")
+    sample_file(p, run_dir)
+    return p
+
+
+def render_cannon(params: dict, outdir) -> Path:
+    """Write in.deck, params.yaml, sample_placed.data (the fed sample at V_i) and the obstacle's meshes in outdir."""
+    outdir = Path(outdir)
+    p = check_cannon(params, outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    sample = sample_seen_from_run(p, outdir)
+    d = common_deck_vars(p)
+    c = p["cannon"]
+    W = float(p["flume"]["width"])
+    o = p["obstacle"]
+    placed = place_cannon_sample(read_sample(sample), float(c["h_i"]), float(c["Phi_i"]),
+                                 float(c["feed_length"]), W, d["r_mean"])
+    x_back = 0.0
+    x_front = x_back + float(c["feed_length"]) + float(c["D_tir"])
+    pos = placed["pos"].copy()
+    x_feed = x_front - float(c["D_tir"])
+    ob = write_obstacle_meshes(o, outdir, x_front)
+    x_rear = x_front + ob["extent"]
+    o["x_face"] = x_front
+    o["x_rear"] = x_rear
+    box = [[x_back - float(c["upstream_margin"]), x_rear + float(c["pass_margin"])],
+           [-0.005, float(c["roi_height"])], [-0.005, W + 0.005]]
+    V = float(c["V_i"])
+    write_atoms_data(outdir / "sample_placed.data", placed["radius"], placed["density"], pos, box,
+                     vel=[V, 0.0, 0.0], title="cannon sample")
+    g = gravity_vector(p)
+    dt = d["time_step"]
+    d.update({"box": box, "gvec": g, "x_feed": x_feed, "obst": ob, "width": W,
+              "n_steps": step_count(float(c["duration"]), dt), "V_i": V})
+    d["feed_exclusion"] = feed_exclusion_plan(x_feed, V, dt, d["n_steps"], d["r_max"], d["skin"],
+                                              float(c["feed_exclusion_chunk"])) \
+        if c.get("feed_exclusion", True) else None
+    rho_bulk = float(c["Phi_i"]) * d["density"]
+    area = o["width"] * min(o["height"], float(c["h_i"]))
+    d["record"] = {"n_grains": int(len(pos)), "x_feed": x_feed, "box": box,
+                   "sample_stretch": placed["stretch"],
+                   "sample_solid_fraction_cut": placed["solid_fraction_cut"],
+                   "tile_period": placed["period"], "n_steps": d["n_steps"],
+                   "sample_cut_height": placed["cut_height"],
+                   "obstacle_projected_area": ob["projected_area"],
+                   "force_scale_N": 0.5 * rho_bulk * V * V * area,
+                   "force_scale_note": "0.5 rho Phi V_i^2 l_o min(h_o, h_i)",
+                   "feed_exclusion": d["feed_exclusion"]}
+    return write_deck("cannon", "cannon.j2", p, d, outdir)
+

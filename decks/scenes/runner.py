@@ -1,0 +1,84 @@
+"""Running a scene: render its deck, run it with LIGGGHTS (or continue an
+interrupted run from its restart files), then write the scene's after-run
+records (the deposit's sample.yaml, the full flume's fill.yaml)."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import yaml
+
+from ..params import merge
+from ..render import deck_hash
+from ..run import LiggghtsError, run_deck
+from .registry import RESTARTABLE, check_params, render_scene, scene as scene_of
+
+
+def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | None = None,
+              resume: bool = True):
+    """Render ``scene`` into ``outdir`` and run it there (decks.run.run_deck).
+
+    The deposit also writes ``sample.yaml`` (thickness, solid fraction, ...);
+    the full flume writes ``fill.yaml`` (grains and mass after the excess
+    removal).  Returns the RunResult.
+
+    Restarts: with ``output.restart_every_s > 0`` the flow phase of the cannon
+    and the full flume writes ``restart/flow.{a,b}.restart`` alternately.  If
+    ``resume`` and ``outdir`` holds such files from an interrupted run of the
+    same deck (same sha256), the run continues from the newest readable one
+    (``run N upto``), appending to force.csv (rows after the restart point are
+    replaced); a changed deck starts afresh, and its ``dump/`` is emptied
+    first (the reductions read every snapshot there).
+    """
+    outdir = Path(outdir)
+    old_hash = None
+    if (outdir / "params.yaml").exists():
+        old_hash = (yaml.safe_load((outdir / "params.yaml").read_text()) or {}).get("deck_sha256")
+    restarts = sorted((outdir / "restart").glob("flow.*.restart"), key=lambda f: f.stat().st_mtime,
+                      reverse=True) if (outdir / "restart").is_dir() else []
+    deck = render_scene(scene, params, outdir)
+    new_hash = deck_hash(deck.read_text())
+    res = None
+    if resume and restarts and scene in RESTARTABLE and old_hash == new_hash:
+        for rf in restarts:                       # the newest first; a torn file: the other
+            # named from the run folder, where LIGGGHTS runs
+            rdeck = render_scene(scene, merge(params, {"resume_from": os.path.relpath(rf, outdir)}),
+                                 outdir)
+            try:
+                res = run_deck(rdeck.read_text(), outdir, np=np, timeout_s=timeout_s,
+                               deck_name="in.resume.deck")
+                dedupe_force_rows(outdir / "force.csv")
+                (outdir / "resumed_from.txt").write_text(f"{rf.name}\n")
+                break
+            except LiggghtsError as exc:
+                if "restart" not in str(exc).lower() and rf is restarts[-1]:
+                    raise
+                res = None
+        # neither restart file readable: start again below
+    if res is None:
+        for f in restarts:
+            f.unlink()
+        # a fresh run: an earlier deck's snapshots would be read as this run's
+        for f in (outdir / "dump").glob("*"):
+            if f.is_file():
+                f.unlink()
+        res = run_deck(deck.read_text(), outdir, np=np, timeout_s=timeout_s)
+    after = scene_of(scene).after_run
+    if after is not None:
+        after(check_params(scene, params, outdir), outdir)
+    return res
+
+
+def dedupe_force_rows(path: Path) -> None:
+    """After a resumed run appended to force.csv: keep the old rows only up to
+    the first appended one (times must increase)."""
+    lines = path.read_text().splitlines()
+    head, rows = lines[0], [l for l in lines[1:] if l and not l.startswith("time_s")]
+    times = [float(r.split(",", 1)[0]) for r in rows]
+    for i in range(1, len(times)):
+        if times[i] <= times[i - 1]:                  # the resumed part starts here
+            t0 = times[i]
+            keep = [r for r, t in zip(rows[:i], times[:i]) if t < t0] + rows[i:]
+            path.write_text("\n".join([head, *keep]) + "\n")
+            return
+

@@ -1,0 +1,89 @@
+"""The slow drag: a flat obstacle pushed at constant speed through a static
+bed, a deposit with its wall layer kept, in its mould (slow_drag.j2).
+
+Choices where the reference is silent: the obstacle moves toward -X (so that,
+in its frame, grains come from -X as in the cannon, and the drag force is
++X); grains overlapping its start position are removed; the bed's resting
+overlaps with the mould walls are removed before it is read. Gravity
+(0, -g, 0). force.csv adds ``x_face_m``.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..datafile import read_sample, write_atoms_data
+from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacle_meshes
+from ..params import ParameterError, number, positive, with_defaults
+from ..samples import remove_overlaps, sample_file, sample_seen_from_run
+from ..timestep import scene_time_step
+from .common import common_deck_vars, step_count, write_deck
+
+
+def check_slow_drag(params: dict, run_dir=None) -> dict:
+    """Checked slow-drag parameter set (obstacle resolved, travel and duration derived, the bed
+    checked to fit the mould); ``run_dir``: the run folder a relative ``sample`` is read from."""
+    p = with_defaults("slow_drag", params)
+    scene_time_step(p)
+    L = positive(p, "mould.length")
+    W = positive(p, "mould.width")
+    o = check_obstacle_in_flume(resolve_obstacle(p), W)
+    if o["shape"] != "flat":
+        raise ParameterError(f"obstacle.shape = {o['shape']!r}: the slow drag uses a flat obstacle")
+    p["obstacle"] = o
+    V = positive(p, "drag.speed")
+    g0 = number(p, "drag.start_gap", 0.0)
+    g1 = number(p, "drag.end_gap", 0.0)
+    travel = L - g0 - g1 - o["depth"]
+    if travel <= 0:
+        raise ParameterError(f"drag.start_gap + drag.end_gap + obstacle.depth = {L - travel:g} m: "
+                             f"no travel left in the mould (length {L:g} m)")
+    p["drag"]["travel"] = travel
+    p["drag"]["duration"] = travel / V
+    s = read_sample(sample_file(p, run_dir))
+    r, x = s["radius"], s["pos"]
+    tol = 0.5 * float(r.min())     # resting overlaps with the mould walls are allowed
+    for k, (ax, size, key) in enumerate((("x", L, "mould.length"), (None, None, None),
+                                         ("z", W, "mould.width"))):
+        if ax is None:
+            continue
+        lo, hi = float((x[:, k] - r).min()), float((x[:, k] + r).max())
+        if lo < -tol or hi > size + tol:
+            raise ParameterError(f"sample: {ax} from {lo:.4g} to {hi:.4g} m, does not fit the "
+                                 f"mould ({key} = {size:g} m)")
+    if float((x[:, 1] - r).min()) < -tol:
+        raise ParameterError("sample: grains below the floor y = 0")
+    return p
+
+
+def render_slow_drag(params: dict, outdir) -> Path:
+    """Write in.deck, params.yaml, bed.data (the bed, overlaps removed) and the obstacle's meshes in outdir."""
+    outdir = Path(outdir)
+    p = check_slow_drag(params, outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    s = read_sample(sample_seen_from_run(p, outdir))
+    d = common_deck_vars(p)
+    L, W = float(p["mould"]["length"]), float(p["mould"]["width"])
+    o = p["obstacle"]
+    x_front0 = L - float(p["drag"]["start_gap"]) - o["depth"]
+    ob = write_obstacle_meshes(o, outdir, x_front0)
+    o["x_face"] = x_front0
+    o["x_face_end"] = x_front0 - float(p["drag"]["travel"])
+    top = max(float((s["pos"][:, 1] + s["radius"]).max()), o["elevation"] + o["height"])
+    box = [[-0.01, L + 0.01], [-0.01, top + 0.03], [-0.01, W + 0.01]]
+    bed = remove_overlaps(s["pos"], s["radius"], [0.0, 0.0, 0.0], [L, np.inf, W])
+    write_atoms_data(outdir / "bed.data", s["radius"], s["density"], bed, box,
+                     vel=[0.0, 0.0, 0.0], title="slow-drag bed")
+    rm = d["r_max"]
+    d.update({"box": box, "obst": ob, "mould": p["mould"], "width": W,
+              "n_steps": step_count(float(p["drag"]["duration"]), d["time_step"]),
+              "speed": float(p["drag"]["speed"]),
+              "carve": [x_front0 - rm, x_front0 + o["depth"] + rm,
+                        o["elevation"] - rm, o["elevation"] + o["height"] + rm,
+                        o["z_centre"] - o["width"] / 2 - rm, o["z_centre"] + o["width"] / 2 + rm],
+              "ref_point": [x_front0, o["elevation"] + o["height"] / 2, o["z_centre"]]})
+    d["record"] = {"n_grains_bed": int(len(s["radius"])), "box": box, "n_steps": d["n_steps"],
+                   "obstacle_projected_area": ob["projected_area"]}
+    return write_deck("slow_drag", "slow_drag.j2", p, d, outdir)
+
