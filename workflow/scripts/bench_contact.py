@@ -14,18 +14,14 @@ from __future__ import annotations
 
 import argparse
 import re
-import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from csvout import write_rows  # noqa: E402
-from decks.materials import builtin_hooke_lines  # noqa: E402
-from decks.render import render_deck  # noqa: E402
-from decks.run import run_deck  # noqa: E402
-from decks.verification import block_params  # noqa: E402
+from postproc.tables import write_rows
+from decks.materials import builtin_hooke_lines
+from decks.render import render_deck
+from decks.run import run_deck
+from decks.verification import block_params
 
 MODELS = {
     "walton/walton_coulomb": ("walton", "walton_coulomb"),

@@ -14,17 +14,13 @@ box (solid fraction 0.587).
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+import pandas as pd
+import yaml
 
-import pandas as pd  # noqa: E402
-import yaml  # noqa: E402
-
-from decks import scenes  # noqa: E402
+from decks import scenes
 
 
 def fill_params(length_m: float, height_upper_m: float, height_at_gate_m: float,

@@ -17,15 +17,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+import pandas as pd
 
-import pandas as pd  # noqa: E402
-
-from postproc.fits import fit_by_ranges  # noqa: E402
+from postproc.fits import fit_by_ranges
 
 
 def row_of(summary: dict, name: str) -> dict:
@@ -63,9 +59,9 @@ def row_of(summary: dict, name: str) -> dict:
 def make_table(out: Path, summaries: list[Path]) -> pd.DataFrame:
     rows = []
     for p in summaries:
+        # row_of takes the sweep's target Fr (the 'Fr_target' label), else an older
+        # summary's 'Fr_input'; the measured Fr is the summary's 'Fr'
         s = json.loads(Path(p).read_text())
-        # the sweep's target Fr is the 'Fr' label; the measured one is the summary's
-        s["Fr_target"] = s.get("Fr_target")
         rows.append(row_of(s, Path(p).parent.name))
     df = pd.DataFrame(rows).sort_values(["obstacle", "alpha_c", "Fr"])
     df.to_csv(out, index=False)

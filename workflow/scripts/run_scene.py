@@ -18,16 +18,14 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+from decks import LiggghtsError, liggghts_version
+from decks.run import software_versions
+from decks.materials import ParameterError
+from decks.render import deck_hash
+from decks.scenes import default_params, run_scene
+from decks.sweep import deep_merge
 
-from decks import LiggghtsError, liggghts_version  # noqa: E402
-from decks.run import software_versions  # noqa: E402
-from decks.materials import ParameterError  # noqa: E402
-from decks.render import deck_hash  # noqa: E402
-from decks.scenes import default_params, run_scene  # noqa: E402
-from decks.sweep import deep_merge  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def throughput(log: str) -> dict:

@@ -11,16 +11,12 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from csvout import write_rows  # noqa: E402
-from decks.timestep import critical_time_step  # noqa: E402
-from decks.verification import R_MEAN, run_binary, run_block, two_type_materials  # noqa: E402
+from postproc.tables import write_rows
+from decks.timestep import critical_time_step
+from decks.verification import R_MEAN, run_binary, run_block, two_type_materials
 
 
 def e_eff_adhesive(e: float, a: float) -> float:
