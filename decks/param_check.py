@@ -279,6 +279,23 @@ def config_problems(config: dict) -> list[str]:
     for m in METHODS:
         if m in smp:
             out += unknown_keys(smp[m], known_params("deposit"), f"samples.{m}.")
+    # sweep.by_alpha_c: the same keys as samples.<method> and scene_defaults.<method>
+    for i, e in enumerate(sw.get("by_alpha_c") or []):
+        if not isinstance(e, dict) or e.get("method") not in METHODS:
+            continue
+        at = f"sweep.by_alpha_c[{i}]."
+        out += unknown_keys(e.get("samples") or {}, known_params("deposit"), at + "samples.")
+        out += unknown_keys(e.get("scene_defaults") or {}, known_params(e["method"]), at + "scene_defaults.")
+        for key, by in set_by.items():
+            parts = key.split(".")
+            if _has(e.get("scene_defaults") or {}, parts):
+                out.append(f"{at}scene_defaults.{key} = {_short(_get(e['scene_defaults'], parts))}: "
+                           f"set by {by}, not here")
+        computed = {float(a) for a in sw.get("alpha_c") or []}
+        for j, a in enumerate(e.get("alpha_c") or []):
+            if not any(abs(float(a) - c) <= 1e-12 for c in computed):
+                out.append(f"{at}alpha_c[{j}] = {a:g}: not one of sweep.alpha_c "
+                           f"({', '.join(f'{c:g}' for c in sorted(computed))}): the entry would set no run")
     # keys the sweep sets itself: a config's value would be overwritten
     for name in ("common", "cannon", "slow_drag"):
         d = sd.get(name)
@@ -485,6 +502,19 @@ def sweep_problems(config: dict, samples: dict, runs: dict) -> list[str]:
     for msg, ids in unplaced.items():
         more = f" (and {len(ids) - 1} more)" if len(ids) > 1 else ""
         out.append(f"{ids[0]}{more}: {msg}")
+    # a run's own reduction (a sweep.by_alpha_c entry's): the reductions' checks
+    from postproc.run import check_postproc      # here: postproc needs decks at import
+    seen = set()
+    for rid, r in runs.items():
+        red = r.get("reduction")
+        key = json.dumps(red, sort_keys=True, default=str)
+        if red is None or key in seen:
+            continue
+        seen.add(key)
+        try:
+            check_postproc(red)
+        except ValueError as e:
+            out.append(f"run {rid} (sweep.by_alpha_c ... reduction): {e}")
     return _unique(out)
 
 

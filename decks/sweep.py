@@ -66,13 +66,26 @@ def deposit_overrides(config: dict, method: str, seed: int) -> dict:
     return ov
 
 
+def by_alpha_entries(sw: dict, method: str, alpha: float) -> list[dict]:
+    """The ``sweep.by_alpha_c`` entries that apply to (method, alpha_c), in order:
+    settings some alpha_c need and others do not (a cohesive slow drag's longer
+    rise needs a longer bed and a later window)."""
+    return [e for e in sw.get("by_alpha_c") or []
+            if e.get("method") == method
+            and any(math.isclose(float(a), float(alpha), rel_tol=0, abs_tol=1e-12) for a in e["alpha_c"])]
+
+
 def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
     """(samples, runs) of the sweep.
 
     ``samples[sid] = {"overrides": ...}`` (deposit scene);
     ``runs[rid] = {"scene", "sample", "Fr", "alpha_c", "obstacle", "seed",
-    "speed_m_s", "overrides"}``.  ``thickness_of(scene, overrides)`` gives the
-    thickness h (m) that sets the speed (the deck defaults otherwise).
+    "speed_m_s", "overrides"}`` and, for a run that a ``sweep.by_alpha_c``
+    entry gives a ``reduction``, ``"reduction"`` (the config's
+    ``reduction.postproc`` with it merged over).  ``thickness_of(scene,
+    overrides)`` gives the thickness h (m) that sets the speed (the deck
+    defaults otherwise).  A ``by_alpha_c`` entry's ``samples`` and
+    ``scene_defaults`` are merged over the config's for its method and alpha_c.
     """
     sw = config["sweep"]
     g = float(config.get("gravity", 9.81))
@@ -84,11 +97,16 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
     for obstacle in sw["obstacles"]:
         for alpha in sw["alpha_c"]:
             for method, fr in sweep_points(sw, fr_min):
+                entries = by_alpha_entries(sw, method, alpha)
                 for seed in sw.get("seeds", [1]):
                     dep = deposit_overrides(config, method, seed)
+                    for e in entries:
+                        dep = deep_merge(dep, e.get("samples") or {})
                     sid = f"{method}_s{seed}_{short_hash(dep)}"
                     samples[sid] = {"method": method, "seed": seed, "overrides": dep}
                     ov = scene_overrides(config, method)
+                    for e in entries:
+                        ov = deep_merge(ov, e.get("scene_defaults") or {})
                     ov = deep_merge(ov, {"obstacle": {k: v for k, v in obstacle.items() if k != "name"}})
                     h = thickness_of(method, ov) if thickness_of else (
                         ov.get("cannon", {}).get("h_i", 0.04) if method == "cannon"
@@ -107,4 +125,9 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
                     runs[rid] = {"scene": method, "sample": sid, "Fr": float(fr), "alpha_c": float(alpha),
                                  "obstacle": obstacle["name"], "seed": int(seed), "speed_m_s": speed,
                                  "thickness_m": h, "overrides": ov}
+                    if any(e.get("reduction") for e in entries):
+                        red = (config.get("reduction", {}) or {}).get("postproc", {}) or {}
+                        for e in entries:
+                            red = deep_merge(red, e.get("reduction") or {})
+                        runs[rid]["reduction"] = red
     return samples, runs

@@ -34,7 +34,8 @@ def _aregister(cfg, prefix):
         SAMPLES[prefix + sid] = s
     ids = []
     for rid, r in runs.items():
-        RUNS[prefix + rid] = dict(r, sample=prefix + r["sample"], reduction=AREDUCTION)
+        # the atlas' reduction, or a sweep.by_alpha_c entry's merged over it
+        RUNS[prefix + rid] = dict(r, sample=prefix + r["sample"], reduction=r.get("reduction", AREDUCTION))
         ids.append(prefix + rid)
     return sorted(ids), runs
 
@@ -52,7 +53,7 @@ param_check.check_sweep(ACONF, *sweep.expand(ACONF), ACONFIG_FILE)
 param_check.check_sweep(_aref_cfg, *sweep.expand(_aref_cfg), f"{ACONFIG_FILE} with atlas.reference_size.overrides")
 ATRIM_PAIRS = [["atlas_" + rid, "atlasref_" + rid] for rid in sorted(_AREF_RUNS)]
 
-AKEYS = {rid: _arec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], AREDUCTION)
+AKEYS = {rid: _arec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"])
          for rid in ATLAS_IDS + AREF_IDS}
 _aforce = str(config.get("atlas_force", False)).lower() in ("1", "true", "yes")
 ATODO = sorted(r for r, k in AKEYS.items() if _aforce or _arec.committed_key(f"{AREC}/{r}.json") != k)

@@ -132,6 +132,29 @@ properties:
         minimum: 1
         default: 10.0
         description: the cohesive runs' stiffness divisor (parameters.yaml cohesive_runs; the scenes' materials.E_n_divided_by)
+      by_alpha_c:
+        type: array
+        default: []
+        description: >-
+          settings for the runs of one method at some alpha_c only, merged over
+          samples.<method>, scene_defaults.<method> and reduction.postproc in
+          order (e.g. a cohesive slow drag's longer bed and later plateau
+          window); keys checked as those sections'. Default none.
+        items:
+          type: object
+          additionalProperties: false
+          required: [alpha_c, method]
+          properties:
+            alpha_c:
+              type: array
+              minItems: 1
+              items: {type: number, minimum: 0}
+              description: the alpha_c it applies to (each one of sweep.alpha_c); required
+            method: {type: string, enum: [cannon, slow_drag], description: the method it applies to; required}
+            samples: {type: object, default: {}, description: "the deposit's parameters, merged over samples.<method>; default none"}
+            scene_defaults: {type: object, default: {}, description: "the scene's parameters, merged over scene_defaults.<method>; default none"}
+            reduction: {type: object, default: {}, description: "the reduction's postproc keys, merged over reduction.postproc; default none"}
+            note: {type: string, description: why these runs need it (kept for the reader); default none}
     required: [alpha_c, obstacles]
     anyOf: [{required: [Fr]}, {required: [Fr_by_method]}]
   samples:
