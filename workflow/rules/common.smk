@@ -3,7 +3,7 @@
 import json
 import sys
 
-from decks import param_check, sweep
+from decks import cluster, param_check, sweep
 from postproc.run import check_postproc
 
 # the schema (workflow/schemas/config.schema.yaml) has filled in the defaults
@@ -17,6 +17,25 @@ param_check.check_config(config, CONFIG_NAME)
 SAMPLES, RUNS = sweep.expand(config)
 param_check.check_sweep(config, SAMPLES, RUNS, CONFIG_NAME)
 PY = sys.executable
+# What a LIGGGHTS job (rules sample, scene_run) asks a scheduler for
+# (docs/decisions/0027-cluster-resources.md): `tasks` = RANKS MPI ranks of
+# `cpus_per_task` 1 (each rank is one single-threaded process), a wall time
+# (`runtime`, minutes, doubled on a retry) and `mem_mb` from the run's size
+# (decks/cluster.py). `threads` stays RANKS: the cores a run occupies, which is
+# what a local `--cores N` schedules by. One rank runs without a launcher
+# (decks.run.command), so it is no MPI job (the SLURM plugin refuses mpi with 1 task).
+MPI_RESOURCE = MPI_LAUNCHER if RANKS > 1 else None
+
+
+def sample_size(sample):
+    return cluster.run_size("deposit", SAMPLES[sample]["overrides"])
+
+
+def scene_size(run):
+    r = RUNS[run]
+    return cluster.run_size(r["scene"], r["overrides"], SAMPLES[r["sample"]]["overrides"])
+
+
 # the reduction's choices are checked before any run starts (the schema checks only types)
 check_postproc(config["reduction"]["postproc"])
 

@@ -1,4 +1,5 @@
 # A Markdown report with the Cd(Fr) curves, the fits and the force histories.
+localrules: report
 rule report:
     input:
         table=f"{RESULTS}/cd_table.csv",

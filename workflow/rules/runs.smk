@@ -15,8 +15,11 @@ rule scene_run:
         outdir=lambda w: f"{RESULTS}/runs/{w.run}",
     threads: RANKS
     resources:
-        mpi="mpirun",
+        mpi=MPI_RESOURCE,
         tasks=RANKS,
+        cpus_per_task=1,
+        runtime=lambda w, attempt: cluster.runtime_min(scene_size(w.run), RANKS, attempt),
+        mem_mb=lambda w: cluster.mem_mb(scene_size(w.run), RANKS),
     log:
         f"{RESULTS}/logs/run_{{run}}.log",
     shell:

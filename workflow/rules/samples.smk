@@ -9,8 +9,11 @@ rule sample:
         outdir=lambda w: f"{RESULTS}/samples/{w.sample}",
     threads: RANKS
     resources:
-        mpi="mpirun",
+        mpi=MPI_RESOURCE,
         tasks=RANKS,
+        cpus_per_task=1,
+        runtime=lambda w, attempt: cluster.runtime_min(sample_size(w.sample), RANKS, attempt),
+        mem_mb=lambda w: cluster.mem_mb(sample_size(w.sample), RANKS),
     log:
         f"{RESULTS}/logs/sample_{{sample}}.log",
     shell:

@@ -1,4 +1,7 @@
 # Per-run summaries -> Cd table -> power-law fits -> Cd(Fr) plots.
+# Seconds of work on small files: on a cluster they run where Snakemake does,
+# not as jobs that wait in the queue (the report too, report.smk).
+localrules: cd_table, cd_fits
 rule cd_table:
     input:
         expand(f"{RESULTS}/runs/{{run}}/summary.json", run=sorted(RUNS)),

@@ -1,7 +1,14 @@
 # SLURM profile (snakemake-executor-plugin-slurm):
 #   snakemake --profile workflow/profiles/slurm --configfile config/full.yaml
-# Each LIGGGHTS run is one SLURM job of `tasks` MPI ranks; set the account and
-# partition of your cluster here or with --default-resources.
+# Set the account and partition of your cluster here (or --default-resources).
+# What each job asks for (docs/pipeline.md#clusters, docs/decisions/0027):
+# - a LIGGGHTS run (rules sample, scene_run) is one job of `ranks` MPI ranks
+#   (below; the only place the number is set), one SLURM task of one CPU each
+#   (the rules' tasks and cpus_per_task), started with srun, its wall time
+#   (`runtime`, minutes) and memory (`mem_mb`) estimated by the rules from the
+#   run's grains x steps (decks/cluster.py), doubled wall time on the retry;
+# - a run's reduction (summarize_run) is one task of one CPU with the defaults
+#   below; the tables, fits and report run where Snakemake runs (localrules).
 executor: slurm
 jobs: 100
 latency-wait: 60
@@ -10,16 +17,16 @@ rerun-incomplete: true
 default-resources:
   slurm_account: "your_account"
   slurm_partition: "your_partition"
-  runtime: 60            # minutes
-  mem_mb_per_cpu: 1500
-  tasks: 1
+  runtime: 30            # minutes: a reduction (the atlas' longest: about 4 min on 2 cores)
+  mem_mb: 2000           # one snapshot of the dumps at a time, the force series, pandas
 set-resources:
+  # all ranks of a run on one node: the job's CPU set then holds every rank, so
+  # Snakemake inside the job does not cap `threads` (= ranks, passed as --np)
+  # at the first node's share, and the ranks talk through shared memory
   sample:
-    tasks: 8
-    runtime: 240
+    nodes: 1
   scene_run:
-    tasks: 8
-    runtime: 600
+    nodes: 1
 config:
   ranks: 8
   mpi_launcher: "srun"

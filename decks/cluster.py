@@ -1,0 +1,110 @@
+"""What a LIGGGHTS run asks a batch scheduler for: its size (grains x steps)
+from its parameters alone, and the wall time and memory that size needs
+(docs/decisions/0027-cluster-resources.md).
+
+The estimates are made when Snakemake builds its jobs, before any deposit
+exists, so they use only the scene parameters (defaults + the run's
+overrides), never a sample file:
+
+- deposit: the grains the mould is filled with (Phi L W h / V_grain) for
+  ``rest.max_time`` (the deck stops with an error if not at rest by then: an
+  upper bound);
+- cannon: the grains fed (Phi_i x feed_length x flume width x h_i / V_grain,
+  the most there are at once; they are deleted as they pass) for
+  ``cannon.duration`` (feed_length / V_i + tail when not given);
+- slow drag: the deposit's bed for travel / speed.
+
+Wall time = particle-steps / (rate per rank x ranks) x safety + overhead;
+memory = (Python + ranks x LIGGGHTS base + grains x bytes per grain) x safety.
+The figures are measured on this project's runs (the decision record).
+"""
+from __future__ import annotations
+
+import math
+
+from decks.scenes import default_params, merge, scene_time_step
+
+#: particle-steps per second per MPI rank: the slowest tenth of the atlas'
+#: 204 runs on 2 ranks of a shared 2-core machine (decision record 0027)
+PARTICLE_STEPS_PER_S_PER_RANK = 2.5e6
+#: covers a parallel efficiency down to 0.5 on more ranks, a slower node and
+#: the estimate's own error (measured/estimated up to 0.9 over the atlas' runs)
+SAFETY_FACTOR = 2.0
+#: start-up of Python and LIGGGHTS, the deck render, the run's checks after it
+OVERHEAD_MIN = 5.0
+#: no request below this: a scheduler's time granularity
+RUNTIME_MIN_FLOOR = 10
+#: the run's Python driver (numpy, pandas, the sample)
+PYTHON_MB = 300.0
+#: LIGGGHTS' resident memory per rank with no grain, and per grain (fitted to
+#: the benchmark's 20 000 - 140 000 grains on 1 and 2 ranks: docs/benchmarks.md)
+LIGGGHTS_RANK_MB = 40.0
+LIGGGHTS_KB_PER_GRAIN = 0.8
+MEM_MB_FLOOR = 1000
+
+
+def _grain_volume_m3(p: dict) -> float:
+    """Mean sphere volume for radii uniform in r (1 +- s): 4/3 pi r^3 (1 + s^2)."""
+    r, s = float(p["grain"]["mean_radius"]), float(p["grain"]["radius_spread"])
+    return 4.0 / 3.0 * math.pi * r ** 3 * (1.0 + s * s)
+
+
+def _deposit_grains(deposit_overrides: dict | None) -> tuple[dict, float]:
+    d = merge(default_params("deposit"), deposit_overrides or {})
+    s = d["sample"]
+    phi = float(d["fill"]["solid_fraction_expected"])
+    return d, phi * float(s["length"]) * float(s["width"]) * float(s["thickness"]) / _grain_volume_m3(d)
+
+
+def run_size(scene: str, overrides: dict | None, deposit_overrides: dict | None = None) -> dict:
+    """{grains, steps, particle_steps, dt_s} of a run: ``scene`` (deposit,
+    cannon, slow_drag), its overrides of the scene defaults, and (cannon, slow
+    drag) the overrides of the deposit its sample comes from."""
+    if scene == "deposit":
+        p, grains = _deposit_grains(overrides)
+        t_s = float(p["rest"]["max_time"])
+    elif scene == "cannon":
+        p = merge(default_params("cannon"), overrides or {})
+        c = p["cannon"]
+        grains = (float(c["Phi_i"]) * float(c["feed_length"]) * float(p["flume"]["width"])
+                  * float(c["h_i"]) / _grain_volume_m3(p))
+        t_s = c.get("duration")
+        if t_s is None:
+            t_s = float(c["feed_length"]) / float(c["V_i"]) + float(c["tail"])
+    elif scene == "slow_drag":
+        p = merge(default_params("slow_drag"), overrides or {})
+        _, grains = _deposit_grains(deposit_overrides)
+        dr = p["drag"]
+        depth = float(p["obstacle"].get("depth") or 0.0)
+        travel = float(p["mould"]["length"]) - float(dr["start_gap"]) - float(dr["end_gap"]) - depth
+        t_s = max(travel, 0.0) / float(dr["speed"])
+    else:
+        raise ValueError(f"scene = {scene!r}: no size model (deposit, cannon, slow_drag)")
+    dt_s = scene_time_step(p)["time_step"]
+    steps = max(1, int(math.ceil(float(t_s) / dt_s)))
+    grains = max(1, int(math.ceil(grains)))
+    return {"grains": grains, "steps": steps, "particle_steps": grains * steps, "dt_s": dt_s}
+
+
+def _positive_int(value, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ValueError(f"{name} = {value!r}: must be an integer >= 1")
+    return value
+
+
+def runtime_min(size: dict, ranks: int, attempt: int = 1) -> int:
+    """Wall time to ask for, in minutes (SLURM's -t): the estimate x the
+    safety factor, doubled on each retry (a run killed at its limit)."""
+    ranks = _positive_int(ranks, "ranks")
+    attempt = _positive_int(attempt, "attempt")
+    loop_s = size["particle_steps"] / (PARTICLE_STEPS_PER_S_PER_RANK * ranks)
+    minutes = (loop_s * SAFETY_FACTOR / 60.0 + OVERHEAD_MIN) * 2 ** (attempt - 1)
+    return max(RUNTIME_MIN_FLOOR, int(math.ceil(minutes)))
+
+
+def mem_mb(size: dict, ranks: int) -> int:
+    """Memory to ask for, MB, the whole job (SLURM's --mem; one node), in 100 MB steps."""
+    ranks = _positive_int(ranks, "ranks")
+    mb = PYTHON_MB + ranks * LIGGGHTS_RANK_MB + size["grains"] * LIGGGHTS_KB_PER_GRAIN / 1000.0
+    mb *= SAFETY_FACTOR
+    return max(MEM_MB_FLOOR, int(math.ceil(mb / 100.0)) * 100)
