@@ -29,7 +29,8 @@ test runs.
 After a deliberate change of a deck or of the physics, regenerate the fixture
 on purpose and commit it with the reason::
 
-    .venv/bin/python tests/test_decks_unchanged.py --write
+    .venv/bin/python tests/test_decks_unchanged.py --write          # every config
+    .venv/bin/python tests/test_decks_unchanged.py --write atlas    # one config's part
 
 (``--diff DIR`` renders into DIR and keeps the files, to diff two checkouts.)
 """
