@@ -20,6 +20,17 @@ sweep:
     - {name: r44, screen: r44}
   seeds: [1, 2, 3]
   cohesive_parameters: true
+  by_alpha_c:
+    # a cohesive bed's slow rise is longer: at alpha_c 1 (Fr 0.6) the force
+    # rises over the first 20 cm of travel, then stays within 3 % of its
+    # plateau up to 74 cm (a 90 cm mould, results/diag); the dry one after 6 cm.
+    # So the study's own 45 cm mould, the window from 20 cm of travel.
+    - alpha_c: [0.5, 1.0]
+      method: slow_drag
+      note: the cohesive slow drag reaches its plateau after 20 cm of travel
+      samples: {sample: {length: 0.45}}
+      scene_defaults: {mould: {length: 0.45}}
+      reduction: {slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.09}}
 
 # deposit samples, per method (over decks/defaults.yaml deposit)
 samples:
@@ -58,14 +69,8 @@ atlas:
     - {name: cannon_2, method: cannon, Fr_lo: 4.8, Fr_hi: 7.2}
     - {name: cannon_3, method: cannon, Fr_lo: 7.6, Fr_hi: 11.2}
   tolerance_rel: 0.05              # a trim must keep the mean Cd within 5 % of the reference size
-  # computed, not published (data/atlas/withheld.csv): the cohesive slow drag's
-  # force still rises through the 30 cm mould's window (its dead zone takes about
-  # 17 cm of travel to build at alpha_c 1, against 6 cm dry), so the trimmed
-  # setting misses the reference size by more than the tolerance at alpha_c 1
-  # (data/atlas/trims.csv); alpha_c 0.5 rises at 2 %/cm in the window, between
-  # the dry 1.2 %/cm (within 2 %) and alpha_c 1's 3 %/cm; alpha_c 0.2 as dry.
-  withhold:
-    - {method: slow_drag, alpha_c: [0.5, 1.0], reason: "trim check failed at alpha_c 1: the 30 cm mould gives Cd -7.8 % (+-1.9 %) against the 45 cm one at Fr 0.6 (-2.8 % at Fr 1.6); the force at alpha_c 0.5 rises through the window at 2 %/cm, dry and alpha_c 0.2 at 1.2 %/cm"}
+  # computed, not published (data/atlas/withheld.csv): none
+  withhold: []
   reference_size:
     # the reference value of every trimmed key (merged over this file's samples / scene_defaults)
     overrides:

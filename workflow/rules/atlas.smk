@@ -45,6 +45,11 @@ _aref = ACONF["atlas"]["reference_size"]
 _aref_cfg = sweep.deep_merge(ACONF, _aref.get("overrides", {}))
 _aref_cfg["sweep"] = dict(ACONF["sweep"], **_aref["check"])
 _aref_cfg["sweep"].pop("Fr", None)
+# the atlas' by_alpha_c entries, for the alpha_c that the check runs
+_aref_cfg["sweep"]["by_alpha_c"] = [
+    dict(e, alpha_c=[a for a in e["alpha_c"] if a in _aref_cfg["sweep"]["alpha_c"]])
+    for e in ACONF["sweep"].get("by_alpha_c", [])
+    if any(a in _aref_cfg["sweep"]["alpha_c"] for a in e["alpha_c"])]
 AREF_IDS, _AREF_RUNS = _aregister(_aref_cfg, "atlasref_")
 _missing = sorted(set(_AREF_RUNS) - set(_ARUNS))
 if _missing:
