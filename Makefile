@@ -52,10 +52,12 @@ atlas: setup
 	  --config ranks=$(NP) $(if $(FORCE),atlas_force=true --forcerun sample scene_run)
 	@echo; echo "atlas: $$(pwd)/data/cd_atlas.csv (fits, plots: data/; records: data/atlas/runs/)"
 
-# each run's state and how far it is (a running sweep's results folder: RESULTS=...)
+# each run's state, and for a running one its simulated time against its end
+# and the wall time left (a running sweep's results folder: RESULTS=...; the
+# sweep's total: CONFIG=its config, else the folders made so far)
 RESULTS ?= results
 progress:
-	@$(PY) workflow/scripts/progress.py $(RESULTS)
+	@$(PY) workflow/scripts/progress.py $(RESULTS) $(if $(filter command line environment,$(origin CONFIG)),--config $(CONFIG))
 
 # contact-law verification table (binary collisions, 1 vs NP ranks)
 verify: setup

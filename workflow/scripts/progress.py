@@ -1,62 +1,75 @@
 #!/usr/bin/env python3
-"""Progress of a sweep: which runs are done, and how far the running ones are
-(simulated time and step from their live LIGGGHTS log against the steps the
-deck will run).  Snakemake prints its own job count; this looks inside.
+"""Progress of a sweep: which runs are done, and for each running one its
+simulated time against its end time and the wall time left, from LIGGGHTS'
+own timing (the ``cpu`` thermo column; postproc/progress.py); then the
+sweep's finished / total.  Snakemake prints its own job count; this looks
+inside the running jobs.
 
-    python workflow/scripts/progress.py [RESULTS]      (make progress)
+    python workflow/scripts/progress.py [RESULTS] [--config FILE]     (make progress [CONFIG=FILE])
+
+Without ``--config`` the total is the run and sample folders made so far;
+with it, every sample and run of that sweep config (merged over
+config/config.yaml, as Snakemake merges a --configfile), those not started
+counted as pending.
 """
 from __future__ import annotations
 
 import argparse
-import re
 from pathlib import Path
 
 import yaml
 
-_row = re.compile(r"^\s*(\d+)\s+(\d+)\s", re.M)
+from decks import sweep
+from postproc.progress import duration, run_state
+
+ROOT = Path(__file__).resolve().parents[2]
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
 
-def run_state(run_dir: Path) -> dict:
-    """state (done / running / failed / pending), step, steps, simulated time (s)."""
-    out = {"run": run_dir.name, "state": "pending", "step": 0, "steps": None, "t_s": 0.0, "grains": None}
-    params = run_dir / "params.yaml"
-    if params.exists():
-        p = yaml.safe_load(params.read_text()) or {}
-        out["steps"] = (p.get("derived") or {}).get("n_steps")
-        dt = float(p.get("time_step") or 0.0)
-    else:
-        dt = 0.0
-    log = run_dir / "log.liggghts"
-    if log.exists():
-        text = log.read_text(errors="replace")
-        rows = _row.findall(text)
-        if rows:
-            out["step"], out["grains"] = int(rows[-1][0]), int(rows[-1][1])
-            out["t_s"] = out["step"] * dt
-        out["state"] = "running"
-        if "ERROR" in text:
-            out["state"] = "failed"
-    if (run_dir / "provenance.json").exists() or (run_dir / "result.json").exists():   # sweep / validation run
-        out["state"] = "done"
-    return out
+def sweep_folders(config_file: Path) -> list[str]:
+    """'samples/<id>' and 'runs/<id>' of every sample and run of a sweep config."""
+    from snakemake.utils import validate
+    if not config_file.exists():
+        raise SystemExit(f"--config {config_file}: no such file")
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    if config_file.resolve() != (ROOT / "config" / "config.yaml").resolve():
+        cfg = sweep.deep_merge(cfg, yaml.safe_load(config_file.read_text()) or {})
+    validate(cfg, str(SCHEMA))            # fills in the defaults the expansion reads
+    samples, runs = sweep.expand(cfg)
+    return [f"samples/{s}" for s in sorted(samples)] + [f"runs/{r}" for r in sorted(runs)]
+
+
+def line(folder: str, s: dict) -> str:
+    if s["state"] == "running":
+        end = f"{s['t_end_s']:.4f} s" if s["t_end_s"] is not None else "?"
+        frac = f" ({100.0 * s['step'] / s['steps']:5.1f} %)" if s["steps"] else ""
+        bound = " at most" if s["end"].startswith("at most") else ""
+        speed = f"{s['steps_per_s']:.0f} steps/s" if s["steps_per_s"] else "no timing yet"
+        return (f"running  {folder}: t = {s['t_s']:.4f} / {end}{frac}, step {s['step']}, "
+                f"{s['grains'] or '-'} grains, {speed}, left{bound} {duration(s['eta_s'])}")
+    return f"{s['state']:8s} {folder}"
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", nargs="?", default="results", type=Path)
+    ap.add_argument("--config", type=Path, help="the sweep config, for the sweep's total")
     a = ap.parse_args(argv)
-    runs = sorted((a.results / "runs").glob("*/")) + sorted((a.results / "samples").glob("*/"))
-    if not runs:
+    found = [f"{d.parent.name}/{d.name}" for sub in ("samples", "runs")
+             for d in sorted((a.results / sub).glob("*/"))]
+    folders = sweep_folders(a.config) if a.config else found
+    if not folders:
         print(f"{a.results}: no runs yet")
         return 0
-    counts = {}
-    for r in runs:
-        s = run_state(r)
+    counts: dict[str, int] = {}
+    for folder in folders:
+        s = run_state(a.results / folder)
         counts[s["state"]] = counts.get(s["state"], 0) + 1
-        frac = f"{100.0 * s['step'] / s['steps']:5.1f} %" if s["steps"] else "    -  "
-        print(f"{s['state']:8s} {frac} t = {s['t_s']:7.4f} s  step {s['step']:>8d}  "
-              f"grains {s['grains'] or '-':>7}  {r.parent.name}/{s['run']}")
-    print(", ".join(f"{n} {k}" for k, n in sorted(counts.items())))
+        if s["state"] != "pending":
+            print(line(folder, s))
+    rest = ", ".join(f"{counts.get(k, 0)} {k}" for k in ("running", "failed", "pending"))
+    what = f"of {a.config}" if a.config else f"folders under {a.results}"
+    print(f"sweep: {counts.get('done', 0)} / {len(folders)} finished ({what}; {rest})")
     return 0
 
 
