@@ -24,11 +24,14 @@ import math
 
 from decks.scenes import default_params, merge, scene_time_step
 
-#: particle-steps per second per MPI rank: the slowest tenth of the atlas'
-#: 204 runs on 2 ranks of a shared 2-core machine (decision record 0027)
+#: particle-steps per second per MPI rank, below the median of the atlas' runs
+#: on 2 ranks of a shared 2-core machine (3.0 M cannon, 3.25 M slow drag):
+#: their loop time / this estimate is 0.57 (cannon) and 0.76 (slow drag) at
+#: the median, 0.91 and 1.01 at the 90th percentile (decision record 0027)
 PARTICLE_STEPS_PER_S_PER_RANK = 2.5e6
-#: covers a parallel efficiency down to 0.5 on more ranks, a slower node and
-#: the estimate's own error (measured/estimated up to 0.9 over the atlas' runs)
+#: covers a parallel efficiency down to 0.5 on more ranks and a slower node;
+#: 7 of those 193 runs (sharing their cores with other jobs) took longer than
+#: twice the estimate: the retry asks for twice as much again
 SAFETY_FACTOR = 2.0
 #: start-up of Python and LIGGGHTS, the deck render, the run's checks after it
 OVERHEAD_MIN = 5.0
