@@ -327,7 +327,7 @@ def test_alpha_interpolation(noisy_fits, sym_fits):
 
 
 def test_alpha_nodes_and_two_value_fallback(sym_fits):
-    from postproc.atlas import _alpha_nodes
+    from postproc.atlas.predict import _alpha_nodes
     al = np.array([0.0, 0.2, 0.5, 1.0])
     assert list(_alpha_nodes(al, 0.1)) == [0.0, 0.2, 0.5]
     assert list(_alpha_nodes(al, 0.35)) == [0.0, 0.2, 0.5]      # 0 nearer than 1

@@ -1,0 +1,36 @@
+"""The Cd(Fr, alpha_c) atlas: per-run table -> seed means, power-law fits, predictions.
+
+Definitions (as in :mod:`postproc.dimensionless`)
+-------------------------------------------------
+* ``Fr = U / sqrt(g h)`` of the *imposed* flow (the sweep's value, column ``Fr``;
+  the one measured at D_c is kept as ``Fr_measured``), g = 9.81 m/s^2.
+* ``Cd = F / (0.5 rho Phi U^2 S_o)``, F the plateau force (N), S_o the reference
+  area whose rule (``area_rule``, e.g. ``"S_o = l_o * min(h_o, h_e)"``) is kept
+  with every row: a Cd is only meaningful with its S_o.
+
+Modules
+-------
+``table``    the per-run table, the seed means (:func:`aggregate`), the fits
+             (:func:`fit_atlas`), their columns and the published references
+``predict``  Cd at (Fr, alpha_c) with its prediction interval, the
+             interpolation rules (Fr gaps, alpha_c), and the force
+``check``    the alpha_c interpolation's left-one-out check and its error
+             added to the fits
+``plot``     the atlas figure
+
+Every name is importable from ``postproc.atlas`` itself.
+"""
+
+from .table import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES,
+                    REQUIRED_RUN_COLUMNS, RUN_COLUMNS, STUDY_ATLAS_RANGES, OutOfDomain,
+                    aggregate, fit_atlas, runs_frame)
+from .predict import force, lagrange_weights, parse_area_rule, predict
+from .check import interpolation_check, with_alpha_interpolation_error
+from .plot import plot_atlas
+
+__all__ = [
+    "OutOfDomain", "RUN_COLUMNS", "REQUIRED_RUN_COLUMNS", "ATLAS_COLUMNS", "FIT_COLUMNS",
+    "STUDY_ATLAS_RANGES", "PUBLISHED_REFERENCES", "runs_frame", "aggregate", "fit_atlas",
+    "predict", "lagrange_weights", "force", "parse_area_rule", "interpolation_check",
+    "with_alpha_interpolation_error", "plot_atlas",
+]
