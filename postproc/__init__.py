@@ -2,12 +2,16 @@
 
 Modules
 -------
-dumpio        streaming readers: dump custom / dump local (text or gzip), force series
+dumpio        streaming readers: dump custom / dump local (text or gzip)
+forceio       the obstacle's force history (force.csv, fix ave/time text)
+gran_local    names of the pair/gran/local and wall/gran/local dump columns
 forces        moving average, sigma_mg, steady plateau, F_palier with block-average error
 granular      measurement volumes, thickness, velocity and Phi(y) profiles,
-              coordination, basal velocity and D_c, dead zone
+              coordination, dead zone
+influence     basal velocity against the distance to the obstacle, influence length D_c
 dimensionless Fr, reference area S_o (choice recorded), Cd
 fits          power-law fits Cd = a Fr^-b by Fr range (R^2, t-based CIs)
+atlas         the Cd(Fr, alpha_c) atlas: seed means, fits, predictions (a package)
 contacts      contact persistence, contacts per normal state
 run           reduce_run(run_dir, params) -> dict
 plots         force history, profiles, Cd(Fr) figures
