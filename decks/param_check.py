@@ -16,7 +16,7 @@ named by its dotted key in the config, with its value, e.g.::
     scene_defaults.cannon.materials.pairs.grain-grain.e_n = 1.5, allowed <= 1
 
 The Snakefile calls :func:`check_keys` (the schema's own keys, with the
-nearest known ones) before Snakemake's schema validation, and
+nearest known ones; :mod:`decks.schema_keys`) before Snakemake's schema validation, and
 workflow/rules/common.smk :func:`check_config` before the sweep is expanded
 and :func:`check_sweep` after; workflow/rules/validation.smk calls
 :func:`check_validation`.  Each raises :class:`ConfigError` listing every
@@ -25,7 +25,6 @@ problem found, so that a bad config stops the dry run and no job starts.
 from __future__ import annotations
 
 import copy
-import difflib
 import json
 import re
 import tempfile
@@ -36,8 +35,12 @@ import yaml
 
 import meshes
 from . import scenes
+# the problems' wording, and the schema-key check: modules of their own,
+# importable from here as before (the Snakefile calls param_check.check_keys)
+from .config_errors import ConfigError, _hint, _raise, _short, _unique
 from .datafile import write_atoms_data
 from .params import DEFAULTS_FILE, ParameterError, default_params, merge
+from .schema_keys import check_keys
 from .scenes.common import common_deck_vars
 
 __all__ = ["ConfigError", "unknown_keys", "check_keys", "config_problems", "check_config",
@@ -49,44 +52,6 @@ PAIR_KEYS = ("e_n", "friction_deg", "alpha_c")
 METHODS = ("cannon", "slow_drag")
 #: what a given screen sets (meshes.SCREENS: shape, width, height)
 SCREEN_KEYS = ("shape", "width", "height")
-
-
-class ConfigError(ValueError):
-    """A config refused before any job starts; the message lists every problem."""
-
-    def __init__(self, where: str, problems: list[str]):
-        self.problems = list(problems)
-        n = len(self.problems)
-        head = f"{where}: {n} problem{'s' if n != 1 else ''}, nothing was run"
-        super().__init__(head + "".join(f"\n  {p}" for p in self.problems))
-
-
-def _raise(where: str, problems: list[str]) -> None:
-    if problems:
-        raise ConfigError(where, _unique(problems))
-
-
-def _unique(items) -> list:
-    return list(dict.fromkeys(items))
-
-
-def _short(v, limit: int = 60) -> str:
-    """A value as the config would show it (JSON), shortened."""
-    try:
-        text = json.dumps(v, default=str)
-    except (TypeError, ValueError):
-        text = repr(v)
-    return text if len(text) <= limit else text[:limit - 3] + "..."
-
-
-def _hint(key, known) -> str:
-    """`` (did you mean x?)``, or the known keys when none is near."""
-    known = [str(k) for k in known]
-    low = {k.lower(): k for k in known}
-    near = difflib.get_close_matches(str(key).lower(), list(low), n=3, cutoff=0.6)
-    if near:
-        return f" (did you mean {' or '.join(low[k] for k in near)}?)"
-    return f" (known: {', '.join(sorted(known))})" if known else " (this section takes no key)"
 
 
 # ---------------------------------------------------------------------------
@@ -156,61 +121,6 @@ def _get(d, parts, default=None):
             return default
         d = d[p]
     return d
-
-
-# ---------------------------------------------------------------------------
-# the schema's own keys
-# ---------------------------------------------------------------------------
-
-@lru_cache(maxsize=None)
-def _load_schema(path: str) -> dict:
-    return yaml.safe_load(Path(path).read_text())
-
-
-def _deref(schema: dict, base: Path):
-    """Follow ``$ref`` (``#/...`` in the same file, or a file next to it)."""
-    seen = 0
-    while isinstance(schema, dict) and "$ref" in schema and seen < 20:
-        ref = schema["$ref"]
-        file, _, pointer = ref.partition("#")
-        if file:
-            base = (base.parent / file) if base.suffix else (base / file)
-        root = _load_schema(str(base))
-        node = root
-        for part in [p for p in pointer.split("/") if p]:
-            node = node[part]
-        schema, seen = node, seen + 1
-    return schema, base
-
-
-def _schema_keys(data, schema: dict, base: Path, prefix: str, out: list) -> None:
-    schema, base = _deref(schema, base)
-    if not isinstance(schema, dict):
-        return
-    if isinstance(data, dict):
-        props = schema.get("properties") or {}
-        extra = schema.get("additionalProperties", True)
-        for k, v in data.items():
-            path = f"{prefix}{k}"
-            if k in props:
-                _schema_keys(v, props[k], base, path + ".", out)
-            elif extra is False:
-                out.append(f"{path} = {_short(v)}: unknown key{_hint(k, props)}")
-            elif isinstance(extra, dict):
-                _schema_keys(v, extra, base, path + ".", out)
-    elif isinstance(data, list) and isinstance(schema.get("items"), dict):
-        for i, v in enumerate(data):
-            _schema_keys(v, schema["items"], base, f"{prefix.rstrip('.')}[{i}].", out)
-
-
-def check_keys(config: dict, schema_file, where: str = "config") -> None:
-    """Refuse the keys of ``config`` that its JSON schema does not know (where
-    it has ``additionalProperties: false``), each with the nearest known ones;
-    called before Snakemake's own validation, whose message names no near key."""
-    out: list[str] = []
-    path = Path(schema_file)
-    _schema_keys(config, _load_schema(str(path)), path, "", out)
-    _raise(where, out)
 
 
 # ---------------------------------------------------------------------------
@@ -520,7 +430,7 @@ def sweep_problems(config: dict, samples: dict, runs: dict) -> list[str]:
 
 def _bed_in_mould(config: dict, run: dict, p: dict, dep: dict) -> list[str]:
     """The slow drag's bed is its deposit sample in its mould: a sample longer
-    or wider than the slow drag's mould cannot fit it (validate_slow_drag
+    or wider than the slow drag's mould cannot fit it (check_slow_drag
     refuses it when the run starts, once the deposit is made)."""
     out = []
     rmax = float(dep["grain"]["mean_radius"]) * (1 + float(dep["grain"]["radius_spread"]))
