@@ -40,7 +40,9 @@ class Materials:
                 return self.per_pair[key]
         raise ParameterError(f"materials: no pair parameters for '{a}-{b}'")
 
-    def validate(self) -> None:
+    def check(self) -> None:
+        """Refuse a missing or out-of-range contact parameter (ParameterError,
+        named by its key and unit) before LIGGGHTS reads the deck."""
         for name in self.types:
             if name not in self.per_type:
                 raise ParameterError(f"materials: no parameters for type '{name}'")
@@ -85,7 +87,7 @@ def material_lines(m: Materials, time_step_factor: float | None = None, check: b
 
     ``check=False`` skips the Python range checks (to test the plugin's own)."""
     if check:
-        m.validate()
+        m.check()
     n = len(m.types)
     lines = [
         f"fix m_E all property/global stiffnessModulus peratomtype "
@@ -171,7 +173,7 @@ def scene_materials(p: dict) -> Materials:
     for a, b in (("wall", "wall"), ("wall", "obstacle"), ("obstacle", "obstacle")):
         pairs.setdefault(f"{a}-{b}", {"e_n": 0.5, "friction_deg": 0.0})
     m = Materials(list(TYPES), per_type, pairs)
-    m.validate()
+    m.check()
     return m
 
 

@@ -30,7 +30,7 @@ def binary_deck(materials_text: str, dt_s: float = 1e-6) -> str:
 def test_bad_parameter_stops_liggghts(tmp_path, change, pattern):
     m = two_type_materials(**change)
     with pytest.raises(ParameterError):
-        m.validate()                                # the Python side says it first
+        m.check()                                   # the Python side says it first
     with pytest.raises(LiggghtsError, match=pattern):
         run_deck(binary_deck(material_lines(m, check=False)), tmp_path)
 

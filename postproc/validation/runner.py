@@ -71,7 +71,7 @@ def run_validation(spec: dict, outdir: Path, sample: Path | None = None, np: int
 
     if expect == "python_guard":
         try:
-            _check_scene(scene, params)
+            scenes.check_params(scene, params)
         except ParameterError as exc:
             res.update(status="guard_stopped", message=str(exc), stopped_by="python")
             return 0, res
@@ -141,13 +141,6 @@ def run_validation(spec: dict, outdir: Path, sample: Path | None = None, np: int
         res["message"] = err
         return 1, res
     return reduce_into(res, outdir, spec, p, run.log, postproc, instrument), res
-
-
-def _check_scene(scene: str, params: dict) -> dict:
-    """The scene's own parameter check (decks.scenes.check_params once the
-    decks package is split by concern; its table of checks before that)."""
-    check = getattr(scenes, "check_params", None)
-    return check(scene, params) if check else scenes._VALIDATE[scene](params)
 
 
 def _earlier_times(outdir: Path) -> dict:
