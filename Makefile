@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run test verify bench atlas progress clean
+.PHONY: setup apt venv plugin run report test verify bench atlas progress clean
 
 setup: apt venv plugin
 
@@ -43,7 +43,14 @@ CONFIG ?= config/config.yaml
 run: setup
 	$(PY) -m snakemake --cores $(NP) --configfile $(CONFIG) --config ranks=$(NP) --rerun-incomplete
 	@echo; echo "Cd table:  $$(pwd)/results/cd_table.csv"; echo "fits:      $$(pwd)/results/cd_fits.csv"; \
-	 echo "plots:     $$(pwd)/results/plots/"; echo "report:    $$(pwd)/results/report.md"
+	 echo "plots:     $$(pwd)/results/plots/"; echo "report:    $$(pwd)/results/report.md (HTML: make report)"
+
+# Snakemake's own HTML report of the sweep that `make run` made (same CONFIG):
+# the Cd(Fr) curves and tables, each run's force history and side view, each
+# with its caption (workflow/report/); another config's results folder: RESULTS=...
+report: setup
+	$(PY) -m snakemake --cores 1 --configfile $(CONFIG) --report $(RESULTS)/report.html
+	@echo; echo "HTML report: $$(pwd)/$(RESULTS)/report.html"
 
 # the Cd(Fr, alpha_c) atlas (config/atlas.yaml -> data/): runs whose record is
 # committed under data/atlas/runs/ are skipped; FORCE=1 reruns every run

@@ -24,7 +24,11 @@ CONFIG_NAME = "config (" + " + ".join(sorted((str(f) for f in workflow.configfil
 param_check.check_keys(config, os.path.join(workflow.basedir, CONFIG_SCHEMA), CONFIG_NAME)
 validate(config, CONFIG_SCHEMA)
 
+# the front page of Snakemake's HTML report (snakemake --report results/report.html)
+report: "workflow/report/workflow.rst"
+
 include: "workflow/rules/common.smk"
+include: "workflow/rules/report_groups.smk"
 include: "workflow/rules/samples.smk"
 include: "workflow/rules/runs.smk"
 include: "workflow/rules/tables.smk"

@@ -1,9 +1,11 @@
 """The pipeline end to end on config/tiny.yaml (three short cannon runs):
-a table with finite Cd for every run, fits, plots and the report; and the
+a table with finite Cd for every run, fits, plots, the Markdown report and
+Snakemake's HTML report with its captions; and the
 same rules through Snakemake's generic cluster executor with a local submit
 script (the path a SLURM profile takes)."""
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -63,6 +65,36 @@ def test_finished_runs_are_not_recomputed(tiny_results):
     out, cfg = tiny_results
     text = snakemake("--cores", "2", "--configfile", str(cfg), "-n")
     assert "Nothing to be done" in text
+
+
+#: a phrase of each caption (workflow/report/*.rst) that the HTML report must carry
+CAPTIONS = {
+    "workflow.rst": "The drag coefficient Cd(Fr, alpha_c) of a granular flow on an obstacle",
+    "cd_fr.rst": "Drag coefficient against Froude number, log-log axes",
+    "cd_table.rst": "The Cd table: one row per run",
+    "cd_fits.rst": "The power-law fits Cd = a Fr^-b, one row per",
+    "force_history.rst": "Force history of run",
+    "side_view.rst": "Side view of run",
+}
+
+
+def test_snakemake_html_report_has_the_captioned_figures(tiny_results):
+    """snakemake --report on the finished tiny sweep (no job runs): one HTML
+    file with the Cd(Fr) plot and tables, each run's force history and side
+    view, and their captions, a run's caption naming its run."""
+    out, cfg = tiny_results
+    for name, phrase in CAPTIONS.items():        # the test follows the captions
+        assert phrase in " ".join((ROOT / "workflow" / "report" / name).read_text().split()), name
+    html = out / "report.html"
+    snakemake("--configfile", str(cfg), "--report", str(html))
+    text = html.read_text()
+    for name, phrase in CAPTIONS.items():
+        assert phrase in text, name
+    for run in pd.read_csv(out / "cd_table.csv")["run"]:
+        assert f"force_{run}.png" in text and f"side_{run}.png" in text
+        # the caption's Jinja names the run (a literal: <tt ...>run</tt> or <code>run</code>)
+        assert re.search(rf"Force history of run <[^>]*>{run}<", text), run
+    assert "cd_fr.png" in text and "Force histories" in text and "Side views" in text
 
 
 def test_generic_cluster_executor_runs_the_same_rules(tiny_results, tmp_path):

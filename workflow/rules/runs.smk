@@ -32,8 +32,10 @@ rule summarize_run:
         provenance=f"{RESULTS}/runs/{{run}}/provenance.json",
     output:
         summary=f"{RESULTS}/runs/{{run}}/summary.json",
-        plot=f"{RESULTS}/plots/force_{{run}}.png",
-        side=f"{RESULTS}/plots/side_{{run}}.png",
+        plot=report(f"{RESULTS}/plots/force_{{run}}.png", caption="../report/force_history.rst",
+                    category="Force histories", subcategory=report_run_group, labels=report_run_labels),
+        side=report(f"{RESULTS}/plots/side_{{run}}.png", caption="../report/side_view.rst",
+                    category="Side views", subcategory=report_run_group, labels=report_run_labels),
     params:
         labels=lambda w: as_json(run_labels(w.run)),
         # a run's own reduction (the atlas'), else the sweep's

@@ -6,7 +6,7 @@ rule cd_table:
     input:
         expand(f"{RESULTS}/runs/{{run}}/summary.json", run=sorted(RUNS)),
     output:
-        f"{RESULTS}/cd_table.csv",
+        report(f"{RESULTS}/cd_table.csv", caption="../report/cd_table.rst", category="Cd(Fr)", subcategory="Tables"),
     log:
         f"{RESULTS}/logs/cd_table.log",
     shell:
@@ -17,8 +17,10 @@ rule cd_fits:
     input:
         f"{RESULTS}/cd_table.csv",
     output:
-        fits=f"{RESULTS}/cd_fits.csv",
-        plot=f"{RESULTS}/plots/cd_fr.png",
+        fits=report(f"{RESULTS}/cd_fits.csv", caption="../report/cd_fits.rst", category="Cd(Fr)",
+                    subcategory="Tables"),
+        plot=report(f"{RESULTS}/plots/cd_fr.png", caption="../report/cd_fr.rst", category="Cd(Fr)",
+                    subcategory="Curves and fits"),
     params:
         ranges=as_json(config.get("reduction", {}).get("fit_ranges", [[0.16, 1.6], [1.6, 4.4], [4.8, 7.2], [7.6, 11.2]])),
     log:
