@@ -37,6 +37,8 @@ def _small_atlas_config(tmp_path):
     cfg["sweep"]["Fr_by_method"] = {"slow_drag": [0.6, 1.6], "cannon": [2.5, 7.2]}
     cfg["sweep"]["alpha_c"] = [0.0, 1.0]
     cfg["sweep"]["seeds"] = [1, 2]
+    for e in cfg["sweep"].get("by_alpha_c", []):          # the cohesive slow drag's own bed
+        e["alpha_c"] = [a for a in e["alpha_c"] if a in cfg["sweep"]["alpha_c"]]
     cfg["atlas"]["publish"] = str(tmp_path / "pub")
     cfg["atlas"]["reference_size"]["check"]["seeds"] = [1, 2]
     path = tmp_path / "atlas.yaml"
@@ -142,7 +144,9 @@ def test_atlas_dag_runs_every_point_and_the_reference_check(tmp_path):
     n_atlas = 4 * 2 * 2              # (2 slow drag + 2 cannon) x 2 alpha_c x 2 seeds
     n_ref = 4 * 2 * 2                # every point is a check point here
     assert c["scene_run"] == c["atlas_record"] == n_atlas + n_ref
-    assert c["sample"] == 2 * 2 * 2  # 2 methods x 2 seeds, atlas and reference deposits
+    # 2 seeds of: the atlas' cannon, dry slow drag (30 cm) and cohesive slow drag (45 cm,
+    # sweep.by_alpha_c) deposits; the reference's cannon and slow drag (45 cm: one for both)
+    assert c["sample"] == 2 * 3 + 2 * 2
     assert c["atlas_build"] == c["atlas_trims"] == c["atlas_summary"] == 1
 
 
