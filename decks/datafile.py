@@ -62,16 +62,28 @@ def read_sample(path) -> dict:
     if n is None or start is None:
         raise ParameterError(f"sample = {str(path)!r}: not a LAMMPS data file with Atoms")
     rows = []
-    for line in text[start:]:
-        s = line.strip()
+    for k, line in enumerate(text[start:], start + 1):
+        s = line.split("#")[0].strip()
         if not s:
             if rows:
                 break
             continue
-        rows.append(s.split()[:7])
+        tok = s.split()
+        if len(tok) < 7:
+            # a line cut short: the file was cut mid-write (a full disk, a killed copy)
+            raise ParameterError(f"sample = {str(path)!r}, line {k}: {len(tok)} fields, an atom has 7 "
+                                 f"(id type diameter density x y z): the file is cut short or damaged")
+        rows.append(tok[:7])
         if len(rows) == n:
             break
-    a = np.array(rows, dtype=float).reshape(-1, 7)
+    if len(rows) != n:
+        # never half a sample: a run on it would be a run on another bed
+        raise ParameterError(f"sample = {str(path)!r}: {len(rows)} atoms in its Atoms section, its header "
+                             f"says {n}: the file is cut short or damaged")
+    try:
+        a = np.array(rows, dtype=float).reshape(-1, 7)
+    except ValueError as exc:
+        raise ParameterError(f"sample = {str(path)!r}: a non-numeric atom value ({exc})") from None
     order = np.argsort(a[:, 0])
     a = a[order]
     return {"id": a[:, 0].astype(int), "type": a[:, 1].astype(int), "radius": a[:, 2] / 2,

@@ -36,6 +36,13 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
         old_hash = (yaml.safe_load((outdir / "params.yaml").read_text()) or {}).get("deck_sha256")
     restarts = sorted((outdir / "restart").glob("flow.*.restart"), key=lambda f: f.stat().st_mtime,
                       reverse=True) if (outdir / "restart").is_dir() else []
+    # LIGGGHTS 3.8 reading a restart file cut short (a kill while it was written)
+    # spins for ever instead of failing: such a file is dropped, never read
+    whole, torn = split_restarts([(f, f.stat().st_mtime_ns) for f in restarts],
+                                 last_output_mtime_ns(outdir))
+    for f in torn:
+        f.unlink()
+    restarts = whole
     deck = render_scene(scene, params, outdir)
     new_hash = deck_hash(deck.read_text())
     res = None
@@ -67,6 +74,28 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     if after is not None:
         after(check_params(scene, params, outdir), outdir)
     return res
+
+
+def last_output_mtime_ns(outdir: Path) -> int | None:
+    """When the run last wrote its force series or log (rank 0 flushes both
+    after each output step); None if neither is there."""
+    times = [f.stat().st_mtime_ns for f in (outdir / "force.csv", outdir / "log.liggghts") if f.exists()]
+    return max(times) if times else None
+
+
+def split_restarts(restarts: list, last_output_ns: int | None) -> tuple[list, list]:
+    """``(file, mtime_ns)`` pairs, newest first -> (whole, torn) files.
+
+    The restart of step S is written (by rank 0, whole) before the force row
+    or thermo line of any later step, so a restart file modified after the
+    run's last output is one the run was killed while writing. One written
+    just before the kill, with no output after it, is taken for torn too: the
+    run then continues from the other file, or starts afresh -- slower, never
+    wrong."""
+    if last_output_ns is None:
+        return [], [f for f, _ in restarts]
+    whole = [f for f, t in restarts if t < last_output_ns]
+    return whole, [f for f, t in restarts if t >= last_output_ns]
 
 
 def dedupe_force_rows(path: Path) -> None:

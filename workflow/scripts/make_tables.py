@@ -21,6 +21,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from postproc.atomic import replacing
 from postproc.fits import fit_by_ranges
 
 
@@ -64,7 +65,8 @@ def make_table(out: Path, summaries: list[Path]) -> pd.DataFrame:
         s = json.loads(Path(p).read_text())
         rows.append(row_of(s, Path(p).parent.name))
     df = pd.DataFrame(rows).sort_values(["obstacle", "alpha_c", "Fr"])
-    df.to_csv(out, index=False)
+    with replacing(out) as tmp:           # whole or not at all (a full disk, a kill)
+        df.to_csv(tmp, index=False)
     return df
 
 
@@ -83,7 +85,8 @@ def make_fits(out: Path, table: Path, ranges, plot: Path | None) -> pd.DataFrame
             rows.append(row)
         curves.append((obst, alpha, g, fits))
     res = pd.DataFrame(rows)
-    res.to_csv(out, index=False)
+    with replacing(out) as tmp:
+        res.to_csv(tmp, index=False)
     if plot is not None:
         plot_all(plot, curves)
     return res

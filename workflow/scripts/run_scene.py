@@ -24,6 +24,7 @@ from decks.materials import ParameterError
 from decks.render import deck_hash
 from decks.scenes import default_params, run_scene
 from decks.sweep import deep_merge
+from postproc.atomic import write_text_atomic
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -109,7 +110,8 @@ def main(argv=None) -> int:
             "plugin_version": (ROOT / "contact_models" / "VERSION").read_text().strip(),
             **throughput(res.log), "overrides": json.loads(args.overrides),
             "software": software_versions()}
-    (args.outdir / "provenance.json").write_text(json.dumps(prov, indent=1))
+    # the run's "finished" mark (the rule's output): whole or absent, never half written
+    write_text_atomic(args.outdir / "provenance.json", json.dumps(prov, indent=1))
     print(f"{args.scene} {args.outdir}: {prov.get('steps')} steps in {prov['wall_time_s']:.1f} s, "
           f"{prov.get('particle_steps_per_s', float('nan')) / 1e6:.2f} M particle-steps/s on {args.np} ranks")
     return 0

@@ -8,19 +8,31 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
 
+from postproc.atomic import write_text_atomic
 from postproc.dumpio import read_force_series
 from postproc.forces import moving_average_centered
 from postproc.imposed import imposed_flow, imposed_values
+from postproc.integrity import IncompleteRunError, check_run_files, strict_files
 from postproc.plots import plot_force_history
 from postproc.run import load_params, reduce_run
 from postproc.views import side_view, snapshot_near, write_vtk_points
 
 
 def main(argv=None) -> int:
+    try:
+        return summarize(argv)
+    except IncompleteRunError as exc:
+        # a finished run with a file cut short: no summary, so no table row from half a file
+        print(f"summarize_run: {exc}", file=sys.stderr)
+        return 1
+
+
+def summarize(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("run_dir", type=Path)
     ap.add_argument("out", type=Path)
@@ -31,11 +43,15 @@ def main(argv=None) -> int:
     ap.add_argument("--vtk", type=Path, help="VTK points of the same snapshot (ParaView)")
     args = ap.parse_args(argv)
     params = load_params(args.run_dir)
+    # the run has finished (its provenance.json is this rule's input): a file cut
+    # short is damage, refused, not the tail of a live run to skip
+    check_run_files(args.run_dir, params)
     params.setdefault("postproc", {}).update(json.loads(args.reduction))
     if params.get("scene") == "cannon":
         # the cannon injects the flow at D_tir: measure there (the study's D_c)
         params["postproc"].setdefault("D_c", float(params["cannon"]["D_tir"]))
-    summary = reduce_run(args.run_dir, params)
+    with strict_files(str(args.run_dir)):
+        summary = reduce_run(args.run_dir, params)
     # Fr and Cd of the table: of the imposed flow (cannon injection, slow-drag
     # speed; the study's convention) or of the flow measured at D_c
     flow = imposed_flow(params, args.run_dir)
@@ -57,7 +73,13 @@ def main(argv=None) -> int:
         if o.get("shape") != shape:
             summary["obstacle_geometry"][k] = None
     out = {**json.loads(args.labels), **summary, "provenance": prov}
-    args.out.write_text(json.dumps(out, indent=1, default=float))
+    write_text_atomic(args.out, json.dumps(out, indent=1, default=float))
+    with strict_files(str(args.run_dir)):
+        plots(args, params, summary)
+    return 0
+
+
+def plots(args, params: dict, summary: dict) -> None:
     if args.force_plot:
         f = read_force_series(args.run_dir / "force.csv")
         t, fx = np.asarray(f["time_s"]), np.asarray(f["fx_N"])
@@ -76,7 +98,6 @@ def main(argv=None) -> int:
                             f"(plateau), obstacle's z range")
         if args.vtk:
             write_vtk_points(snap, args.vtk)
-    return 0
 
 
 if __name__ == "__main__":
