@@ -66,6 +66,20 @@ RESULTS ?= results
 progress:
 	@$(PY) workflow/scripts/progress.py $(RESULTS) $(if $(filter command line environment,$(origin CONFIG)),--config $(CONFIG))
 
+# fault injection on tiny sweeps (minutes; not part of make test): kills at three
+# moments, damaged files, a full disk (a tmpfs: root), two sweeps at once; each in
+# its own folder under FAULTS_DIR, from a copy of the checkout; figures to FAULTS_REPORT
+FAULTS_DIR    ?= /tmp/faults
+FAULTS_REPORT ?= results/faults.md
+faults: setup
+	$(PY) workflow/scripts/faults.py --workdir $(FAULTS_DIR) --report $(FAULTS_REPORT) --np $(NP)
+
+# after a sweep was killed (kill -9, power loss, OOM): Snakemake's lock stays behind and
+# the next run is refused; this removes it. It removes every lock of this checkout:
+# only when no other sweep runs here
+unlock: setup
+	$(PY) -m snakemake --unlock --cores 1 --configfile $(CONFIG)
+
 # contact-law verification table (binary collisions, 1 vs NP ranks)
 verify: setup
 	$(PY) workflow/scripts/verify_contact.py --np $(NP)

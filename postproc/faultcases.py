@@ -1,0 +1,401 @@
+"""The fault cases of ``make faults`` (issue 20), each on a small sweep of its
+own under a scratch folder: the reference sweep with a second one started
+beside it (the lock), SIGKILL of the whole sweep during a deposit, a
+cannon's flow and the reductions, then the same command again; damaged
+files in a finished sweep; a disk that fills.
+
+Every sweep runs from a copy of the checkout (its own ``.snakemake``): after
+a SIGKILL, Snakemake's lock stays behind and ``snakemake --unlock`` removes
+the whole lock folder of its checkout, every other sweep's locks included;
+in a copy that touches no one else's sweep. The copy's own ``decks`` and
+``postproc`` are imported (``PYTHONPATH``), so edits made meanwhile in the
+original checkout do not change a sweep half-way.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import faults as F
+
+#: restart files every 10 ms of the cannon's flow, so that a cannon killed mid-flow resumes from one
+OVERLAY = """# make faults: config/tiny.yaml with restart files in the cannon's flow
+scene_defaults:
+  cannon:
+    output: {restart_every_s: 0.01}
+"""
+
+
+@dataclass
+class Env:
+    work: Path
+    checkout: Path
+    py: str
+    configs: list
+    ranks: int = 2
+    timeout_s: float = 1200.0
+    env: dict = field(default_factory=dict)
+
+    def argv(self, results: Path, extra=()) -> list:
+        # what `make run CONFIG=...` runs (Makefile), with the results folder of the case
+        return [self.py, "-m", "snakemake", "--cores", str(self.ranks), "--configfile", *self.configs,
+                "--config", f"ranks={self.ranks}", f"results={results}", "--rerun-incomplete", *extra]
+
+    def sweep(self, name: str, results: Path, extra=()) -> F.Sweep:
+        return F.Sweep(self.argv(results, extra), self.checkout, self.work / "logs" / f"{name}.log", self.env)
+
+    def command_text(self) -> str:
+        return " ".join(["snakemake"] + self.argv(Path("<case>/results"))[3:])
+
+
+def make_checkout(src: Path, dst: Path) -> Path:
+    """A copy of the checkout's tracked and untracked (not ignored) files, and
+    the built plugin, at ``dst`` (made afresh)."""
+    if dst.exists():
+        shutil.rmtree(dst)
+    names = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=src, check=True,
+                           capture_output=True).stdout.decode().split("\0")
+    for n in [n for n in names if n] + ["build/libwalton_contact.so"]:
+        s = src / n
+        if s.is_file():
+            (dst / n).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(s, dst / n)
+    return dst
+
+
+def setup(src: Path, work: Path, py: str, ranks: int, timeout_s: float) -> Env:
+    """``work`` made afresh: a case's results folder left from an earlier try would be resumed."""
+    subprocess.run(["umount", str(work / "full")], capture_output=True)
+    if work.exists():
+        shutil.rmtree(work)
+    work.mkdir(parents=True)
+    checkout = make_checkout(src, work / "checkout")
+    overlay = work / "faults_overlay.yaml"
+    overlay.write_text(OVERLAY)
+    env = dict(os.environ, PYTHONPATH=str(checkout))
+    return Env(work, checkout, py, ["config/tiny.yaml", str(overlay)], ranks, timeout_s, env)
+
+
+# --------------------------------------------------------------------------- #
+# what the sweeps left
+# --------------------------------------------------------------------------- #
+
+def same_bytes(ref_root: Path, root: Path, pattern: str) -> tuple[int, int]:
+    """(equal, compared): files matching ``pattern`` under ``root`` whose bytes
+    equal the reference sweep's file at the same place."""
+    eq = n = 0
+    for f in sorted(root.glob(pattern)):
+        r = ref_root / f.relative_to(root)
+        if r.is_file():
+            n += 1
+            eq += r.read_bytes() == f.read_bytes()
+    return eq, n
+
+
+def determinism_rows(ref: Path, results: Path) -> list:
+    rows = []
+    for what, pat in (("deposit sample.data", "samples/*/sample.data"), ("force.csv", "runs/*/force.csv")):
+        eq, n = same_bytes(ref, results, pat)
+        rows.append((f"{what} bitwise equal to the reference's", f"{eq} of {n}"))
+    resumed = sorted(p.parent.name for p in results.glob("runs/*/resumed_from.txt"))
+    rows.append(("runs resumed from a restart file", ", ".join(resumed) or "none"))
+    return rows
+
+
+def _fmt_jobs(jobs) -> str:
+    return ", ".join(f"{j.rule}" + (f" ({j.wildcards})" if j.wildcards else "") for j in jobs) or "none"
+
+
+def _rerun_text(jobs: dict) -> str:
+    return ", ".join(f"{r} x{n}" for r, n in sorted(F.rules_started(jobs).items())) or "nothing"
+
+
+def _quote_error(text: str) -> str:
+    for line in text.splitlines():
+        if line.startswith("Error in rule") or "exit status" in line:
+            return f"`{line.strip()[:200]}`"
+    return "none"
+
+
+def _lock_line(text: str) -> str:
+    for line in text.splitlines():
+        if F.LOCK_MESSAGE in line:
+            return line.strip()
+    return ""
+
+
+# --------------------------------------------------------------------------- #
+# the cases
+# --------------------------------------------------------------------------- #
+
+def case_reference_and_lock(env: Env) -> tuple[dict, Path]:
+    """The uninterrupted reference sweep, and the same command started again
+    beside it once it holds the lock: refused, the first unharmed."""
+    R = env.work / "ref" / "results"
+    first = env.sweep("ref", R).start()
+    held = first.wait_until(lambda s: bool(s.jobs()), 300)     # the lock is taken before the first job
+    t_second = first.elapsed_s()
+    second = env.sweep("ref_second", R)
+    t0 = time.time()
+    rc2 = second.run(300)
+    dt2 = time.time() - t0
+    rc1 = first.wait(env.timeout_s)
+    jobs2 = second.jobs()
+    ok = (held and rc2 != 0 and F.lock_refused(second.log()) and not jobs2 and rc1 == 0
+          and (R / "cd_table.csv").exists())
+    rows = [("first sweep", f"exit {rc1}, {first.elapsed_s():.0f} s, ran {_rerun_text(first.jobs())}"),
+            ("second sweep (same command, same checkout)",
+             f"started {t_second:.1f} s after the first (its first job running), exit {rc2} after {dt2:.1f} s, "
+             f"jobs started: {len(jobs2)}"),
+            ("second sweep's message", f"`{_lock_line(second.log())}`"),
+            ("the first's table", "written" if (R / "cd_table.csv").exists() else "**missing**")]
+    return {"title": "4. Two sweeps at once in one checkout", "ok": ok, "rows": rows,
+            "notes": ["The first sweep is the reference of the other cases: their tables are compared "
+                      "with it, so 'the first unharmed' is also checked against three more sweeps."]}, R
+
+
+def ready_deposit(R: Path):
+    def ready(s: F.Sweep) -> bool:
+        if not any(j.rule == "sample" for j in F.running_jobs(s.jobs())):
+            return False
+        return any(F.thermo_rows(p.read_text(errors="replace")) >= 3 for p in R.glob("samples/*/log.liggghts"))
+    return ready
+
+
+def ready_flow(R: Path):
+    """The second cannon run, once it has written a whole restart file (so the
+    rerun can resume from one)."""
+    from decks.scenes.runner import last_output_mtime_ns, split_restarts
+
+    def ready(s: F.Sweep) -> bool:
+        jobs = s.jobs()
+        if sum(j.rule == "scene_run" and j.finished for j in jobs.values()) < 1:
+            return False
+        for j in F.running_jobs(jobs):
+            if j.rule == "scene_run" and j.wildcards.startswith("run="):
+                d = R / "runs" / j.wildcards[4:]
+                rs = [(f, f.stat().st_mtime_ns) for f in (d / "restart").glob("flow.*.restart")]
+                if rs and split_restarts(rs, last_output_mtime_ns(d))[0]:
+                    return True
+        return False
+    return ready
+
+
+def ready_reduction(R: Path):
+    def ready(s: F.Sweep) -> bool:
+        return any(j.rule in ("summarize_run", "cd_table", "cd_fits", "report") for j in F.running_jobs(s.jobs()))
+    return ready
+
+
+def case_kill(env: Env, name: str, title: str, moment: str, ready, ref: Path) -> tuple[dict, Path]:
+    """SIGKILL the whole sweep at ``ready``, then the same command again."""
+    R = env.work / name / "results"
+    first = env.sweep(f"{name}_killed", R).start()
+    hit = first.wait_until(ready, env.timeout_s)
+    t_kill = first.elapsed_s()
+    jobs1 = first.jobs()
+    interrupted = F.running_jobs(jobs1)
+    if hit:
+        pids = first.kill()
+    else:
+        pids = []
+        first.wait(env.timeout_s)
+    done = [o for o in F.finished_outputs(jobs1) if Path(o).is_file()]
+    before = F.states(done)
+    again = env.sweep(f"{name}_again", R)
+    t0 = time.time()
+    rc = again.run(env.timeout_s)
+    unlocked = False
+    if rc != 0 and F.lock_refused(again.log()):
+        # the killed Snakemake could not remove its lock: what a user is told to do
+        unlocked = True
+        env.sweep(f"{name}_unlock", R, ["--unlock"]).run(300)
+        again = env.sweep(f"{name}_again2", R)
+        rc = again.run(env.timeout_s)
+    t_again = time.time() - t0
+    jobs2 = again.jobs()
+    recomputed = sorted({o for j in jobs2.values() for o in j.outputs if o in before})
+    touched = F.changed(before, F.states(before))
+    cmp = F.compare_tables(ref / "cd_table.csv", R / "cd_table.csv") if (R / "cd_table.csv").exists() else None
+    equal = cmp is not None and (cmp["bitwise"] or (cmp["max_dCd_in_sem"] or 0) <= 2.0)
+    ok = hit and rc == 0 and not recomputed and not touched and equal
+    rows = [("killed", f"{moment}: SIGKILL of {len(pids)} processes (Snakemake, its job shells, "
+                       f"python, mpirun, liggghts) {t_kill:.1f} s into the sweep" if hit else
+             "**the moment was never reached** (the sweep ended first)"),
+            ("jobs interrupted", _fmt_jobs(interrupted)),
+            ("finished before the kill", f"{len(done)} output files ({_rerun_text({i: j for i, j in jobs1.items() if j.finished})})"),
+            ("same command again", f"exit {rc} after {t_again:.0f} s" +
+             ("; refused first by the killed sweep's stale lock, run after `snakemake --unlock` (same arguments)"
+              if unlocked else "")),
+            ("jobs the second time", _rerun_text(jobs2)),
+            ("finished outputs recomputed", ", ".join(recomputed) or "none"),
+            ("finished outputs changed (size, mtime, sha256)", ", ".join(touched) or "none"),
+            ("cd_table.csv against the reference", F.table_verdict(cmp))]
+    rows += determinism_rows(ref, R)
+    return {"title": title, "ok": ok, "rows": rows}, R
+
+
+def _plateau_dump(run: Path) -> Path:
+    """The particle snapshot nearest the middle of the run's plateau (one the reduction reads)."""
+    import json
+
+    import yaml
+    s = json.loads((run / "summary.json").read_text())
+    dt = float(yaml.safe_load((run / "params.yaml").read_text())["time_step"])
+    t_mid = 0.5 * (s["plateau"]["t_start_s"] + s["plateau"]["t_end_s"])
+    files = sorted((run / "dump").glob("particles.*.txt"), key=lambda f: abs(int(f.name.split(".")[1]) * dt - t_mid))
+    return files[0]
+
+
+def case_corrupt(env: Env, ref: Path) -> dict:
+    """On a copy of the finished reference sweep (mtimes kept, so it is up to
+    date): a particle dump of a run's plateau cut in half, that run's summary
+    and the table removed (so that both are made again; Snakemake does not
+    remake a missing intermediate file whose table is up to date); then the
+    deposit's sample cut in half (Snakemake reruns every run on it)."""
+    R = env.work / "corrupt" / "results"
+    shutil.copytree(ref, R, symlinks=True)
+    runs = sorted(p.parent for p in R.glob("runs/*/summary.json"))
+    run = runs[0]
+    dump = _plateau_dump(run)
+    raw = dump.read_bytes()
+    dump.write_bytes(raw[: len(raw) // 2])
+    table = R / "cd_table.csv"
+    (run / "summary.json").unlink()
+    table.unlink()
+    s1 = env.sweep("corrupt_dump", R)
+    rc1 = s1.run(env.timeout_s)
+    slog = (R / "logs" / f"summary_{run.name}.log").read_text(errors="replace")
+    named1 = str(dump.name) in slog and "cut short" in slog
+    no_table1 = not table.exists()
+    others = [p for p in runs if p != run and (p / "summary.json").exists()]
+    sample = sorted(R.glob("samples/*/sample.data"))[0]
+    raw = sample.read_bytes()
+    sample.write_bytes(raw[: len(raw) // 2])
+    s2 = env.sweep("corrupt_sample", R)
+    rc2 = s2.run(env.timeout_s)
+    rlogs = " ".join(p.read_text(errors="replace") for p in R.glob("logs/run_*.log"))
+    named2 = str(sample.name) in rlogs and "cut short" in rlogs
+    no_table2 = not table.exists()
+    ok = rc1 != 0 and named1 and no_table1 and not (run / "summary.json").exists() and \
+        rc2 != 0 and named2 and no_table2
+
+    def quote(text, key):
+        for line in text.splitlines():
+            if key in line:
+                return f"`{line.strip()[:400]}`"
+        return "**no such line**"
+    rows = [("dump cut in half", f"{dump.relative_to(R)} (in the plateau); that run's summary.json and "
+                                 f"cd_table.csv removed"),
+            ("sweep again", f"exit {rc1}; jobs: {_rerun_text(s1.jobs())}"),
+            ("summarize_run's error", quote(slog, "refused")),
+            ("summary.json of that run", "absent" if not (run / "summary.json").exists() else "**written**"),
+            ("the other runs' summaries", f"{len(others)} of {len(runs) - 1} kept"),
+            ("cd_table.csv", "not built" if no_table1 else "**built**"),
+            ("sample.data cut in half", f"{sample.relative_to(R)} (newer than the runs: Snakemake reruns each)"),
+            ("sweep again ", f"exit {rc2}; jobs: {_rerun_text(s2.jobs())}"),
+            ("the runs' error", quote(rlogs, "cut short")),
+            ("cd_table.csv ", "not built" if no_table2 else "**built**")]
+    notes = ["A restart file cut short is never read: LIGGGHTS 3.8 does not fail on one, it spins "
+             "and writes its log without end (tried by hand: a restart file cut to half its size kept "
+             "`liggghts` busy, SIGTERM caught and ignored, until its output had filled the 67 GB free on "
+             "the disk). `decks.scenes.runner.split_restarts` drops a restart file modified after the "
+             "run's last force row or log line (the one a kill interrupted), and the run continues from "
+             "the other one or afresh (unit tests: tests/test_faults_files.py)."]
+    return {"title": "2. A truncated dump or sample file", "ok": ok, "rows": rows, "notes": notes}
+
+
+def _tree_bytes(paths) -> int:
+    # tmpfs counts whole pages
+    return sum(-(-f.stat().st_size // 4096) * 4096 for p in paths for f in ([p] if p.is_file() else p.rglob("*"))
+               if f.is_file())
+
+
+def case_disk_full(env: Env, ref: Path) -> dict:
+    """The results folder on a tmpfs that fills half-way through the second
+    cannon run; then the tmpfs made larger and the same command again."""
+    mnt = env.work / "full"
+    mnt.mkdir(parents=True, exist_ok=True)
+    runs = sorted(p for p in (ref / "runs").iterdir() if p.is_dir())
+    size = _tree_bytes([ref / "samples", ref / "logs"]) + int(1.5 * _tree_bytes(runs) / len(runs))
+    mount = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(mnt)],
+                           capture_output=True, text=True)
+    if mount.returncode != 0:
+        return {"title": "3. A disk that fills", "ok": False,
+                "rows": [("tmpfs", f"**not mounted**: {mount.stderr.strip()}")]}
+    try:
+        R = mnt / "results"
+        s1 = env.sweep("full_disk", R)
+        t0 = time.time()
+        rc1 = s1.run(env.timeout_s)
+        t1 = time.time() - t0
+        jobs1 = s1.jobs()
+        done = [o for o in F.finished_outputs(jobs1) if Path(o).is_file()]
+        before = F.states(done)
+        eq, n = same_bytes(ref, R, "runs/*/force.csv")
+        finished_runs = [Path(o).parent for o in done if o.endswith("provenance.json")]
+        intact = sum(same_bytes(ref, d.parent.parent, f"runs/{d.name}/force.csv")[0] for d in finished_runs)
+        leftovers = [str(p) for p in R.rglob(".*.tmp")]
+        text = s1.log() + " ".join(p.read_text(errors="replace") for p in R.glob("logs/*.log"))
+        enospc = "No space left on device" in text
+        err = next((line.strip() for line in text.splitlines() if "No space left" in line), "")
+        subprocess.run(["mount", "-o", "remount,size=2g", str(mnt)], check=True)
+        s2 = env.sweep("full_disk_again", R)
+        t0 = time.time()
+        rc2 = s2.run(env.timeout_s)
+        t2 = time.time() - t0
+        jobs2 = s2.jobs()
+        recomputed = sorted({o for j in jobs2.values() for o in j.outputs if o in before})
+        touched = F.changed(before, F.states(before))
+        cmp = F.compare_tables(ref / "cd_table.csv", R / "cd_table.csv") if (R / "cd_table.csv").exists() else None
+    finally:
+        subprocess.run(["umount", str(mnt)], capture_output=True)
+    # the job's own error goes to its log, on the full disk: it may be lost; Snakemake's is not
+    ok = (rc1 != 0 and intact == len(finished_runs) and not leftovers and rc2 == 0
+          and not recomputed and not touched and cmp is not None and cmp["bitwise"])
+    rows = [("results folder", f"a tmpfs of {size / 1e6:.1f} MB (the reference's deposit and logs, and 1.5 of its "
+                               f"{len(runs)} run folders)"),
+            ("sweep", f"exit {rc1} after {t1:.0f} s; finished: {_rerun_text({i: j for i, j in jobs1.items() if j.finished})}; "
+                      f"interrupted: {_fmt_jobs(F.running_jobs(jobs1))}"),
+            ("the error", f"`{err[:300]}`" if enospc else "no 'No space left on device' in Snakemake's output "
+                          "or the job logs (those are on the full disk); Snakemake's: "
+                          + _quote_error(s1.log())),
+            ("finished runs' force.csv bitwise equal to the reference's", f"{intact} of {len(finished_runs)} "
+                                                                         f"(all run folders: {eq} of {n})"),
+            ("temporary files left", ", ".join(leftovers) or "none"),
+            ("tmpfs made 2 GB, same command again", f"exit {rc2} after {t2:.0f} s; jobs: {_rerun_text(jobs2)}"),
+            ("finished outputs recomputed / changed", f"{', '.join(recomputed) or 'none'} / {', '.join(touched) or 'none'}"),
+            ("cd_table.csv against the reference", F.table_verdict(cmp))]
+    return {"title": "3. A disk that fills", "ok": ok, "rows": rows,
+            "notes": ["A real filesystem that fills (tmpfs, as root), not a simulation; the writers' "
+                      "ENOSPC and EACCES are also unit-tested by patching (tests/test_faults_files.py)."]}
+
+
+def run_all(src: Path, work: Path, py: str, ranks: int = 2, timeout_s: float = 1200.0,
+            only=None) -> tuple[dict, list]:
+    env = setup(src, work, py, ranks, timeout_s)
+    cases = []
+    t0 = time.time()
+    lock, ref = case_reference_and_lock(env)
+    cases.append(lock)
+    want = set(only or ["deposit", "flow", "reduction", "corrupt", "full"])
+    kill_specs = [("deposit", "1a. SIGKILL during a deposit", "during the deposit (rule sample), "
+                   "3 thermo rows into its LIGGGHTS run", ready_deposit),
+                  ("flow", "1b. SIGKILL during a cannon's flow", "during the second cannon run (rule scene_run), "
+                   "once it had written a whole restart file", ready_flow),
+                  ("reduction", "1c. SIGKILL during the reductions", "as the first reduction "
+                   "(rule summarize_run) started", ready_reduction)]
+    for key, title, moment, ready in kill_specs:
+        if key in want:
+            R = env.work / key / "results"
+            cases.append(case_kill(env, key, title, moment, ready(R), ref)[0])
+    if "full" in want:
+        cases.append(case_disk_full(env, ref))
+    if "corrupt" in want:
+        cases.append(case_corrupt(env, ref))
+    meta = {"total_s": time.time() - t0, "command": env.command_text()}
+    return meta, cases
