@@ -268,3 +268,21 @@ def test_cd_table_kept_when_the_disk_fills(tmp_path, monkeypatch):
         mt.make_table(out, summaries[:2])
     assert out.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir() if p.is_file()) == ["cd_table.csv"]
+
+
+def test_force_rows_cut_by_a_kill_or_a_full_disk_are_trimmed_before_resuming(tmp_path):
+    """A resumed run appends to force.csv: a row cut without its end of line
+    would be glued to the first appended one (seen on a full tmpfs)."""
+    from decks.scenes.runner import trim_force_rows, whole_rows
+    head = "time_s,fx_N,fy_N,fz_N\n"
+    rows = "0.1,1,0,0\n0.2,2,0,0\n"
+    assert whole_rows(head + rows + "0.3,3,0") == head + rows              # cut mid-row
+    assert whole_rows(head + rows + "0.3,3,0,0,9\n0.4,1,0,0\n") == head + rows   # a row glued to another
+    assert whole_rows(head + rows + "0.3,x,0,0\n") == head + rows
+    assert whole_rows("time_s,fx") == ""
+    f = tmp_path / "force.csv"
+    f.write_text(head + rows + "0.3,3")
+    assert trim_force_rows(f) and f.read_text() == head + rows
+    f.write_text("time_s,f")
+    assert not trim_force_rows(f)
+    assert not trim_force_rows(tmp_path / "absent.csv")

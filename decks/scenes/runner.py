@@ -47,7 +47,10 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     new_hash = deck_hash(deck.read_text())
     res = None
     if resume and restarts and scene in RESTARTABLE and old_hash == new_hash:
-        for rf in restarts:                       # the newest first; a torn file: the other
+        # a kill or a full disk may have cut the last row: the resumed run appends after it
+        # (not even its header whole: start afresh)
+        usable = restarts if trim_force_rows(outdir / "force.csv") else []
+        for rf in usable:                         # the newest first; a torn file: the other
             # named from the run folder, where LIGGGHTS runs
             rdeck = render_scene(scene, merge(params, {"resume_from": os.path.relpath(rf, outdir)}),
                                  outdir)
@@ -58,7 +61,7 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
                 (outdir / "resumed_from.txt").write_text(f"{rf.name}\n")
                 break
             except LiggghtsError as exc:
-                if "restart" not in str(exc).lower() and rf is restarts[-1]:
+                if "restart" not in str(exc).lower() and rf is usable[-1]:
                     raise
                 res = None
         # neither restart file readable: start again below
@@ -96,6 +99,40 @@ def split_restarts(restarts: list, last_output_ns: int | None) -> tuple[list, li
         return [], [f for f, _ in restarts]
     whole = [f for f, t in restarts if t < last_output_ns]
     return whole, [f for f, t in restarts if t >= last_output_ns]
+
+
+def whole_rows(text: str) -> str:
+    """``text`` of a CSV force series up to its first row that is not whole
+    (cut short, no end of line, a field too many or too few, not a number):
+    what a kill or a full disk left, before a resumed run appends to it."""
+    lines = text.splitlines(keepends=True)
+    if not lines or not lines[0].endswith("\n"):
+        return ""
+    n = len(lines[0].split(","))
+    keep = [lines[0]]
+    for line in lines[1:]:
+        fields = line.rstrip("\n").split(",")
+        if not line.endswith("\n") or len(fields) != n:
+            break
+        try:
+            [float(f) for f in fields]
+        except ValueError:
+            break
+        keep.append(line)
+    return "".join(keep)
+
+
+def trim_force_rows(path: Path) -> bool:
+    """Cut ``path`` (force.csv) back to its whole rows (:func:`whole_rows`);
+    the rows dropped lie after the restart point, so the resumed run writes
+    them again. False when not even its header is whole (or it is absent)."""
+    if not path.exists():
+        return False
+    text = path.read_text(errors="replace")
+    whole = whole_rows(text)
+    if whole != text:
+        path.write_text(whole)
+    return bool(whole)
 
 
 def dedupe_force_rows(path: Path) -> None:
