@@ -80,6 +80,7 @@ def read_sample(path) -> dict:
         # never half a sample: a run on it would be a run on another bed
         raise ParameterError(f"sample = {str(path)!r}: {len(rows)} atoms in its Atoms section, its header "
                              f"says {n}: the file is cut short or damaged")
+    check_velocities(path, text, n)
     try:
         a = np.array(rows, dtype=float).reshape(-1, 7)
     except ValueError as exc:
@@ -89,3 +90,26 @@ def read_sample(path) -> dict:
     return {"id": a[:, 0].astype(int), "type": a[:, 1].astype(int), "radius": a[:, 2] / 2,
             "density": a[:, 3], "pos": a[:, 4:7].copy(), "box": box}
 
+
+
+def check_velocities(path: Path, text: list, n: int) -> None:
+    """A ``Velocities`` section, when there is one, holds ``n`` whole rows
+    (id vx vy vz wx wy wz): LIGGGHTS writes it after the atoms, so a file cut
+    short in its second half has whole atoms and half its velocities."""
+    start = next((i + 1 for i, line in enumerate(text) if line.split("#")[0].strip() == "Velocities"), None)
+    if start is None:
+        return
+    rows = 0
+    for k, line in enumerate(text[start:], start + 1):
+        s = line.split("#")[0].strip()
+        if not s:
+            if rows:
+                break
+            continue
+        if len(s.split()) < 7:
+            raise ParameterError(f"sample = {str(path)!r}, line {k}: {len(s.split())} fields, a velocity row "
+                                 f"has 7 (id vx vy vz wx wy wz): the file is cut short or damaged")
+        rows += 1
+    if rows != n:
+        raise ParameterError(f"sample = {str(path)!r}: {rows} rows in its Velocities section, its header "
+                             f"says {n} atoms: the file is cut short or damaged")

@@ -57,6 +57,19 @@ def test_sample_cut_mid_line_is_refused(sample):
         read_sample(sample)
 
 
+def test_sample_cut_in_its_velocities_is_refused(tmp_path):
+    """LIGGGHTS' write_data puts the velocities after the atoms: a deposit's
+    sample cut in half has whole atoms (seen in make faults)."""
+    n = 40
+    f = write_atoms_data(tmp_path / "sample.data", np.full(n, 0.0025), 2500.0, np.random.default_rng(2).random((n, 3)),
+                         [(0, 1), (0, 1), (0, 1)], vel=np.zeros((n, 3)))
+    assert len(read_sample(f)["id"]) == n
+    text = f.read_text()
+    f.write_text(text[: len(text) - len(text) // 5])
+    with pytest.raises(ParameterError, match=r"sample\.data.*(rows in its Velocities section|a velocity row)"):
+        read_sample(f)
+
+
 def test_sample_with_a_non_number_is_refused(sample):
     lines = sample.read_text().splitlines(keepends=True)
     i = next(k for k, line in enumerate(lines) if line.strip() == "Atoms") + 3

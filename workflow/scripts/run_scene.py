@@ -110,6 +110,12 @@ def main(argv=None) -> int:
             "plugin_version": (ROOT / "contact_models" / "VERSION").read_text().strip(),
             **throughput(res.log), "overrides": json.loads(args.overrides),
             "software": software_versions()}
+    # the run has finished: its restart files are spent. Kept, a rerun of this run
+    # (its sample changed, --forcerun) would "resume" from its last one and run only
+    # the tail on the old state (seen in make faults), since the deck names the sample
+    # by path. Removed before the finished mark: a kill between them starts afresh.
+    for f in (args.outdir / "restart").glob("flow.*.restart"):
+        f.unlink()
     # the run's "finished" mark (the rule's output): whole or absent, never half written
     write_text_atomic(args.outdir / "provenance.json", json.dumps(prov, indent=1))
     print(f"{args.scene} {args.outdir}: {prov.get('steps')} steps in {prov['wall_time_s']:.1f} s, "
