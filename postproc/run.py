@@ -66,29 +66,38 @@ and an upstream station would otherwise average the reservoir's tail into its
 steady phase. The dead zone and contacts, at the face, use the window itself.
 The force is ``direction * fx`` (the X component of the total force on the obstacle, taken
 positive in the flow direction).
+
+The dumps are walked by the shared snapshot loop (:mod:`postproc.snapshots`),
+with the per-snapshot analyses of :mod:`postproc.run_frames`. With
+``station_window: transit`` a first pass over the force plateau gives the
+flow's velocity at each D_o, hence the lags; the second pass, over the plateau
+moved earlier by the largest lag, feeds the stations, the dead zone and the
+residence together. The first pass keeps the plateau's frames (the grains of
+the measurement strip, up to :data:`PLATEAU_KEEP_MAX_BYTES`) and the second
+replays them, so each dump file is read once. Contact dumps get their own pass.
 """
 
 from __future__ import annotations
 
 import math
 import os
-import re
 import warnings
 from typing import Optional
 
 import numpy as np
 import yaml
 
-from .contacts import IntervalTracker, count_by_state, pair_keys, contact_persistence
+from .contacts import contact_persistence
 from .dimensionless import drag_coefficient, froude, reference_area
-from .dumpio import find_dump_files, iter_dump, read_force_series, rename_columns
+from .dumpio import find_dump_files, read_force_series
 from .errors import ParamsError
 from .forces import plateau_force
-from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_distance,
-                       check_influence_rule,
-                       centre_volume, dead_zone_length, dead_zone_volume, depth_average,
-                       flow_thickness, influence_length, mean_over_depth, pick_instants,
-                       transit_lag_s, wall_volume)
+from .granular import (check_influence_rule, centre_volume,
+                       dead_zone_length, depth_average, influence_length, mean_over_depth,
+                       pick_instants, transit_lag_s, wall_volume)
+from .run_frames import (ContactDurations, DeadZoneSeries, ResidenceTimes, StationMeans,
+                         StationVelocity, StripGeometry, make_run_frame)
+from .snapshots import SnapshotSeries, run_analyses
 
 __all__ = ["reduce_run", "load_params", "RunConfig", "influence_options", "check_postproc",
            "station_window_option", "PARTICLE_REQUIRED"]
@@ -100,6 +109,11 @@ STATION_WINDOWS = ("force", "transit")
 
 #: Per-grain columns the reduction needs in the particle dumps.
 PARTICLE_REQUIRED = ("id", "radius", "x", "y", "z", "vx", "vy", "vz")
+
+#: Most memory (bytes) the plateau's frames may take to be replayed to the second
+#: pass instead of read again (2.6 MB a snapshot in the atlas' reference-size slow
+#: drag); past it, the later plateau files are read twice, as before the replay.
+PLATEAU_KEEP_MAX_BYTES = 512e6
 
 
 def load_params(run_dir) -> dict:
@@ -270,28 +284,6 @@ class RunConfig:
         return d
 
 
-def _file_step(path: str) -> Optional[int]:
-    name = os.path.basename(path)
-    m = re.findall(r"\d+", name.replace(".gz", ""))
-    return int(m[-1]) if m else None
-
-
-def _snapshots_in_window(files, t0, t1, timestep, required, margin_s):
-    """Snapshots with time in [t0, t1]; per-step files outside the window are not parsed."""
-    multi = len(files) == 1
-    for f in files:
-        step = _file_step(f)
-        if not multi and step is not None and timestep is not None:
-            t = step * timestep
-            if t < t0 - margin_s or t > t1 + margin_s:
-                continue
-        for snap in iter_dump(f, required=required):
-            t = snap.time_s(timestep)
-            # 1 ns guard: step * timestep round-off must not drop a snapshot at an edge
-            if t0 - 1e-9 <= t <= t1 + 1e-9:
-                yield t, snap
-
-
 def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     """Reduce one run folder to the study's quantities (see module docstring for keys).
 
@@ -348,108 +340,33 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
                           base_y=cfg.base_y, direction=cfg.direction) for d in grid]
     wvols = [wall_volume(cfg.x_face, d, height=cfg.wall_height, base_y=cfg.base_y,
                          direction=cfg.direction) for d in grid]
-    prof = [SliceAccumulator(v, cfg.profile_dy) for v in vols]
-    wprof = [SliceAccumulator(v, cfg.profile_dy) for v in wvols]
-    phis = [PhiAccumulator(v, cfg.phi_dy) for v in vols]
-    h_sum = np.zeros(nD)
-    h_sq = np.zeros(nD)          # for the thickness' standard error over the snapshots
-    h_n = np.zeros(nD)
-    hw_sum = np.zeros(nD)        # the thickness in the wall volumes (a diagnostic)
-    hw_n = np.zeros(nD)
-    z_sum = np.zeros(nD)
-    z_n = np.zeros(nD)
-    ub_sum = np.zeros(nD)
-    ub_n = np.zeros(nD)
-    ugrain_sum = np.zeros(nD)
-    ugrain_n = np.zeros(nD)
-    dz_times, dz_vols = [], []
-    residence = IntervalTracker()
-    n_snap = 0
-    xmin = min(v.lo[0] for v in vols)
-    xmax = max(v.hi[0] for v in vols)
-    zlo_c = cfg.z_centre - 0.02
-    zhi_c = cfg.z_centre + 0.02
-    margin = 2 * cfg.R_m * 1.1 + 1e-9
-    D_zone = cfg.dead_zone_extent
+    geo = StripGeometry.of(vols, cfg.z_centre, cfg.R_m)
 
-    def strips(snap):
-        pos = snap.cols("x", "y", "z")
-        # grains in the x range of the volumes (plus a contact margin)
-        near = (pos[:, 0] >= xmin - margin) & (pos[:, 0] < xmax + margin)
-        cstrip = near & (pos[:, 2] >= zlo_c - margin) & (pos[:, 2] < zhi_c + margin)
-        return pos, near, cstrip
+    def to_frame(ts, snap):
+        return make_run_frame(ts, snap, cfg, geo, t0)
 
     lag = np.zeros(nD)
+    plateau_frames: dict = {}     # pass 1's frames, per file it read whole
     if cfg.station_window == "transit":
-        # pass 1: the flow's velocity at each D_o over the force window, for the lags
-        for ts, snap in _snapshots_in_window(pfiles, t0, t1, cfg.timestep, PARTICLE_REQUIRED,
-                                             0.0):
-            pos, near, cstrip = strips(snap)
-            cpos, cu = pos[cstrip], cfg.direction * snap["vx"][cstrip]
-            for k, v in enumerate(vols):
-                inside = v.contains(cpos)
-                ugrain_sum[k] += cu[inside].sum()
-                ugrain_n[k] += inside.sum()
+        # pass 1, over the force plateau: the flow's velocity at each D_o, for the lags
+        (u_mean,) = run_analyses(SnapshotSeries(pfiles, t0, t1, cfg.timestep, PARTICLE_REQUIRED),
+                                 [StationVelocity(vols, cfg.direction)], to_frame=to_frame,
+                                 keep=plateau_frames, keep_max_bytes=PLATEAU_KEEP_MAX_BYTES)
         with np.errstate(invalid="ignore", divide="ignore"):
-            lag = transit_lag_s(grid, ugrain_sum / ugrain_n)
+            lag = transit_lag_s(grid, u_mean)
         lag = np.where(np.isfinite(lag), lag, 0.0)
-        ugrain_sum[:] = 0.0
-        ugrain_n[:] = 0.0
-    n_station = np.zeros(nD, dtype=int)
-    for ts, snap in _snapshots_in_window(pfiles, t0 - float(lag.max()), t1, cfg.timestep,
-                                         PARTICLE_REQUIRED, 0.0):
-        pos, near, cstrip = strips(snap)
-        vel = snap.cols("vx", "vy", "vz")
-        rad = snap["radius"]
-        cpos, cvel, crad = pos[cstrip], vel[cstrip], rad[cstrip]
-        ncont = (snap[cfg.ncontact_column][cstrip] if cfg.ncontact_column in snap
-                 else None)
-        # 1 ns guard as in _snapshots_in_window
-        active = (ts >= t0 - lag - 1e-9) & (ts <= t1 - lag + 1e-9)
-        n_station += active
-        for k, v in enumerate(vols):
-            if not active[k]:
-                continue
-            h = flow_thickness(cpos, crad, v, base_y=cfg.base_y, surface=cfg.surface)
-            if np.isfinite(h):
-                h_sum[k] += h
-                h_sq[k] += h * h
-                h_n[k] += 1
-            prof[k].add(cpos, cvel)
-            phis[k].add(cpos, crad)
-            inside = v.contains(cpos)
-            ugrain_sum[k] += cfg.direction * cvel[inside, 0].sum()
-            ugrain_n[k] += inside.sum()
-            if ncont is not None:
-                z_sum[k] += ncont[inside].sum()
-                z_n[k] += inside.sum()
-        wstrip = near & (pos[:, 2] < 0.004 + 1e-9)
-        wnear = near & (pos[:, 2] < 0.004 + margin)      # with the neighbours, for contacts
-        for k, v in enumerate(wvols):
-            if active[k]:
-                wprof[k].add(pos[wstrip], vel[wstrip])
-                hw = flow_thickness(pos[wnear], rad[wnear], v, base_y=cfg.base_y, surface=cfg.surface)
-                if np.isfinite(hw):
-                    hw_sum[k] += hw
-                    hw_n[k] += 1
-        s, c = basal_velocity_vs_distance(cpos, cvel, cfg.x_face, grid, cfg.z_centre,
-                                          base_y=cfg.base_y, direction=cfg.direction)
-        ub_sum += s * active
-        ub_n += c * active
-        if ts < t0 - 1e-9:
-            continue        # before the force window: upstream stations only
-        dz_times.append(ts)
-        dz_vols.append(dead_zone_volume(pos, vel, rad, cfg.x_face,
-                                        cfg.z_centre - cfg.l_o / 2, cfg.z_centre + cfg.l_o / 2,
-                                        upstream_extent=D_zone, v_max=cfg.v_dead,
-                                        direction=cfg.direction))
-        Dg = cfg.direction * (cfg.x_face - pos[:, 0])
-        inzone = (Dg >= 0) & (Dg < D_zone)
-        residence.update(snap["id"][inzone], ts)
-        n_snap += 1
+    # pass 2, over the plateau moved earlier by the largest lag: every station over its
+    # own window, the dead zone and residence over the plateau; pass 1's files are
+    # replayed from their frames, not read again
+    st = StationMeans(cfg, grid, vols, wvols, lag, t0, t1, geo)
+    _, (dz_times, dz_vols), res = run_analyses(
+        SnapshotSeries(pfiles, t0 - float(lag.max()), t1, cfg.timestep, PARTICLE_REQUIRED),
+        [st, DeadZoneSeries(), ResidenceTimes()], to_frame=to_frame, replay=plateau_frames)
+    plateau_frames.clear()
+    n_snap = len(dz_times)
     out["n_particle_snapshots"] = n_snap
     out["station_window"] = {"choice": cfg.station_window, "D_o_m": grid.tolist(),
-                             "lag_s": lag.tolist(), "n_snapshots": n_station.tolist()}
+                             "lag_s": lag.tolist(), "n_snapshots": st.n_station.tolist()}
     if n_snap == 0:
         warnings.warn(f"{run_dir}: no particle snapshot in the plateau window "
                       f"[{t0:.4g}, {t1:.4g}] s; only the force is reduced", stacklevel=2)
@@ -458,10 +375,10 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         return _jsonable(out)
 
     with np.errstate(invalid="ignore", divide="ignore"):
-        u_b = ub_sum / ub_n
-        h_mean = h_sum / h_n
+        u_b = st.ub_sum / st.ub_n
+        h_mean = st.h_sum / st.h_n
     out["basal_velocity"] = {"D_o_m": grid.tolist(), "u_m_s": u_b.tolist(),
-                             "count": ub_n.tolist()}
+                             "count": st.ub_n.tolist()}
     infl = influence_length(grid, u_b, cfg.D_c_rule, cfg.drop_frac, cfg.stall_tol)
     if cfg.D_c == "auto":
         D_c = infl["D_c_m"]
@@ -480,24 +397,24 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         return _jsonable(out)
     k = int(np.argmin(np.abs(grid - D_c)))
     h = float(h_mean[k])
-    h_sem = thickness_sem_m(h_sum[k], h_sq[k], h_n[k])
-    y_mid, v_prof, cnt = prof[k].result()
-    yw, vw, cw = wprof[k].result()
-    yp, phi_prof = phis[k].result()
+    h_sem = thickness_sem_m(st.h_sum[k], st.h_sq[k], st.h_n[k])
+    y_mid, v_prof, cnt = st.prof[k].result()
+    yw, vw, cw = st.wprof[k].result()
+    yp, phi_prof = st.phis[k].result()
     U = depth_average(y_mid, cfg.direction * v_prof[:, 0], h, cfg.base_y)
     U_wall = depth_average(yw, cfg.direction * vw[:, 0], h, cfg.base_y)
     # the wall profile over the wall volume's own thickness: what a side-wall camera
     # sees (a diagnostic; U_wall, over the centre's h, is the table's reading)
-    h_wall = float(hw_sum[k] / hw_n[k]) if hw_n[k] else float("nan")
+    h_wall = float(st.hw_sum[k] / st.hw_n[k]) if st.hw_n[k] else float("nan")
     U_wall_own = depth_average(yw, cfg.direction * vw[:, 0], h_wall, cfg.base_y)
     Phi = mean_over_depth(yp, phi_prof, h, cfg.base_y)
     area = reference_area(cfg.l_o, cfg.h_o, h, cfg.area_choice, cfg.width_correction, cfg.R_m, cfg.shape)
     Fp = out["F_palier_N"]
     out.update({
-        "h_m": h, "h_sem_m": h_sem, "h_n_snapshots": int(h_n[k]),
-        "U_m_s": U, "U_grain_mean_m_s": float(ugrain_sum[k] / ugrain_n[k]),
+        "h_m": h, "h_sem_m": h_sem, "h_n_snapshots": int(st.h_n[k]),
+        "U_m_s": U, "U_grain_mean_m_s": float(st.ugrain_sum[k] / st.ugrain_n[k]),
         "Phi": Phi, "U_wall_m_s": U_wall, "h_wall_m": h_wall, "U_wall_own_depth_m_s": U_wall_own,
-        "Z": float(z_sum[k] / z_n[k]) if z_n[k] else None,
+        "Z": float(st.z_sum[k] / st.z_n[k]) if st.z_n[k] else None,
         "Fr": froude(U, h, cfg.g), "Fr_wall": froude(U_wall, h, cfg.g),
         "reference_area": area,
         "Cd": drag_coefficient(Fp, cfg.rho, Phi, U, area["S_o_m2"]),
@@ -523,11 +440,10 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     out["dead_zone"] = {"V_zm_m3": V, "n_instants": int(idx.size),
                         "instants_s": [float(dz_times[i]) for i in idx],
                         "phi_i": phi_i, "v_max_m_s": cfg.v_dead,
-                        "upstream_extent_m": D_zone,
+                        "upstream_extent_m": cfg.dead_zone_extent,
                         "l_zm_m": dead_zone_length(V, phi_i, cfg.l_o, cfg.h_o)}
 
     # ---- contacts --------------------------------------------------------------
-    res = residence.summary()
     out["residence"] = res
     cfiles = find_dump_files(dump_dir, "contacts")
     if cfiles and cfg.contact_columns:
@@ -539,20 +455,8 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
 
 
 def _reduce_contacts(cfiles, cfg: RunConfig, t0, t1, residence_s) -> dict:
-    cols = dict(cfg.contact_columns)
-    inv = {v: k for k, v in cols.items()}
-    tracker = IntervalTracker()
-    state_tot: dict = {}
-    n = 0
-    need = [cols["id1"], cols["id2"]] + ([cols["state"]] if "state" in cols else [])
-    for ts, snap in _snapshots_in_window(cfiles, t0, t1, cfg.timestep, need, 0.0):
-        snap = rename_columns(snap, inv)
-        tracker.update(pair_keys(snap["id1"], snap["id2"]), ts)
-        if "state" in cols:
-            for s_, c_ in count_by_state(snap["state"]).items():
-                state_tot[s_] = state_tot.get(s_, 0) + c_
-        n += 1
-    summ = tracker.summary()
+    (n, summ, state_tot), = run_analyses(SnapshotSeries(cfiles, t0, t1, cfg.timestep),
+                                         [ContactDurations(cfg.contact_columns)])
     out = {"n_snapshots": n, "duration": summ,
            "persistence": contact_persistence(summ["mean_duration_s"], residence_s)
            if residence_s and np.isfinite(residence_s) else None}

@@ -405,3 +405,27 @@ def test_upstream_station_window_leaves_out_the_tail(run_dir, tmp_path):
     from postproc.errors import ParamsError
     with pytest.raises(ParamsError, match=r"postproc.station_window must be one of \('force', 'transit'\)"):
         reduce_run(d, p)
+
+
+def test_each_dump_is_read_once_and_the_replay_changes_nothing(run_dir, monkeypatch):
+    """The transit window's two passes share the plateau's files: pass 1 keeps
+    their frames, pass 2 replays them; with no room to keep them, pass 2 reads
+    them again and gets the same summary, to the bit."""
+    import postproc.run as run_mod
+    import postproc.snapshots as snapshots
+    opened = []
+    real = snapshots.iter_dump
+
+    def counting(path, **kw):
+        opened.append(Path(path).name)
+        return real(path, **kw)
+
+    monkeypatch.setattr(snapshots, "iter_dump", counting)
+    once = reduce_run(run_dir)
+    particles = [n for n in opened if n.startswith("particles")]
+    assert len(particles) == len(set(particles))
+    opened.clear()
+    monkeypatch.setattr(run_mod, "PLATEAU_KEEP_MAX_BYTES", 0)
+    twice = reduce_run(run_dir)
+    assert len([n for n in opened if n.startswith("particles")]) > len(particles)
+    assert json.dumps(twice) == json.dumps(once)
