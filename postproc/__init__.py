@@ -3,6 +3,9 @@
 Modules
 -------
 dumpio        streaming readers: dump custom / dump local (text or gzip)
+snapshots     the one snapshot loop of the reductions that walk dumps: a dump series
+              over a time window fed, in one pass, to analyses with
+              prepare() / frame(t_s, snap) / conclude()
 forceio       the obstacle's force history (force.csv, fix ave/time text)
 gran_local    names of the pair/gran/local and wall/gran/local dump columns
 forces        moving average, sigma_mg, steady plateau, F_palier with block-average error
@@ -13,7 +16,9 @@ dimensionless Fr, reference area S_o (choice recorded), Cd
 fits          power-law fits Cd = a Fr^-b by Fr range (R^2, t-based CIs)
 atlas         the Cd(Fr, alpha_c) atlas: seed means, fits, predictions (a package)
 contacts      contact persistence, contacts per normal state
-run           reduce_run(run_dir, params) -> dict
+run           reduce_run(run_dir, params) -> dict (its per-snapshot analyses: run_frames)
+history       the flow at fixed stations through a whole run (flow_history)
+views         side views and VTK of the snapshot nearest a time (snapshot_near)
 plots         force history, profiles, Cd(Fr) figures
 synth         writers of LIGGGHTS-format files and synthetic states (tests, benchmark)
 

@@ -22,7 +22,9 @@ volumes (:func:`granular.centre_volume`, :func:`granular.wall_volume`):
   sum(V_i u_i) / (dx dz) (m^2/s of solid);
 * ``u_mean_m_s``: the grains' mean velocity along the flow there.
 
-Stations with no grain give NaN. The dumps are streamed one snapshot at a time.
+Stations with no grain give NaN. The dumps are streamed one snapshot at a time,
+through the shared snapshot loop (:mod:`postproc.snapshots`): one pass over the
+whole run, :func:`station_row` the per-frame function.
 """
 from __future__ import annotations
 
@@ -31,13 +33,17 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from .dumpio import find_dump_files, iter_dump
 from .granular import centre_volume, flow_thickness, wall_volume
 from .run import PARTICLE_REQUIRED, RunConfig, load_params
+from .snapshots import FrameRows, SnapshotSeries, dump_series, run_analyses
 
 __all__ = ["flow_history", "window_stats", "HISTORY_FIELDS"]
 
 HISTORY_FIELDS = ("h_centre_m", "h_wall_m", "h_solid_m", "q_m2_s", "u_mean_m_s")
+
+#: Margin, in grain radii, around the stations' volumes: their grains' neighbours,
+#: for the contact test of the thickness
+STATION_MARGIN_R = 4
 
 
 def station_values(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, cfg: RunConfig,
@@ -60,6 +66,16 @@ def station_values(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, cfg: Ru
     }
 
 
+def station_row(snap, cfg: RunConfig, stations: Sequence[float], xlo_m: float, xhi_m: float) -> dict:
+    """One snapshot's row: ``{field: [value per station]}`` over the grains
+    with x in ``[xlo_m, xhi_m)`` (the stations' volumes and their neighbours)."""
+    pos = snap.cols("x", "y", "z")
+    keep = (pos[:, 0] >= xlo_m) & (pos[:, 0] < xhi_m)
+    pos, vel, rad = pos[keep], snap.cols("vx", "vy", "vz")[keep], snap["radius"][keep]
+    vals = [station_values(pos, vel, rad, cfg, d) for d in stations]
+    return {f: [v[f] for v in vals] for f in HISTORY_FIELDS}
+
+
 def flow_history(run_dir, params: Optional[dict] = None,
                  D_o_m: Sequence[float] = (0.10, 0.20, 0.40, 0.50)) -> dict:
     """One row per particle snapshot of the run at each station (see module doc).
@@ -74,19 +90,13 @@ def flow_history(run_dir, params: Optional[dict] = None,
     stations = [float(d) for d in D_o_m]
     if not stations or min(stations) <= 0:
         raise ValueError(f"D_o_m must be distances > 0 m upstream of the face, got {stations}")
-    rmax_margin = 4 * cfg.R_m          # neighbours of a volume's grains, for the contact test
     xs = [cfg.x_face - cfg.direction * d for d in stations]
-    xlo, xhi = min(xs) - 0.02 - rmax_margin, max(xs) + 0.02 + rmax_margin
-    times, rows = [], {f: [] for f in HISTORY_FIELDS}
-    for path in find_dump_files(os.path.join(run_dir, "dump"), "particles"):
-        for snap in iter_dump(path, required=PARTICLE_REQUIRED):
-            pos = snap.cols("x", "y", "z")
-            keep = (pos[:, 0] >= xlo) & (pos[:, 0] < xhi)
-            pos, vel, rad = pos[keep], snap.cols("vx", "vy", "vz")[keep], snap["radius"][keep]
-            vals = [station_values(pos, vel, rad, cfg, d) for d in stations]
-            times.append(snap.time_s(cfg.timestep))
-            for f in HISTORY_FIELDS:
-                rows[f].append([v[f] for v in vals])
+    xlo, xhi = min(xs) - 0.02 - STATION_MARGIN_R * cfg.R_m, max(xs) + 0.02 + STATION_MARGIN_R * cfg.R_m
+    (frames,) = run_analyses(SnapshotSeries(dump_series(run_dir), timestep_s=cfg.timestep,
+                                            required=PARTICLE_REQUIRED),
+                             [FrameRows(lambda t_s, snap: station_row(snap, cfg, stations, xlo, xhi))])
+    times = [t for t, _ in frames]
+    rows = {f: [vals[f] for _, vals in frames] for f in HISTORY_FIELDS}
     order = np.argsort(times, kind="stable")
     out = {"D_o_m": stations, "t_s": [float(times[i]) for i in order]}
     for f in HISTORY_FIELDS:

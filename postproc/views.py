@@ -1,5 +1,7 @@
 """Pictures and ParaView files of one snapshot.
 
+* :func:`snapshot_near`: the snapshot closest to a time, found by the shared
+  snapshot loop (:mod:`postproc.snapshots`) with :class:`NearestSnapshot`.
 * :func:`side_view`: the flow seen from the side wall (X along the flume, Y
   up), grains of a Z slab around the obstacle, coloured by speed (m/s); the
   dead zone upstream of the obstacle is the slow (dark) wedge.
@@ -11,23 +13,39 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import numpy as np
 
-from .dumpio import Snapshot, find_dump_files, iter_dump_series
+from .dumpio import Snapshot
+from .snapshots import Analysis, SnapshotSeries, dump_series, run_analyses
+
+
+class NearestSnapshot(Analysis):
+    """The snapshot closest in time to ``t_s`` (s) among those fed; the first on a tie."""
+
+    required = ("x", "y", "z", "vx", "vy", "vz", "radius")
+
+    def __init__(self, t_s: float):
+        self.t_s = float(t_s)
+
+    def prepare(self) -> None:
+        self.best, self.best_dt = None, np.inf
+
+    def frame(self, t_s: float, snap: Snapshot) -> None:
+        dt = abs(t_s - self.t_s)
+        if dt < self.best_dt:
+            self.best, self.best_dt = snap, dt
+
+    def conclude(self) -> Snapshot:
+        return self.best
 
 
 def snapshot_near(run_dir, t_s: float, timestep_s: float, stem: str = "particles") -> Snapshot:
     """The particle snapshot of ``run_dir/dump`` closest to time ``t_s`` (streams the series)."""
-    files = find_dump_files(Path(run_dir) / "dump", stem)
+    files = dump_series(run_dir, stem)
     if not files:
         raise FileNotFoundError(f"{run_dir}/dump: no {stem} dumps")
-    best, best_dt = None, np.inf
-    for snap in iter_dump_series(files, required=("x", "y", "z", "vx", "vy", "vz", "radius")):
-        dt = abs(snap.time_s(timestep_s) - t_s)
-        if dt < best_dt:
-            best, best_dt = snap, dt
+    (best,) = run_analyses(SnapshotSeries(files, timestep_s=timestep_s), [NearestSnapshot(t_s)])
     return best
 
 

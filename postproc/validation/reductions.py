@@ -2,7 +2,10 @@
 stability checks of an instrumented cannon (energy ledger, overlaps, lost
 and leaked grains, largest speed), the cannon's kinematic plateau, the full
 flume's reservoir discharge, and the loop statistics of its LIGGGHTS log.
-The checks on small data are postproc.compare's; these walk the dumps."""
+The checks on small data are postproc.compare's; these walk the dumps, each
+in one pass of the shared snapshot loop (postproc.snapshots): the stability
+checks' overlaps, largest speed and kept columns (for the losses and leaks)
+ride the same pass."""
 from __future__ import annotations
 
 import math
@@ -12,11 +15,11 @@ from pathlib import Path
 import numpy as np
 
 from postproc import compare
-from postproc.dumpio import find_dump_files, iter_dump, iter_dump_series
+from postproc.snapshots import Analysis, FrameRows, SnapshotSeries, dump_series, run_analyses
 from postproc.forces import first_time_at_or_below
 
 __all__ = ["read_csv_columns", "leaks_from_dumps", "stability_checks", "physical_plateau",
-           "reservoir_discharge", "loop_stats"]
+           "reservoir_discharge", "loop_stats", "kept_columns", "MaxWallOverlaps", "MaxSpeed"]
 
 def read_csv_columns(path: Path) -> dict:
     with open(path) as fh:
@@ -25,15 +28,59 @@ def read_csv_columns(path: Path) -> dict:
     return {h.strip(): a[:, k] for k, h in enumerate(header)}
 
 
+#: the per-grain columns the stability checks keep from every snapshot
+STABILITY_COLUMNS = ("id", "radius", "x", "y", "z", "vx", "vy", "vz")
+
+
+def kept_columns(columns) -> FrameRows:
+    """An analysis keeping ``columns`` of every snapshot, as ``{name: array}``."""
+    return FrameRows(lambda t_s, s: {k: np.asarray(s[k]) for k in columns}, required=columns)
+
+
 def leaks_from_dumps(run_dir: Path, width: float) -> dict:
     """Grains seen through the base or a side wall in the particle dumps."""
-    snaps = []
-    for f in find_dump_files(run_dir / "dump", "particles"):
-        for s in iter_dump(f, required=("id", "y", "z")):
-            snaps.append({"id": np.asarray(s["id"]), "y": np.asarray(s["y"]), "z": np.asarray(s["z"])})
+    (rows,) = run_analyses(SnapshotSeries(dump_series(run_dir), timed=False),
+                           [kept_columns(("id", "y", "z"))])
+    snaps = [row for _, row in rows]
     out = compare.wall_leaks(snaps, width)
     out["n_snapshots"] = len(snaps)
     return out
+
+
+class MaxWallOverlaps(Analysis):
+    """Largest overlap / radius of a grain with the base, the side walls and
+    the obstacle over the snapshots (compare.wall_overlaps)."""
+    required = ("radius", "x", "y", "z")
+
+    def __init__(self, width_m: float, obstacle: dict):
+        self.width_m, self.obstacle = width_m, obstacle
+
+    def prepare(self) -> None:
+        self.wall = {"base": 0.0, "side_walls": 0.0, "obstacle": 0.0}
+
+    def frame(self, t_s, s) -> None:
+        w = compare.wall_overlaps(np.asarray(s["x"]), np.asarray(s["y"]), np.asarray(s["z"]),
+                                  np.asarray(s["radius"]), self.width_m, self.obstacle)
+        self.wall = {k: max(self.wall[k], w[k]) for k in self.wall}
+
+    def conclude(self) -> dict:
+        return self.wall
+
+
+class MaxSpeed(Analysis):
+    """Largest grain speed (m/s) over the snapshots (0 with no grain)."""
+    required = ("vx", "vy", "vz")
+
+    def prepare(self) -> None:
+        self.vmax_m_s = 0.0
+
+    def frame(self, t_s, s) -> None:
+        vx, vy, vz = (np.asarray(s[k]) for k in ("vx", "vy", "vz"))
+        if len(vx):
+            self.vmax_m_s = max(self.vmax_m_s, float(np.sqrt(vx ** 2 + vy ** 2 + vz ** 2).max()))
+
+    def conclude(self) -> float:
+        return self.vmax_m_s
 
 
 def stability_checks(run_dir: Path, p: dict) -> dict:
@@ -46,18 +93,11 @@ def stability_checks(run_dir: Path, p: dict) -> dict:
     R = float(p["grain"]["mean_radius"])
     # reduce max over no contact gives -1e20: no overlap
     out["max_overlap_grain_grain_over_R"] = float(np.nanmax(np.clip(led["max_overlap_m"], 0, None)) / R)
-    snaps = []
-    wall = {"base": 0.0, "side_walls": 0.0, "obstacle": 0.0}
-    vmax = 0.0
-    for f in find_dump_files(run_dir / "dump", "particles"):
-        for s in iter_dump(f, required=("id", "radius", "x", "y", "z", "vx", "vy", "vz")):
-            d = {k: np.asarray(s[k]) for k in ("id", "radius", "x", "y", "z", "vx", "vy", "vz")}
-            snaps.append(d)
-            w = compare.wall_overlaps(d["x"], d["y"], d["z"], d["radius"], float(p["flume"]["width"]),
-                                      p["obstacle"])
-            wall = {k: max(wall[k], w[k]) for k in wall}
-            if len(d["vx"]):
-                vmax = max(vmax, float(np.sqrt(d["vx"] ** 2 + d["vy"] ** 2 + d["vz"] ** 2).max()))
+    rows, wall, vmax = run_analyses(
+        SnapshotSeries(dump_series(run_dir), timed=False),
+        [kept_columns(STABILITY_COLUMNS), MaxWallOverlaps(float(p["flume"]["width"]), p["obstacle"]),
+         MaxSpeed()])
+    snaps = [row for _, row in rows]
     out["max_overlap_walls_over_R"] = wall
     # grain-grain and obstacle (stiff pairs); the soft PVC base/side walls
     # (k1 about 1700 N/m) are reported apart: a grain pressed into them keeps
@@ -104,15 +144,17 @@ def reservoir_discharge(outdir: Path, p: dict, D_o_section: float = 0.15,
     x_section = float(p["obstacle"]["x_face"]) - D_o_section
     rho = float(p["grain"]["density"])
     dt = float(p["time_step"])
-    t, m_res, m_all, q_sec = [], [], [], []
-    for snap in iter_dump_series(find_dump_files(outdir / "dump", "particles"),
-                                 required=("x", "vx", "radius")):
+
+    def masses(t_s, snap):
         x, r = snap["x"], snap["radius"]
         m = rho * 4.0 / 3.0 * math.pi * r ** 3
-        t.append(snap.time_s(dt))
-        m_res.append(float(m[x < x_gate].sum()))
-        m_all.append(float(m.sum()))
-        q_sec.append(compare.section_mass_flux(x, snap["vx"], r, x_section, section_half_depth, rho))
+        return (float(m[x < x_gate].sum()), float(m.sum()),
+                compare.section_mass_flux(x, snap["vx"], r, x_section, section_half_depth, rho))
+
+    (rows,) = run_analyses(SnapshotSeries(dump_series(outdir), timestep_s=dt),
+                           [FrameRows(masses, required=("x", "vx", "radius"))])
+    t = [t_s for t_s, _ in rows]
+    m_res, m_all, q_sec = ([row[i] for _, row in rows] for i in range(3))
     out = {"time_s": t, "mass_upstream_of_gate_kg": m_res, "mass_in_flume_kg": m_all,
            "section_D_o_m": D_o_section, "mass_flux_at_section_kg_s": q_sec,
            "peak_mass_flux_at_section_kg_s": max(q_sec) if q_sec else None}
