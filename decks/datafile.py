@@ -61,25 +61,9 @@ def read_sample(path) -> dict:
             break
     if n is None or start is None:
         raise ParameterError(f"sample = {str(path)!r}: not a LAMMPS data file with Atoms")
-    rows = []
-    for k, line in enumerate(text[start:], start + 1):
-        s = line.split("#")[0].strip()
-        if not s:
-            if rows:
-                break
-            continue
-        tok = s.split()
-        if len(tok) < 7:
-            # a line cut short: the file was cut mid-write (a full disk, a killed copy)
-            raise ParameterError(f"sample = {str(path)!r}, line {k}: {len(tok)} fields, an atom has 7 "
-                                 f"(id type diameter density x y z): the file is cut short or damaged")
-        rows.append(tok[:7])
-        if len(rows) == n:
-            break
-    if len(rows) != n:
-        # never half a sample: a run on it would be a run on another bed
-        raise ParameterError(f"sample = {str(path)!r}: {len(rows)} atoms in its Atoms section, its header "
-                             f"says {n}: the file is cut short or damaged")
+    # never half a sample: a run on it would be a run on another bed
+    rows = [tok[:7] for tok in _section_rows(path, text, start, n, "Atoms",
+                                             "an atom has 7 (id type diameter density x y z)")]
     check_velocities(path, text, n)
     try:
         a = np.array(rows, dtype=float).reshape(-1, 7)
@@ -92,24 +76,35 @@ def read_sample(path) -> dict:
 
 
 
-def check_velocities(path: Path, text: list, n: int) -> None:
-    """A ``Velocities`` section, when there is one, holds ``n`` whole rows
-    (id vx vy vz wx wy wz): LIGGGHTS writes it after the atoms, so a file cut
-    short in its second half has whole atoms and half its velocities."""
-    start = next((i + 1 for i, line in enumerate(text) if line.split("#")[0].strip() == "Velocities"), None)
-    if start is None:
-        return
-    rows = 0
+def _section_rows(path: Path, text: list, start: int, n: int, section: str, fields: str) -> list:
+    """The split rows of a data file's section from line ``start``: ``n`` rows
+    of at least 7 fields, or a ParameterError naming the file (a file cut
+    mid-write by a full disk or a killed copy)."""
+    rows = []
     for k, line in enumerate(text[start:], start + 1):
         s = line.split("#")[0].strip()
         if not s:
             if rows:
                 break
             continue
-        if len(s.split()) < 7:
-            raise ParameterError(f"sample = {str(path)!r}, line {k}: {len(s.split())} fields, a velocity row "
-                                 f"has 7 (id vx vy vz wx wy wz): the file is cut short or damaged")
-        rows += 1
-    if rows != n:
-        raise ParameterError(f"sample = {str(path)!r}: {rows} rows in its Velocities section, its header "
-                             f"says {n} atoms: the file is cut short or damaged")
+        tok = s.split()
+        if len(tok) < 7:
+            raise ParameterError(f"sample = {str(path)!r}, line {k}: {len(tok)} fields, {fields}: "
+                                 "the file is cut short or damaged")
+        rows.append(tok)
+        if len(rows) == n:
+            break
+    if len(rows) != n:
+        what = "atoms" if section == "Atoms" else "rows"
+        raise ParameterError(f"sample = {str(path)!r}: {len(rows)} {what} in its {section} section, its "
+                             f"header says {n} atoms: the file is cut short or damaged")
+    return rows
+
+
+def check_velocities(path: Path, text: list, n: int) -> None:
+    """A ``Velocities`` section, when there is one, holds ``n`` whole rows
+    (id vx vy vz wx wy wz): LIGGGHTS writes it after the atoms, so a file cut
+    short in its second half has whole atoms and half its velocities."""
+    start = next((i + 1 for i, line in enumerate(text) if line.split("#")[0].strip() == "Velocities"), None)
+    if start is not None:
+        _section_rows(path, text, start, n, "Velocities", "a velocity row has 7 (id vx vy vz wx wy wz)")
