@@ -83,6 +83,11 @@ cannon:
     feed_exclusion_chunk: 0.005    # m of feed travel per chunk (the active zone's margin grows with it)
   output:
     dump_every_s: 0.01
+  # deck instrumentation of the validation's stability runs (docs/validation.md, Stability)
+  instrument:
+    energy_ledger_every: null      # steps between ledger.csv rows (energy ledger, largest overlap); null: none
+    gravity_on_all: false          # gravity on the idle feed grains too (cannon.feed_exclusion leaves it off there)
+    timestep_factor: 1.0           # the deck's timestep line x this, after the Python check (the plugin's guard)
 
 slow_drag:
   scene: slow_drag

@@ -194,6 +194,90 @@ def test_feed_exclusion_off_renders_the_plain_deck(sample, tmp_path):
     assert len([l for l in off.splitlines() if l.startswith("run ")]) == 1
 
 
+
+# The regex edits of a rendered cannon deck that the stability runs used before
+# the scene took them as options (postproc/validation/instrument.py until issue 21):
+# the options must render exactly what they produced.
+def _old_ledger_lines(params, every):
+    a = math.radians(float(params["flume"]["inclination_deg"]))
+    g = float(params["gravity"])
+    V = float(params["cannon"]["V_i"])
+    return "\n".join([
+        "# --- validation ledger (workflow/scripts/validate_run.py) ---",
+        "compute vl_erot all erotate/sphere",
+        f"variable vl_pe equal -mass(all)*{g:.10g}*({math.sin(a):.12g}*xcm(all,x)-({math.cos(a):.12g})*xcm(all,y))",
+        "variable vl_ke equal ke",
+        "variable vl_er equal c_vl_erot",
+        "variable vl_n equal atoms",
+        f"variable vl_pc equal -{V:.10g}*f_feed[1]",
+        "fix vl_wc all ave/time 1 1 1 v_vl_pc ave running",
+        "variable vl_w equal f_vl_wc*step*dt",
+        "compute vl_pgl all pair/gran/local id delta",
+        "compute vl_dmax all reduce max c_vl_pgl[4]",
+        "variable vl_d equal c_vl_dmax",
+        f'fix vl_print all print {int(every)} "${{t}},${{vl_n}},${{vl_ke}},${{vl_er}},${{vl_pe}},${{vl_w}},${{vl_d}}" '
+        'file ledger.csv screen no title "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"',
+        "",
+    ])
+
+
+def _old_instrument(deck, params, every, factor):
+    import re
+    deck = re.sub(r"^fix grav active gravity", "fix grav all gravity", deck, flags=re.M)
+    idx = [m.start() for m in re.finditer(r"^# flow run$", deck, re.M)]
+    deck = deck[:idx[-1]] + _old_ledger_lines(params, every) + deck[idx[-1]:]
+    if factor != 1.0:
+        m = re.search(r"^timestep\s+(\S+)", deck, re.M)
+        deck = deck[:m.start()] + f"timestep        {float(m.group(1)) * factor:.10g}" + deck[m.end():]
+    return deck
+
+
+@pytest.mark.parametrize("over,every,factor", [
+    ({}, 50, 1.0),
+    ({"cannon": {"feed_exclusion": False}}, 20, 1.0),
+    ({"flume": {"inclination_deg": 30.0}, "cannon": {"V_i": 7.0}}, 50, 1.05),
+    ({"time_step_fraction": 0.5, "cannon": {"feed_exclusion": False}, "gravity": 9.80665}, 7, 1.05),
+    ({"materials": {"E_n_divided_by": 10.0, "pairs": {"grain-grain": {"alpha_c": 1.0}}}}, 50, 0.5),
+])
+def test_instrument_options_render_the_old_deck_edits(sample, tmp_path, over, every, factor):
+    """The ``instrument`` options (energy ledger, gravity on all, the deck's
+    step scaled) give byte for byte the deck the stability runs' regex edits
+    made of the plain deck; the plain deck's record is unchanged but for them."""
+    params = _cannon(sample, **over)
+    plain = scenes.render_cannon(params, tmp_path / "plain").read_text()
+    p = yaml.safe_load((tmp_path / "plain" / "params.yaml").read_text())
+    opts = {"energy_ledger_every": every, "gravity_on_all": True, "timestep_factor": factor}
+    deck = scenes.render_cannon(scenes.merge(params, {"instrument": opts}), tmp_path / "ins").read_text()
+    assert deck == _old_instrument(plain, p, every, factor)
+    q = yaml.safe_load((tmp_path / "ins" / "params.yaml").read_text())
+    assert q["instrument"] == opts and p["instrument"] == {"energy_ledger_every": None, "gravity_on_all": False,
+                                                           "timestep_factor": 1.0}
+    if factor != 1.0:
+        assert q["derived"]["time_step_in_deck"] == pytest.approx(factor * q["time_step"], rel=1e-9)
+    assert q["time_step"] == p["time_step"] and q["derived"]["n_steps"] == p["derived"]["n_steps"]
+
+
+def test_instrument_options_one_at_a_time(sample, tmp_path):
+    plain = scenes.render_cannon(_cannon(sample), tmp_path / "plain").read_text()
+    on_all = scenes.render_cannon(_cannon(sample, instrument={"gravity_on_all": True}), tmp_path / "g").read_text()
+    assert on_all == plain.replace("fix grav active gravity", "fix grav all gravity") != plain
+    led = scenes.render_cannon(_cannon(sample, instrument={"energy_ledger_every": 5}), tmp_path / "l").read_text()
+    assert "fix grav active gravity" in led and "ledger.csv" in led and "ledger" not in plain
+    assert led.index("fix vl_print all print 5 ") < led.index("# flow run")
+
+
+@pytest.mark.parametrize("over,name", [
+    ({"energy_ledger_every": 0}, "instrument.energy_ledger_every"),
+    ({"energy_ledger_every": 2.5}, "instrument.energy_ledger_every"),
+    ({"energy_ledger_every": True}, "instrument.energy_ledger_every"),
+    ({"gravity_on_all": "yes"}, "instrument.gravity_on_all"),
+    ({"timestep_factor": 0.0}, "instrument.timestep_factor"),
+    ({"timestep_factor": None}, "instrument.timestep_factor"),
+])
+def test_instrument_errors_name_the_value(sample, tmp_path, over, name):
+    with pytest.raises(scenes.ParameterError, match=name.replace(".", r"\.")):
+        scenes.render_cannon(_cannon(sample, instrument=over), tmp_path)
+
 def test_full_flume_fill_gravity(tmp_path):
     """The fill settles under gravity normal to the base by default, and the
     flume's inclined gravity replaces it at the gate opening; "inclined" keeps

@@ -82,14 +82,20 @@ def test_guards_stop_the_unsafe_step(lattice_sample, tmp_path):
     assert code == 0 and res["status"] == "ok", res["message"]
 
 
-def test_ledger_goes_before_the_flow_run_and_gives_gravity_back():
-    chunked = "fix grav active gravity 9.81 vector 1 0 0\n# flow run\nlabel feed_chunk\nrun ${target} upto\n"
-    out = instrument.insert_before_last_run(instrument.gravity_on_all(chunked), "LEDGER\n")
-    assert out.index("LEDGER") < out.index("# flow run") and "fix grav all gravity" in out
-    plain = "run 100 pre no post no\nrun 500 upto\n"
-    assert instrument.insert_before_last_run(plain, "L\n") == "run 100 pre no post no\nL\nrun 500 upto\n"
-    with pytest.raises(ValueError):
-        instrument.insert_before_last_run("no run\n", "L\n")
+def test_instrumented_run_renders_the_scene_options(lattice_sample, tmp_path):
+    """What validate_run sets for a stability run (no LIGGGHTS run): the
+    ledger every --ledger-every steps and gravity on all, the step scaled for
+    a liggghts_guard run only (the deck's instrumentation: the cannon's
+    ``instrument`` options, tests/test_scenes_validation.py)."""
+    assert instrument.instrument_options(20) == {"instrument": {
+        "energy_ledger_every": 20, "gravity_on_all": True, "timestep_factor": 1.0}}
+    assert instrument.instrument_options(None, 1.05)["instrument"] == {
+        "energy_ledger_every": None, "gravity_on_all": False, "timestep_factor": 1.05}
+    params = scenes.merge(scenes.merge(scenes.default_params("cannon"), BASE), instrument.instrument_options(20))
+    params["sample"] = str(lattice_sample)
+    deck = scenes.render_scene("cannon", params, tmp_path).read_text()
+    assert deck.index("fix vl_print all print 20 ") < deck.index("# flow run")
+    assert "fix grav all gravity" in deck and instrument.LEDGER_COLUMNS in deck
 
 
 def test_killed_plain_run_resumes_and_keeps_its_wall_time(lattice_sample, tmp_path):

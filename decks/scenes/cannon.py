@@ -15,6 +15,16 @@ a grain leaves the zone once and for all (the zone is fixed, the grains move
 downstream). Idle feed grains are left out of the neighbour lists, ghosts,
 walls and gravity (:func:`feed_exclusion_plan`, ``cannon.feed_exclusion``).
 Gravity g (sin a, -cos a, 0).
+
+``instrument`` (the validation's stability runs, :func:`instrument_plan`):
+an energy ledger and overlap monitor written to ``ledger.csv`` every
+``energy_ledger_every`` steps (columns :data:`LEDGER_COLUMNS`), gravity on
+every grain (``gravity_on_all``: the idle feed grains too, whose potential
+energy the ledger counts; setforce cancels it in the feeding zone, so the
+motion is the same), and the deck's ``timestep`` line multiplied by
+``timestep_factor`` after the Python check of the step (the plugin's guard
+must then stop the run; step counts and output intervals stay those of the
+accepted step).
 """
 from __future__ import annotations
 
@@ -104,6 +114,26 @@ def feed_exclusion_plan(x_feed_m: float, V_i_m_s: float, dt_s: float, n_steps: i
     return {"chunk_steps": n, "n_chunks": max(1, -(-n_steps // n)), "x_active": x_active}
 
 
+#: columns of ``ledger.csv`` (``instrument.energy_ledger_every``)
+LEDGER_COLUMNS = "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"
+
+
+def instrument_plan(p: dict) -> dict:
+    """The checked ``instrument`` options of a cannon parameter set:
+    ``{energy_ledger_every: int | None, gravity_on_all: bool, timestep_factor: float}``."""
+    ins = p.get("instrument") or {}
+    every = ins.get("energy_ledger_every")
+    if every is not None and (isinstance(every, bool) or not isinstance(every, int) or every < 1):
+        raise ParameterError(f"instrument.energy_ledger_every = {every!r}: must be null or a positive "
+                             "whole number of steps")
+    on_all = ins.get("gravity_on_all", False)
+    if not isinstance(on_all, bool):
+        raise ParameterError(f"instrument.gravity_on_all = {on_all!r}: must be true or false")
+    factor = positive({"instrument": {"timestep_factor": ins.get("timestep_factor", 1.0)}},
+                      "instrument.timestep_factor")
+    return {"energy_ledger_every": every, "gravity_on_all": on_all, "timestep_factor": factor}
+
+
 def check_cannon(params: dict, run_dir=None) -> dict:
     """Checked cannon parameter set (obstacle resolved, derived values added);
     ``run_dir``: the run folder a relative ``sample`` is read from."""
@@ -130,6 +160,7 @@ def check_cannon(params: dict, run_dir=None) -> dict:
     if p["cannon"].get("duration") is None:
         p["cannon"]["duration"] = L / V + float(p["cannon"]["tail"])
     positive(p, "cannon.duration")
+    instrument_plan(p)
     sample_file(p, run_dir)
     return p
 
@@ -166,6 +197,14 @@ def render_cannon(params: dict, outdir) -> Path:
     d["feed_exclusion"] = feed_exclusion_plan(x_feed, V, dt, d["n_steps"], d["r_max"], d["skin"],
                                               float(c["feed_exclusion_chunk"])) \
         if c.get("feed_exclusion", True) else None
+    ins = instrument_plan(p)
+    a = math.radians(float(p["flume"]["inclination_deg"]))
+    d["ledger"] = {"every": ins["energy_ledger_every"], "sin_a": math.sin(a), "cos_a": math.cos(a),
+                   "columns": LEDGER_COLUMNS} if ins["energy_ledger_every"] else None
+    d["gravity_on_all"] = ins["gravity_on_all"]
+    if ins["timestep_factor"] != 1.0:
+        # the step as the deck writes it (10 digits), times the factor: after the Python check
+        d["time_step_in_deck"] = float(f"{dt:.10g}") * ins["timestep_factor"]
     rho_bulk = float(c["Phi_i"]) * d["density"]
     area = o["width"] * min(o["height"], float(c["h_i"]))
     d["record"] = {"n_grains": int(len(pos)), "x_feed": x_feed, "box": box,
@@ -177,5 +216,7 @@ def render_cannon(params: dict, outdir) -> Path:
                    "force_scale_N": 0.5 * rho_bulk * V * V * area,
                    "force_scale_note": "0.5 rho Phi V_i^2 l_o min(h_o, h_i)",
                    "feed_exclusion": d["feed_exclusion"]}
+    if "time_step_in_deck" in d:
+        d["record"]["time_step_in_deck"] = d["time_step_in_deck"]
     return write_deck("cannon", "cannon.j2", p, d, outdir)
 

@@ -6,7 +6,7 @@ Modules
 specs        config/validation.yaml -> samples and runs (the rules' and the tables' data)
 runner       one validation run: render, run (CPU lock, resumable), reduce -> result
 segments     the wall-time ledger of a resumable run (wall_segments.json)
-instrument   the stability runs' deck edits (energy ledger, gravity on all, scaled step)
+instrument   the stability runs' options of the cannon deck (energy ledger, gravity on all, scaled step)
 reductions   what a validation run's folder gives beyond reduce_run: stability checks,
              the cannon's kinematic plateau, the reservoir's discharge, loop statistics
 table        the validation table against the study and the lab

@@ -1,9 +1,10 @@
 """One validation run (a run of :mod:`postproc.validation.specs`) into its run
 folder, and its result (``result.json``: workflow/scripts/validate_run.py).
 
-- ``expect: ok``: render the scene (decks.scenes), optionally instrument the
-  deck (cannon only: the energy ledger and the largest grain-grain overlap
-  every ``ledger_every`` steps, ledger.csv; :mod:`.instrument`), run LIGGGHTS
+- ``expect: ok``: render the scene (decks.scenes), optionally instrumented
+  (cannon only: the energy ledger and the largest grain-grain overlap every
+  ``ledger_every`` steps, ledger.csv; the scene's ``instrument`` options,
+  :mod:`.instrument`), run LIGGGHTS
   holding the CPU lock (the wall time counts from when it is held), reduce
   with postproc.reduce_run (+ the imposed Fr, Cd of the cannon) and, when
   instrumented, the stability checks (:mod:`.reductions`).
@@ -13,9 +14,10 @@ folder, and its result (``result.json``: workflow/scripts/validate_run.py).
   every segment.
 - ``expect: python_guard``: the scene's Python check must refuse the time
   step; the result records its message.
-- ``expect: liggghts_guard``: the deck is rendered at an accepted step, then
-  its ``timestep`` line is multiplied by ``timestep_factor`` (bypassing the
-  Python check); the plugin must stop LIGGGHTS with its time-step error.
+- ``expect: liggghts_guard``: the deck is rendered at an accepted step, its
+  ``timestep`` line multiplied by ``timestep_factor`` (cannon only: the
+  scene's ``instrument.timestep_factor``, applied after the Python check);
+  the plugin must stop LIGGGHTS with its time-step error.
 
 The result always has ``status`` (ok / guard_stopped / failed) and
 ``message``; the code returned is 0 when the outcome is the expected one.
@@ -37,7 +39,7 @@ from postproc.forces import hydrograph
 from postproc.imposed import imposed_flow, imposed_values
 from postproc.run import reduce_run
 
-from .instrument import gravity_on_all, insert_before_last_run, ledger_lines, scale_timestep
+from .instrument import instrument_options
 from .reductions import leaks_from_dumps, loop_stats, physical_plateau, reservoir_discharge, stability_checks
 from .segments import SEGMENTS_FILE, close_killed_segment, close_segment, open_segment
 
@@ -83,6 +85,13 @@ def run_validation(spec: dict, outdir: Path, sample: Path | None = None, np: int
         p = yaml.safe_load((outdir / "params.yaml").read_text())
         log = (outdir / "stdout.txt").read_text()
         return reduce_into(res, outdir, spec, p, log, postproc, instrument), res
+    factor = float(spec.get("timestep_factor", 1.0))
+    if instrument or expect == "liggghts_guard":
+        if scene != "cannon":
+            res["message"] = f"instrumented or liggghts_guard run of a {scene}: cannon only"
+            return 1, res
+        params = scenes.merge(params, instrument_options(ledger_every if instrument else None,
+                                                         factor if expect == "liggghts_guard" else 1.0))
     resumable = not instrument and expect == "ok" and scene in scenes.RESTARTABLE
     # a killed run's segment ends at its last write: close it before the deck is rendered again
     was_cut = resumable and close_killed_segment(outdir)
@@ -96,11 +105,10 @@ def run_validation(spec: dict, outdir: Path, sample: Path | None = None, np: int
         return 1, res
     text = deck.read_text()
     p = yaml.safe_load((outdir / "params.yaml").read_text())
-    if instrument:
-        text = insert_before_last_run(gravity_on_all(text), ledger_lines(p, ledger_every))
-    factor = float(spec.get("timestep_factor", 1.0))
     if expect == "liggghts_guard":
-        text, old, new = scale_timestep(text, factor)
+        # the accepted step as the deck would write it (10 digits), and the deck's
+        old = float(f"{float(p['time_step']):.10g}")
+        new = float(p["derived"].get("time_step_in_deck", old))
         res["timestep"] = {"accepted_s": old, "run_s": new, "factor": factor,
                            "safe_step_s": p["time_step_info"]["safe_step"]}
     # a plain (not instrumented) run of a scene with restart files continues an
