@@ -187,7 +187,9 @@ def table_verdict(cmp: Optional[dict]) -> str:
 
 
 def markdown_report(meta: dict, cases: list) -> str:
-    """The report: one section a case, each a list of ``(what, value)`` rows."""
+    """The report: one section a case, each a list of ``(what, value)`` rows.
+    ``meta["paths"]`` ({absolute path: placeholder}) names this machine's
+    folders by placeholders, so the report reads the same from any checkout."""
     lines = ["# Faults survived, nothing lost", "",
              f"Written by `{meta['command']}` on {meta['date']} ({meta['machine']}).", "",
              meta.get("intro", ""), ""]
@@ -199,7 +201,10 @@ def markdown_report(meta: dict, cases: list) -> str:
         lines.append("")
         for note in c.get("notes", []):
             lines += [note, ""]
-    return "\n".join(lines).rstrip() + "\n"
+    text = "\n".join(lines).rstrip() + "\n"
+    for path, name in sorted((meta.get("paths") or {}).items(), key=lambda kv: -len(kv[0])):
+        text = text.replace(path, name)          # the longest first: a folder inside another
+    return text
 
 
 # --------------------------------------------------------------------------- #

@@ -105,3 +105,13 @@ def test_kill_tree_kills_children_in_their_own_groups():
         except FileNotFoundError:
             continue
         assert state == "Z"                              # dead, waiting for its reaper
+
+
+def test_the_report_names_no_path_of_this_machine():
+    from postproc.faults import markdown_report
+    meta = {"command": "faults.py --workdir /scratch/f", "date": "d", "machine": "m",
+            "paths": {"/scratch/f": "$FAULTS_DIR", "/home/u/repo": "."}}
+    cases = [{"title": "t", "ok": True, "rows": [("error", "/home/u/repo/.venv/bin/python /scratch/f/full/x")]}]
+    text = markdown_report(meta, cases)
+    assert "/scratch" not in text and "/home" not in text
+    assert "./.venv/bin/python $FAULTS_DIR/full/x" in text and "--workdir $FAULTS_DIR" in text

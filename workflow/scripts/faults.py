@@ -47,6 +47,7 @@ def main(argv=None) -> int:
     meta.update(date=datetime.datetime.now().strftime("%Y-%m-%d %H:%M"),
                 machine=f"{platform.node()}, {platform.machine()}",
                 command=f"python workflow/scripts/faults.py --workdir {a.workdir}",
+                paths={str(a.workdir.resolve()): "$FAULTS_DIR", str(a.workdir): "$FAULTS_DIR", str(ROOT): "."},
                 intro=INTRO.format(cmd=meta["command"]) + f" All cases: {meta['total_s'] / 60:.1f} min.")
     a.report.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(a.report, faults.markdown_report(meta, cases))
