@@ -41,7 +41,6 @@ import contextlib
 import hashlib
 import importlib.util
 import json
-import math
 import os
 import shutil
 import sys
@@ -54,6 +53,7 @@ import yaml
 
 from decks import scenes, sweep
 from decks.materials import ParameterError
+from conftest import write_bcc_sample
 
 ROOT = Path(__file__).resolve().parent.parent
 FIXTURE = ROOT / "tests" / "data" / "deck_hashes.json"
@@ -149,15 +149,7 @@ def write_stand_in_sample(path: Path, deposit_overrides: dict) -> Path:
     r = float(p["grain"]["mean_radius"])
     L, W = float(p["sample"]["length"]), float(p["sample"]["width"])
     H = float(p["sample"]["thickness"]) + 2 * r
-    a = 1.01 * 4 * r / math.sqrt(3)
-    pts = []
-    for off in (0.0, a / 2):
-        xs, ys, zs = (np.arange(r + off, s - r + 1e-12, a) for s in (L, H, W))
-        X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
-        pts.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
-    pos = np.concatenate(pts)
-    return scenes.write_atoms_data(path, np.full(len(pos), r), float(p["grain"]["density"]), pos,
-                                   [[0.0, L], [0.0, H], [0.0, W]], title="stand-in sample")
+    return write_bcc_sample(path, L, W, H, r, float(p["grain"]["density"]), "stand-in sample")
 
 
 def write_stand_in_fill(path: Path) -> Path:

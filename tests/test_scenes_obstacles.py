@@ -11,6 +11,7 @@ from decks import scenes, sweep
 from decks.obstacles import resolve_obstacle
 from decks.params import ParameterError
 from meshes import read_stl_triangles
+from conftest import write_bcc_sample
 from postproc.dimensionless import disc_area_below_m2, reference_area
 
 from pathlib import Path
@@ -22,15 +23,7 @@ REF = ROOT.parent / "shared" / "reference"
 def _lattice_sample(path, L=0.30, W=0.20, H=0.045, r=2.466e-3):
     """A deposit-like sample file: a body-centred cubic lattice of grains (solid
     fraction about 0.64, as a deposit; no LIGGGHTS)."""
-    a = 1.01 * 4 * r / math.sqrt(3)
-    pts = []
-    for off in (0.0, a / 2):
-        xs, ys, zs = (np.arange(r + off, s - r + 1e-12, a) for s in (L, H, W))
-        X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
-        pts.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
-    pos = np.concatenate(pts)
-    return scenes.write_atoms_data(path, np.full(len(pos), r), 2500.0, pos,
-                                   [[0.0, L], [0.0, H], [0.0, W]], title="test lattice")
+    return write_bcc_sample(path, L, W, H, r, 2500.0, "test lattice")
 
 
 OBSTACLES = [
