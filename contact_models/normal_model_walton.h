@@ -43,7 +43,10 @@
    Primitive (plane) walls are one-sided: a plane contact keeps its first
    normal (3 more history values, walls only), so a grain pressed past its
    centre into a soft wall is still pushed back (LIGGGHTS' planes are
-   two-sided; the study's walls are solid boxes).
+   two-sided; the study's walls are solid boxes).  Once the centre has
+   crossed, deltan = R + |d| and everything the surface model derived from
+   the flipped normal is recomputed from the kept one: vn, cri = R - deltan/2,
+   wr and the slip velocity vtr (the tangential force and its torque).
 
    Time-step guard (section 5): at the first force computation, and again
    whenever grains are inserted or the time step changes, every grain i and
@@ -258,9 +261,38 @@ namespace ContactModels {
       }
       if (n0[0] * sidata.en[0] + n0[1] * sidata.en[1] + n0[2] * sidata.en[2] < 0.0) {
         sidata.deltan = 2.0 * sidata.radi - sidata.deltan;
-        sidata.en[0] = -sidata.en[0];
-        sidata.en[1] = -sidata.en[1];
-        sidata.en[2] = -sidata.en[2];
+        const double enx = -sidata.en[0];
+        const double eny = -sidata.en[1];
+        const double enz = -sidata.en[2];
+        sidata.en[0] = enx; sidata.en[1] = eny; sidata.en[2] = enz;
+        // The surface model ran before us on the flipped geometry: vn has the
+        // wrong sign, and cri = R - deltan/2 and the rotational part of the
+        // slip velocity (its sign and arm) were taken on the wrong side, so
+        // tangential models would slide and torque with them.  Recomputed
+        // here from the kept normal, with surface_model_default.h's
+        // conventions: contact point at the centre - cri en, wr = cri omega /r,
+        // vtr = vt + delta x wr = vt + cri (en x omega) for delta = r en.
+        // (sidata.delta is left as LIGGGHTS' geometry: plane point to centre.)
+        const double * const vi = sidata.v_i;
+        const double * const vj = sidata.v_j;
+        const double * const w = sidata.omega_i;
+        const double vr1 = vi[0] - vj[0];
+        const double vr2 = vi[1] - vj[1];
+        const double vr3 = vi[2] - vj[2];
+        const double vn = vr1 * enx + vr2 * eny + vr3 * enz;
+        const double vt1 = vr1 - vn * enx;
+        const double vt2 = vr2 - vn * eny;
+        const double vt3 = vr3 - vn * enz;
+        const double cri = sidata.radi - 0.5 * sidata.deltan;
+        const double rinv = sidata.rinv;
+        sidata.vn = vn;
+        sidata.cri = cri;
+        sidata.wr1 = cri * w[0] * rinv;
+        sidata.wr2 = cri * w[1] * rinv;
+        sidata.wr3 = cri * w[2] * rinv;
+        sidata.vtr1 = vt1 + cri * (eny * w[2] - enz * w[1]);
+        sidata.vtr2 = vt2 + cri * (enz * w[0] - enx * w[2]);
+        sidata.vtr3 = vt3 + cri * (enx * w[1] - eny * w[0]);
       }
     }
 

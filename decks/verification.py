@@ -54,12 +54,14 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
                density: float = GLASS_DENSITY, dt_fraction: float = 0.02,
                duration_factor: float = 3.0, drift_m_s: float = 0.0, np_ranks: int = 1,
                processors: str | None = None, box_m: float = 0.05, nsteps: int | None = None,
-               trace_every: int = 10) -> dict:
+               trace_every: int = 10, trace_spin: bool = False) -> dict:
     """Head-on collision; returns velocities before/after and the restitution.
 
     ``target``: grain (two equal grains, relative speed ``v_impact_m_s``),
     plane (primitive wall) or mesh (STL face).  The run lasts
     ``duration_factor`` times the non-adhesive collision time after contact.
+    ``drift_m_s`` (along y) makes the impact oblique; ``trace_spin`` adds
+    grain 1's vy, omega_z and force (fx, fy) to the trace's columns.
     """
     m = materials or two_type_materials()
     dt_crit, _ = critical_time_step(m, {"grain": (radius_m, radius_m, density)})
@@ -80,6 +82,8 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
                   dt_s=dt, nsteps=nsteps, gap_m=gap, drift_m_s=drift_m_s, box_m=box_m,
                   skin_m=0.2 * radius_m, ntypes=len(m.types), materials=material_lines(m),
                   trace_every=trace_every)
+    if trace_spin:
+        params["trace_spin"] = True
     if processors:
         params["processors"] = processors
     if target == "mesh":

@@ -21,7 +21,8 @@ import math
 import numpy as np
 import pytest
 
-from decks.verification import R_MEAN, run_binary, two_type_materials
+from decks.timestep import contact_stiffnesses
+from decks.verification import R_MEAN, grain_mass, run_binary, two_type_materials
 
 
 def e_eff_adhesive(e: float, a: float) -> float:
@@ -102,3 +103,86 @@ def test_soft_plane_wall_holds_a_grain_pressed_past_its_centre(tmp_path, v_impac
     assert r["max_overlap_m"] == pytest.approx(v_impact * math.sqrt(r["m_eff"] / r["k1"]), rel=0.02)
     assert r["restitution"] == pytest.approx(0.5, rel=0.01)
     assert r["trace"][-1, 1] > 0                               # back on its side, gap open
+
+
+def test_oblique_impact_on_soft_plane_past_its_centre_slides_with_the_kept_contact_point(tmp_path):
+    """An oblique impact, sliding throughout, on the very soft plane of the
+    test above (the centre crosses the plane).  The rigid-body answer of a
+    sliding collision, J_t = mu J_n, and the angular momentum balance
+    I dw = integral of -cri n x F_t dt about the kept contact point,
+    cri = R - delta/2 with delta = R + |d| past the centre.  Before 0.1.1 the
+    torque arm past the centre was the flipped geometry's (R + |d|)/2 instead
+    of (R - |d|)/2 and the slip velocity's rotational part had the wrong sign;
+    the balance was then off by +177 % (measured).  In the discrete run the
+    impulses are exact sums of the traced per-step forces (velocity Verlet,
+    zero force at both ends): measured errors ~1e-10."""
+    e_n, v_n = 0.5, 4.5
+    mu = math.tan(math.radians(19.0))                   # PVC wall friction
+    v_t = 3.0 * v_n                 # sliding throughout needs v_t/v_n > 3.5 mu (1 + e) = 1.81
+    m = two_type_materials(E_wall=3.5714e4, e_n=e_n, friction_wall_deg=19.0)
+    r = run_binary(tmp_path, target="plane", v_impact_m_s=v_n, drift_m_s=v_t, materials=m,
+                   box_m=0.1, trace_every=1, trace_spin=True)
+    t, gap, vx, _, vy, wz, fx, fy = r["trace"].T
+    R, dt = R_MEAN, r["dt_s"]
+    mass = grain_mass(R)
+    inertia = 0.4 * mass * R * R
+    assert r["max_overlap_m"] > 1.4 * R_MEAN               # the centre crossed the plane
+    # (a) normal momentum: restitution e_n, back on its own side
+    assert r["restitution"] == pytest.approx(e_n, rel=0.01)
+    assert gap[-1] > 0 and fx[-1] == 0.0 and fy[-1] == 0.0
+    # (b) tangential momentum: sliding at every step that carries a force
+    loaded = fx > 0
+    assert loaded.sum() > 1000
+    assert np.allclose(-fy[loaded], mu * fx[loaded], rtol=1e-6, atol=0)
+    J_n = mass * (vx[-1] + v_n)
+    J_t = mass * (vy[-1] - v_t)
+    assert -J_t / J_n == pytest.approx(mu, rel=1e-6)
+    assert vy[-1] - v_t == pytest.approx(-mu * (1 + e_n) * v_n, rel=1e-6)
+    # (c) angular momentum about the kept contact point (n = +x):
+    #     tau_z = -cri (n x F_t)_z = -cri F_y, cri = R - delta/2
+    delta = -gap
+    cri = R - 0.5 * delta
+    torque_impulse = np.sum(np.where(loaded, -cri * fy, 0.0)) * dt
+    assert inertia * wz[-1] == pytest.approx(torque_impulse, rel=1e-6)
+    # friction opposes the slip of the contact point (v_t - cri w_z) and spins
+    # the grain so that it decreases: w_z > 0 for v_t > 0 and n = +x
+    slip = vy - cri * wz
+    assert (slip[loaded] > 0).all() and (fy[loaded] < 0).all()
+    assert wz[-1] > 0
+    assert vy[-1] - R * wz[-1] < v_t
+
+
+def test_oblique_impact_on_soft_plane_past_its_centre_sticks_on_the_kept_slip_velocity(tmp_path):
+    """The sliding test above cannot see the slip velocity (a sliding force is
+    mu F_n whatever the slip).  A slow tangential speed: the contact sticks for
+    most of the impact, much of it past the centre, and in every sticking step
+    the force increment is -k_s(state) V_s dt with V_s = v_t - cri w_z the slip
+    of the kept contact point (n = +x; k_s loading, k_s/e_n^2 unloading), the
+    half-step velocities of velocity Verlet reconstructed from the trace.
+    Before 0.1.1 past the centre V_s was v_t + cri' w_z (wrong sign and arm):
+    misfit 2.2 x the largest increment, now ~5e-11 (measured)."""
+    e_n, v_n = 0.5, 4.5
+    mu = math.tan(math.radians(19.0))
+    m = two_type_materials(E_wall=3.5714e4, e_n=e_n, friction_wall_deg=19.0)
+    r = run_binary(tmp_path, target="plane", v_impact_m_s=v_n, drift_m_s=0.3 * v_n, materials=m,
+                   box_m=0.1, trace_every=1, trace_spin=True)
+    t, gap, vx, _, vy, wz, fx, fy = r["trace"].T
+    R, dt = R_MEAN, r["dt_s"]
+    mass = grain_mass(R)
+    inertia = 0.4 * mass * R * R
+    ks = contact_stiffnesses(m, "grain", "wall", R, R)[3]
+    delta = -gap
+    cri = R - 0.5 * delta
+    kt = np.where(delta >= np.maximum.accumulate(delta), ks, ks / e_n ** 2)   # state 1, else 2
+    v_half = vy - 0.5 * dt * fy / mass                  # the velocities the step's force saw
+    w_half = wz - 0.5 * dt * (-cri * fy) / inertia
+    expected = -kt * (v_half - cri * w_half) * dt
+    loaded = fx > 0
+    stick = np.zeros_like(loaded)
+    stick[1:] = loaded[1:] & loaded[:-1] & (np.abs(fy[1:]) < (1 - 1e-9) * mu * fx[1:])
+    crossed = stick & (delta > R)
+    assert crossed.sum() > 1000 and (stick & (delta < R)).sum() > 100
+    dF = np.zeros_like(fy)
+    dF[1:] = np.diff(fy)
+    scale = np.abs(expected[stick]).max()
+    assert np.abs(dF[stick] - expected[stick]).max() < 1e-6 * scale
