@@ -299,3 +299,25 @@ def test_force_rows_cut_by_a_kill_or_a_full_disk_are_trimmed_before_resuming(tmp
     f.write_text("time_s,f")
     assert not trim_force_rows(f)
     assert not trim_force_rows(tmp_path / "absent.csv")
+
+
+def test_a_resumed_force_series_is_joined_at_the_restart_point_or_refused_with_a_hole(tmp_path):
+    """The resumed run's ``fix print append`` writes its own header first. The
+    old rows are kept up to the restart point and one header stays; old rows
+    that end well before the restart point (a full disk that cost force rows
+    but not the restart file, seen in make faults) leave a hole: refused, so
+    the run starts afresh."""
+    from decks.scenes.runner import join_resumed_force_rows
+    head = "time_s,fx_N,fy_N,fz_N\n"
+    old = "".join(f"{0.1 * k:.1f},{k},0,0\n" for k in range(1, 6))       # 0.1 .. 0.5
+    f = tmp_path / "force.csv"
+    f.write_text(head + old + head + "0.4,40,0,0\n0.5,50,0,0\n0.6,60,0,0\n")
+    assert join_resumed_force_rows(f)
+    assert f.read_text() == head + "0.1,1,0,0\n0.2,2,0,0\n0.3,3,0,0\n0.4,40,0,0\n0.5,50,0,0\n0.6,60,0,0\n"
+    f.write_text(head + old + head + "0.6,60,0,0\n")                     # continuous: one step on
+    assert join_resumed_force_rows(f) and f.read_text() == head + old + "0.6,60,0,0\n"
+    holed = head + old + head + "1.2,120,0,0\n1.3,130,0,0\n"             # 0.5 -> 1.2: rows lost
+    f.write_text(holed)
+    assert not join_resumed_force_rows(f) and f.read_text() == holed
+    f.write_text(head + old)                                            # nothing appended
+    assert join_resumed_force_rows(f) and f.read_text() == head + old

@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from ..params import merge
@@ -57,7 +58,10 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
             try:
                 res = run_deck(rdeck.read_text(), outdir, np=np, timeout_s=timeout_s,
                                deck_name="in.resume.deck")
-                dedupe_force_rows(outdir / "force.csv")
+                if not join_resumed_force_rows(outdir / "force.csv"):
+                    # rows lost before the restart point: the series would have a hole
+                    res = None
+                    break
                 (outdir / "resumed_from.txt").write_text(f"{rf.name}\n")
                 break
             except LiggghtsError as exc:
@@ -68,6 +72,7 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     if res is None:
         for f in restarts:
             f.unlink()
+        (outdir / "resumed_from.txt").unlink(missing_ok=True)
         # a fresh run: an earlier deck's snapshots would be read as this run's
         for f in (outdir / "dump").glob("*"):
             if f.is_file():
@@ -135,16 +140,31 @@ def trim_force_rows(path: Path) -> bool:
     return bool(whole)
 
 
-def dedupe_force_rows(path: Path) -> None:
-    """After a resumed run appended to force.csv: keep the old rows only up to
-    the first appended one (times must increase)."""
-    lines = path.read_text().splitlines()
-    head, rows = lines[0], [l for l in lines[1:] if l and not l.startswith("time_s")]
-    times = [float(r.split(",", 1)[0]) for r in rows]
-    for i in range(1, len(times)):
-        if times[i] <= times[i - 1]:                  # the resumed part starts here
-            t0 = times[i]
-            keep = [r for r, t in zip(rows[:i], times[:i]) if t < t0] + rows[i:]
-            path.write_text("\n".join([head, *keep]) + "\n")
-            return
+def join_resumed_force_rows(path: Path) -> bool:
+    """After a resumed run appended to force.csv (its own header line first):
+    the old rows up to the first appended one, then the appended rows, one
+    header. False, file untouched, when the two parts leave a gap (the old
+    rows end more than 1.5 output intervals before the restart point: rows
+    lost, e.g. a full disk that took the force rows but not the restart
+    file): the run must then start afresh."""
+    lines = [l for l in path.read_text().splitlines() if l]
+    heads = [i for i, l in enumerate(lines) if l.startswith("time_s")]
+    if len(heads) < 2:
+        return True                               # nothing appended, or no header to split at
+    cut = heads[-1]
+    old = [l for l in lines[1:cut] if not l.startswith("time_s")]
+    new = lines[cut + 1:]
+    if not new:
+        return True
+    t_old = [float(r.split(",", 1)[0]) for r in old]
+    t0 = float(new[0].split(",", 1)[0])
+    keep = [r for r, t in zip(old, t_old) if t < t0]
+    if len(keep) >= 2:
+        step = float(np.median(np.diff([float(r.split(",", 1)[0]) for r in keep])))
+        if t0 - float(keep[-1].split(",", 1)[0]) > 1.5 * step:
+            return False
+    elif old:
+        return False                              # the restart lies past every old row
+    path.write_text("\n".join([lines[0], *keep, *new]) + "\n")
+    return True
 
