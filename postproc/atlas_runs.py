@@ -24,7 +24,7 @@ from typing import Iterable
 import numpy as np
 import pandas as pd
 
-__all__ = ["record_key", "run_record", "atlas_frame", "withhold", "load_records", "committed_key", "trim_table",
+__all__ = ["record_key", "run_record", "domain_measures", "atlas_frame", "withhold", "load_records", "committed_key", "trim_table",
            "cost_table", "RECORD_VERSION"]
 
 #: Bumped when a record's fields change meaning (old records are then stale).
@@ -86,7 +86,26 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
         "steps": prov.get("steps"), "particle_steps_per_s": _f(prov.get("particle_steps_per_s")),
         "sample": spec["sample"], "sample_wall_time_s": _f(sample_provenance.get("wall_time_s")),
         "overrides": spec["overrides"],
+        # the obstacle as run (its meshes' extents too) and what the obstacle's studies read
+        "obstacle_geometry": summary.get("obstacle_geometry"),
+        "force_components": {k: _f(v) for k, v in (summary.get("force") or {}).items()
+                             if k.startswith("mean_") and k.endswith("_N")},
+        "domain": domain_measures(summary),
     }
+
+
+def domain_measures(summary: dict) -> dict:
+    """The mobilized domain of a run's summary: the dead zone (volume V_zm,
+    length l_zm = V_zm / (Phi_i l_o h_o), its height and upstream extent),
+    the influence length measured from the basal velocity (D_c of the
+    ``influence`` rule, not the D_c the cannon's values are taken at) and the
+    coordination number at D_c."""
+    dz = summary.get("dead_zone") or {}
+    inf = summary.get("influence") or {}
+    return {"V_zm_m3": _f(dz.get("V_zm_m3")), "l_zm_m": _f(dz.get("l_zm_m")),
+            "dead_zone_height_m": _f(dz.get("height_m")), "dead_zone_extent_m": _f(dz.get("length_m")),
+            "D_c_influence_m": _f(inf.get("D_c_m")), "D_c_rule": inf.get("rule"),
+            "Z": _f(summary.get("Z")), "Z_gg": _f(summary.get("Z_gg"))}
 
 
 def atlas_frame(records: list[dict]) -> pd.DataFrame:

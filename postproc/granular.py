@@ -46,6 +46,7 @@ __all__ = [
     "PhiAccumulator",
     "mean_over_depth",
     "coordination_number",
+    "dead_zone_shape",
     "coordination_from_counts",
     "basal_velocity_vs_distance",
     "transit_lag_s",
@@ -437,6 +438,23 @@ def dead_zone_volume(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, x_fac
     m = ((pos[:, 2] > z_lo) & (pos[:, 2] < z_hi) & (D >= 0) & (D < upstream_extent)
          & (speed < v_max))
     return float(np.sum(4.0 / 3.0 * np.pi * radius[m] ** 3))
+
+
+def dead_zone_shape(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, x_face: float,
+                    z_lo: float, z_hi: float, upstream_extent: float = 0.15, v_max: float = 1.0,
+                    direction: int = 1, base_y: float = 0.0, quantile: float = 0.95) -> tuple[float, float]:
+    """(height, length) in m of the dead zone in one snapshot: the grains of
+    :func:`dead_zone_volume`, their tops above the base (y - base_y + r) and
+    their far ends upstream of the face (D + r), each at ``quantile`` (0.95:
+    a stray slow grain does not set it). NaN without dead-zone grains."""
+    D = direction * (x_face - pos[:, 0])
+    speed = np.linalg.norm(vel, axis=1)
+    m = ((pos[:, 2] > z_lo) & (pos[:, 2] < z_hi) & (D >= 0) & (D < upstream_extent)
+         & (speed < v_max))
+    if not m.any():
+        return float("nan"), float("nan")
+    return (float(np.quantile(pos[m, 1] - base_y + radius[m], quantile)),
+            float(np.quantile(D[m] + radius[m], quantile)))
 
 
 def dead_zone_length(V_zm_m3: float, phi_i: float, l_o: float, h_o: float) -> float:

@@ -359,7 +359,7 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     # own window, the dead zone and residence over the plateau; pass 1's files are
     # replayed from their frames, not read again
     st = StationMeans(cfg, grid, vols, wvols, lag, t0, t1, geo)
-    _, (dz_times, dz_vols), res = run_analyses(
+    _, (dz_times, dz_vols, dz_shapes), res = run_analyses(
         SnapshotSeries(pfiles, t0 - float(lag.max()), t1, cfg.timestep, PARTICLE_REQUIRED),
         [st, DeadZoneSeries(), ResidenceTimes()], to_frame=to_frame, replay=plateau_frames)
     plateau_frames.clear()
@@ -442,6 +442,12 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
                         "phi_i": phi_i, "v_max_m_s": cfg.v_dead,
                         "upstream_extent_m": cfg.dead_zone_extent,
                         "l_zm_m": dead_zone_length(V, phi_i, cfg.l_o, cfg.h_o)}
+    # its height above the base and its length upstream of the face (95 % of its grains
+    # below / within), averaged over the same instants
+    shp = np.asarray(dz_shapes, dtype=float).reshape(-1, 2)[idx] if idx.size else np.full((1, 2), np.nan)
+    with np.errstate(invalid="ignore"):
+        out["dead_zone"]["height_m"] = float(np.nanmean(shp[:, 0])) if np.isfinite(shp[:, 0]).any() else float("nan")
+        out["dead_zone"]["length_m"] = float(np.nanmean(shp[:, 1])) if np.isfinite(shp[:, 1]).any() else float("nan")
 
     # ---- contacts --------------------------------------------------------------
     out["residence"] = res

@@ -31,7 +31,7 @@ import numpy as np
 from .contacts import IntervalTracker, count_by_state, pair_keys
 from .dumpio import rename_columns
 from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_distance,
-                       dead_zone_volume, flow_thickness)
+                       dead_zone_shape, dead_zone_volume, flow_thickness)
 from .snapshots import GUARD_S, Analysis
 
 __all__ = ["RunFrame", "StripGeometry", "make_run_frame", "StationVelocity", "StationMeans",
@@ -74,6 +74,7 @@ class RunFrame:
     ncont: Optional[np.ndarray]
     centre: np.ndarray
     dead_zone_m3: Optional[float] = None
+    dead_zone_shape_m: Optional[tuple] = None      # (height, length) of the dead zone
     zone_ids: Optional[np.ndarray] = None
 
     @property
@@ -98,6 +99,10 @@ def make_run_frame(t_s: float, snap, cfg, geo: StripGeometry, t0_s: float) -> Ru
                                            cfg.z_centre - cfg.l_o / 2, cfg.z_centre + cfg.l_o / 2,
                                            upstream_extent=cfg.dead_zone_extent, v_max=cfg.v_dead,
                                            direction=cfg.direction)
+        fr.dead_zone_shape_m = dead_zone_shape(pos, vel, rad, cfg.x_face,
+                                               cfg.z_centre - cfg.l_o / 2, cfg.z_centre + cfg.l_o / 2,
+                                               upstream_extent=cfg.dead_zone_extent, v_max=cfg.v_dead,
+                                               direction=cfg.direction, base_y=cfg.base_y)
         Dg = cfg.direction * (cfg.x_face - pos[:, 0])
         fr.zone_ids = snap["id"][(Dg >= 0) & (Dg < cfg.dead_zone_extent)]
     return fr
@@ -185,18 +190,19 @@ class StationMeans(Analysis):
 
 
 class DeadZoneSeries(Analysis):
-    """Times (s) and dead-zone volumes (m^3) of the plateau's snapshots."""
+    """Times (s), dead-zone volumes (m^3) and (height, length) (m) of the plateau's snapshots."""
 
     def prepare(self) -> None:
-        self.times_s, self.volumes_m3 = [], []
+        self.times_s, self.volumes_m3, self.shapes_m = [], [], []
 
     def frame(self, ts: float, fr: RunFrame) -> None:
         if fr.dead_zone_m3 is not None:
             self.times_s.append(ts)
             self.volumes_m3.append(fr.dead_zone_m3)
+            self.shapes_m.append(fr.dead_zone_shape_m or (float("nan"), float("nan")))
 
     def conclude(self) -> tuple:
-        return self.times_s, self.volumes_m3
+        return self.times_s, self.volumes_m3, self.shapes_m
 
 
 class ResidenceTimes(Analysis):

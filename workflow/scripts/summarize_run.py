@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from meshes import read_stl_triangles
 from postproc.atomic import write_text_atomic
 from postproc.dumpio import read_force_series
 from postproc.forces import moving_average_centered
@@ -21,6 +22,16 @@ from postproc.integrity import IncompleteRunError, check_run_files, strict_files
 from postproc.plots import plot_force_history
 from postproc.run import load_params, reduce_run
 from postproc.views import side_view, snapshot_near, write_vtk_points
+
+
+def mesh_extent(run_dir: Path) -> dict | None:
+    """{x, y, z}: the span (m) of the obstacle's meshes (run_dir/meshes/obst*.stl), None without them."""
+    files = sorted((run_dir / "meshes").glob("obst*.stl"))
+    if not files:
+        return None
+    pts = np.concatenate([read_stl_triangles(f).reshape(-1, 3) for f in files])
+    span = pts.max(axis=0) - pts.min(axis=0)
+    return {"x": float(span[0]), "y": float(span[1]), "z": float(span[2])}
 
 
 def main(argv=None) -> int:
@@ -72,6 +83,9 @@ def summarize(argv=None) -> int:
     for k, shape in (("apex_deg", "wedge"), ("curvature", "arc")):
         if o.get("shape") != shape:
             summary["obstacle_geometry"][k] = None
+    # and as meshed: the extents of the STL files the deck loaded
+    summary["obstacle_geometry"]["mesh_extent_m"] = mesh_extent(args.run_dir)
+    summary["obstacle_geometry"]["projected_area_m2"] = (params.get("derived") or {}).get("obstacle_projected_area")
     out = {**json.loads(args.labels), **summary, "provenance": prov}
     write_text_atomic(args.out, json.dumps(out, indent=1, default=float))
     with strict_files(str(args.run_dir)):
