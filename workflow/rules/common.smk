@@ -24,7 +24,20 @@ PY = sys.executable
 # (decks/cluster.py). `threads` stays RANKS: the cores a run occupies, which is
 # what a local `--cores N` schedules by. One rank runs without a launcher
 # (decks.run.command), so it is no MPI job (the SLURM plugin refuses mpi with 1 task).
-MPI_RESOURCE = MPI_LAUNCHER if RANKS > 1 else None
+# A run or sample may carry its own `ranks` (a target's config: config/parametric.yaml).
+
+
+def run_ranks(run):
+    """A run's MPI ranks: its own (a target config's, e.g. config/parametric.yaml), else RANKS."""
+    return int(RUNS[run].get("ranks", RANKS))
+
+
+def sample_ranks(sample):
+    return int(SAMPLES[sample].get("ranks", RANKS))
+
+
+def mpi_resource(ranks):
+    return MPI_LAUNCHER if ranks > 1 else None
 
 
 def sample_size(sample):

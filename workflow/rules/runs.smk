@@ -13,13 +13,13 @@ rule scene_run:
         scene=lambda w: RUNS[w.run]["scene"],
         overrides=lambda w: as_json(RUNS[w.run]["overrides"]),
         outdir=lambda w: f"{RESULTS}/runs/{w.run}",
-    threads: RANKS
+    threads: lambda w: run_ranks(w.run)
     resources:
-        mpi=MPI_RESOURCE,
-        tasks=RANKS,
+        mpi=lambda w: mpi_resource(run_ranks(w.run)),
+        tasks=lambda w: run_ranks(w.run),
         cpus_per_task=1,
-        runtime=lambda w, attempt: cluster.runtime_min(scene_size(w.run), RANKS, attempt),
-        mem_mb=lambda w: cluster.mem_mb(scene_size(w.run), RANKS),
+        runtime=lambda w, attempt: cluster.runtime_min(scene_size(w.run), run_ranks(w.run), attempt),
+        mem_mb=lambda w: cluster.mem_mb(scene_size(w.run), run_ranks(w.run)),
     log:
         f"{RESULTS}/logs/run_{{run}}.log",
     shell:

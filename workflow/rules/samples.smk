@@ -7,13 +7,13 @@ rule sample:
     params:
         overrides=lambda w: as_json(SAMPLES[w.sample]["overrides"]),
         outdir=lambda w: f"{RESULTS}/samples/{w.sample}",
-    threads: RANKS
+    threads: lambda w: sample_ranks(w.sample)
     resources:
-        mpi=MPI_RESOURCE,
-        tasks=RANKS,
+        mpi=lambda w: mpi_resource(sample_ranks(w.sample)),
+        tasks=lambda w: sample_ranks(w.sample),
         cpus_per_task=1,
-        runtime=lambda w, attempt: cluster.runtime_min(sample_size(w.sample), RANKS, attempt),
-        mem_mb=lambda w: cluster.mem_mb(sample_size(w.sample), RANKS),
+        runtime=lambda w, attempt: cluster.runtime_min(sample_size(w.sample), sample_ranks(w.sample), attempt),
+        mem_mb=lambda w: cluster.mem_mb(sample_size(w.sample), sample_ranks(w.sample)),
     log:
         f"{RESULTS}/logs/sample_{{sample}}.log",
     shell:
