@@ -6,6 +6,7 @@
 # snakemake --profile workflow/profiles/slurm --configfile config/full.yaml
 # snakemake --cores 2 validation | speed_vs_error | stability | bench  (config/validation.yaml)
 # snakemake --cores 2 atlas                 (config/atlas.yaml: the Cd(Fr, alpha_c) atlas, data/)
+# snakemake --cores 2 parametric            (config/parametric.yaml: the obstacle studies, data/cd_obstacles.csv)
 import os
 from snakemake.utils import min_version, validate
 from decks import param_check
@@ -36,6 +37,7 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/bench.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/atlas.smk"
+include: "workflow/rules/parametric.smk"
 
 
 rule all:

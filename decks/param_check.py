@@ -229,7 +229,7 @@ def config_problems(config: dict) -> list[str]:
     for i, ob in enumerate(sw.get("obstacles") or []):
         if not isinstance(ob, dict):
             continue
-        params = {k: v for k, v in ob.items() if k != "name"}
+        params = {k: v for k, v in ob.items() if k not in ("name", "friction_deg")}
         out += unknown_keys(params, obstacle_keys, f"sweep.obstacles[{i}].")
         name = ob.get("name")
         if name in names:

@@ -107,7 +107,12 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
                     ov = scene_overrides(config, method)
                     for e in entries:
                         ov = deep_merge(ov, e.get("scene_defaults") or {})
-                    ov = deep_merge(ov, {"obstacle": {k: v for k, v in obstacle.items() if k != "name"}})
+                    ov = deep_merge(ov, {"obstacle": {k: v for k, v in obstacle.items()
+                                                      if k not in ("name", "friction_deg")}})
+                    if obstacle.get("friction_deg") is not None:
+                        # the obstacle's surface: its grain-obstacle friction angle
+                        ov = deep_merge(ov, {"materials": {"pairs": {"grain-obstacle": {
+                            "friction_deg": float(obstacle["friction_deg"])}}}})
                     h = thickness_of(method, ov) if thickness_of else (
                         ov.get("cannon", {}).get("h_i", 0.04) if method == "cannon"
                         else dep.get("sample", {}).get("thickness", 0.05))

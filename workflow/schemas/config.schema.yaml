@@ -39,6 +39,22 @@ properties:
     type: [boolean, integer, string]
     default: false
     description: 'true: rerun every atlas run, committed record or not (--config atlas_force=true; make atlas FORCE=1)'
+  parametric_config:
+    type: string
+    default: config/parametric.yaml
+    description: the parametric studies' own config file (workflow/rules/parametric.smk), usually given as --config parametric_config=FILE
+  parametric_force:
+    type: [boolean, integer, string]
+    default: false
+    description: 'true: rerun every parametric run, committed record or not (make parametric FORCE=1)'
+  parametric_select:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: 'a batch of the parametric runs (target parametric_batch): only the runs of these studies and alpha_c (each list empty or absent: all)'
+    properties:
+      studies: {type: array, items: {type: string}, description: 'study names of config/parametric.yaml; absent or empty: all'}
+      alpha_c: {type: array, items: {type: [number, string]}, description: 'alpha_c values of the sweep (numbers; --config gives them as strings); absent or empty: all'}
   validation_config:
     type: string
     default: config/validation.yaml
@@ -111,6 +127,7 @@ properties:
             curvature: {type: number, minimum: 0, maximum: 1, description: 'arc: (width/2)/R_c; scene default 0.5'}
             n_facets: {type: integer, minimum: 1, description: 'arc facets; scene default 8'}
             z_centre: {type: [number, "null"], description: 'm across the channel; scene default null (derived: the channel''s middle)'}
+            friction_deg: {type: number, minimum: 0, maximum: 89, description: 'grain-obstacle friction angle of this obstacle''s surface (deg), over materials.pairs.grain-obstacle.friction_deg; default: the scene''s (18)'}
       seeds:
         type: array
         minItems: 1
@@ -211,6 +228,9 @@ properties:
   atlas:
     $ref: atlas.schema.yaml
     description: the atlas section (config/atlas.yaml; workflow/schemas/atlas.schema.yaml); no default, used by the atlas only
+  parametric:
+    $ref: parametric.schema.yaml
+    description: the parametric studies' section (config/parametric.yaml; workflow/schemas/parametric.schema.yaml); no default, used by the parametric target only
 required: [sweep]
 
 $defs:

@@ -1,0 +1,201 @@
+"""The obstacle's parametric studies: the config's studies as one sweep (an
+obstacle in several studies run once, an obstacle's own friction), the
+batches and the skip of committed runs, and the table, comparisons and
+scaling fits built from run records."""
+import json
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from conftest import load_script
+from decks import param_check, sweep
+from decks.config_errors import ConfigError
+from postproc import atlas_runs as R
+from postproc import obstacle_study as S
+
+ROOT = Path(__file__).resolve().parent.parent
+REF = ROOT.parent / "shared" / "reference"
+R_M = 2.466e-3
+
+
+def _dry(*args):
+    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=ROOT,
+                       capture_output=True, text=True)
+    return p.returncode, p.stdout + p.stderr
+
+
+def _counts(text):
+    block = text.split("Job stats:")[1] if "Job stats:" in text else ""
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
+
+
+def _config():
+    return yaml.safe_load((ROOT / "config" / "parametric.yaml").read_text())
+
+
+def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies():
+    cfg = _config()
+    members = S.study_members(cfg["parametric"]["studies"])
+    assert members["r44"] == ["screens", "width", "height", "arc"]
+    n_obst = len(members)
+    assert n_obst == 30
+    rc, out = _dry("parametric", "--config", "results=/tmp/_param_dag_unused")
+    assert rc == 0, out
+    c = _counts(out)
+    n = n_obst * 3 * 3           # x alpha_c 0, 0.5, 1 x 3 seeds (those without a committed record)
+    committed = len(list((ROOT / "data" / "obstacles" / "runs").glob("*.json")))
+    assert c["scene_run"] + committed == n
+    assert c.get("parametric_build") == 1
+
+
+def test_a_batch_is_the_selected_studies_and_alpha_c(tmp_path):
+    cfg = _config()
+    cfg["parametric"]["publish"] = str(tmp_path / "pub")          # no committed record here
+    path = tmp_path / "parametric.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    rc, out = _dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
+                   'parametric_select={"studies": ["wedge"], "alpha_c": [1.0]}')
+    assert rc == 0, out
+    assert _counts(out)["scene_run"] == 12 * 3             # 12 wedge-study obstacles x 3 seeds
+    assert "param_cannon_wedge30_mu36_a1_Fr4p8_s2" in out and "_a0_" not in out
+    rc, out = _dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
+                   'parametric_select={"studies": ["widht"]}')
+    assert rc != 0 and "parametric_select.studies: ['widht'] not in" in out
+
+
+def test_a_committed_record_of_the_current_key_is_not_run_again(tmp_path):
+    cfg = _config()
+    cfg["parametric"]["publish"] = str(tmp_path / "pub")
+    cfg["parametric"]["studies"] = [st for st in cfg["parametric"]["studies"] if st["name"] == "arc"]
+    path = tmp_path / "parametric.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    one = dict(cfg, sweep=dict(cfg["sweep"], obstacles=cfg["parametric"]["studies"][0]["obstacles"]))
+    samples, runs = sweep.expand(one)
+    rid = "cannon_arc05_a0p5_Fr4p8_s3"
+    key = R.record_key(runs[rid], samples[runs[rid]["sample"]], cfg["reduction"]["postproc"])
+    rec = tmp_path / "pub" / "obstacles" / "runs"
+    rec.mkdir(parents=True)
+    (rec / f"param_{rid}.json").write_text(json.dumps({"run": f"param_{rid}", "key": key}))
+    args = ("parametric", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}")
+    rc, out = _dry(*args)
+    assert rc == 0, out
+    assert _counts(out)["scene_run"] == 5 * 9 - 1
+    assert f"runs/param_{rid}/provenance.json" not in out
+    rc, out = _dry(*args, "parametric_force=true")
+    assert _counts(out)["scene_run"] == 5 * 9
+
+
+def test_one_name_one_obstacle_across_studies():
+    studies = [{"name": "a", "obstacles": [{"name": "x", "width": 0.04}]},
+               {"name": "b", "obstacles": [{"name": "x", "width": 0.05}]}]
+    with pytest.raises(ValueError, match="obstacle 'x' is given as .* and, in study 'b'"):
+        S.study_members(studies)
+
+
+def test_an_obstacle_s_own_friction_sets_the_grain_obstacle_pair_only():
+    cfg = {"sweep": {"Fr": [4.8], "alpha_c": [0.0], "seeds": [1],
+                     "obstacles": [{"name": "w", "shape": "wedge", "width": 0.04, "height": 0.04,
+                                    "apex_deg": 60, "friction_deg": 36}, {"name": "r44", "screen": "r44"}]}}
+    _, runs = sweep.expand(cfg)
+    w, r = runs["cannon_w_a0_Fr4p8_s1"]["overrides"], runs["cannon_r44_a0_Fr4p8_s1"]["overrides"]
+    assert w["materials"]["pairs"]["grain-obstacle"] == {"friction_deg": 36.0}
+    assert "friction_deg" not in w["obstacle"]
+    assert "materials" not in r or "grain-obstacle" not in r["materials"].get("pairs", {})
+    assert param_check.config_problems(cfg) == []
+    # out of range: refused by the scenes' own check, naming the pair
+    bad = dict(cfg, sweep=dict(cfg["sweep"], obstacles=[dict(cfg["sweep"]["obstacles"][0], friction_deg=95)]))
+    with pytest.raises(ConfigError, match="friction_deg"):
+        param_check.check_sweep(bad, *sweep.expand(bad), "test")
+
+
+def _record(obst, alpha, seed, cd, width=0.04, height=0.04, shape="flat", V=None, ext=None, F=None, **geom):
+    S_o = width * min(height, 0.04)
+    return {"run": f"param_cannon_{obst}_a{alpha:g}_Fr4p8_s{seed}", "key": "k", "method": "cannon",
+            "obstacle": obst, "alpha_c": alpha, "seed": seed, "Fr": 4.8, "Cd": cd,
+            "F_palier_N": F if F is not None else cd * S_o * 0.5 * 2500 * 0.5 * 9.0,
+            "S_o_m2": S_o, "area_rule": "S_o = l_o * min(h_o, h_e)", "wall_time_s": 40.0, "commit": "abc",
+            "plugin_version": "0.1.1", "liggghts_version": "3.8.0", "deck_sha256": f"h{obst}{seed}",
+            "overrides": {}, "obstacle_geometry": {"shape": shape, "width": width, "height": height,
+                                                   "mesh_extent_m": {"x": 0.01, "y": height, "z": width}, **geom},
+            "force_components": {"mean_fn_N": 10.0, "mean_ft_N": 1.0}, "domain": {
+                "V_zm_m3": V, "l_zm_m": 0.02, "dead_zone_height_m": 0.03, "dead_zone_extent_m": ext,
+                "D_c_influence_m": 0.1, "Z": 1.0}}
+
+
+def test_table_means_and_seed_sd_and_the_width_correction():
+    recs = [_record("r44", 0.0, s, cd) for s, cd in ((1, 1.7), (2, 1.8), (3, 1.9))]
+    runs = S.runs_frame(recs, 0.04, R_M)
+    t = S.obstacle_table(runs, {"r44": ["screens", "width"]})
+    assert list(t.columns) == list(S.TABLE_COLUMNS)
+    (row,) = t.to_dict("records")
+    assert row["Cd"] == pytest.approx(1.8) and row["Cd_sd"] == pytest.approx(0.1)
+    assert row["Cd_wc"] == pytest.approx(1.8 * 0.04 / (0.04 + 2 * R_M))
+    assert row["studies"] == "screens;width" and row["n_seeds"] == 3
+    assert row["h_o_over_h_e"] == pytest.approx(1.0) and row["friction_deg"] == 18.0
+    assert row["pressure_Pa"] == pytest.approx(row["F_palier_N"] / 0.0016)
+    assert row["wall_time_s"] == 120.0 and row["runs"].count(";") == 2
+
+
+def test_screens_against_the_lab_are_ratios_to_r44():
+    lab = pd.read_csv(REF / "experiments_force.csv")
+    recs = [_record("r44", 0.0, 1, 2.0), _record("r33", 0.0, 1, 2.2, width=0.03, height=0.03)]
+    t = S.obstacle_table(S.runs_frame(recs, 0.04, R_M), {})
+    cmp = S.screens_vs_experiments(t, lab).set_index("screen")
+    assert cmp.loc["r44", "Cd_over_r44"] == pytest.approx(1.0)
+    assert cmp.loc["r33", "Cd_over_r44"] == pytest.approx(1.1)
+    assert cmp.loc["r33", "lab_Cd_over_r44"] == pytest.approx(3.395 / 3.358)
+    assert cmp.loc["r33", "ratio_diff"] == pytest.approx(1.1 / (3.395 / 3.358) - 1)
+
+
+def test_width_scaling_recovers_a_known_power_law():
+    rng = np.random.default_rng(1)
+    recs = []
+    for w in (0.02, 0.04, 0.06, 0.08, 0.10):
+        for s in (1, 2, 3):
+            noise = math.exp(rng.normal(0, 0.01))
+            recs.append(_record(f"w{w}", 0.0, s, 1.8, width=w, V=3e-3 * w ** 2 * noise, ext=0.6 * w * noise,
+                                F=400.0 * w ** 0.7 * noise))
+    runs = S.runs_frame(recs, 0.04, R_M)
+    ws = S.width_scaling(runs, sorted(runs["obstacle"].unique())).set_index("quantity")
+    assert ws.loc["V_zm_m3", "p"] == pytest.approx(2.0, abs=0.05)
+    assert ws.loc["dead_zone_extent_m", "p"] == pytest.approx(1.0, abs=0.05)
+    assert ws.loc["pressure_Pa", "p"] == pytest.approx(0.7 - 1.0, abs=0.05)       # F / (l_o h)
+    assert ws.loc["V_zm_m3", "p_lo"] < 2.0 < ws.loc["V_zm_m3", "p_hi"]
+    assert ws.loc["V_zm_m3", "n"] == 15
+
+
+def test_build_writes_the_table_plots_and_summary(tmp_path):
+    cfg = _config()
+    recs = []
+    for st in cfg["parametric"]["studies"]:
+        for o in st["obstacles"]:
+            for a in (0.0, 1.0):
+                geom = {k: o.get(k) for k in ("apex_deg", "curvature") if o.get(k) is not None}
+                w, h = (o.get("width", 0.04), o.get("height", 0.04))
+                recs.append(_record(o["name"], a, 1, 1.8 + a, width=w, height=h,
+                                    shape=o.get("shape", "flat"), V=1e-5, ext=0.03, **geom))
+    paths = []
+    for r in {r["run"]: r for r in recs}.values():
+        p = tmp_path / "rec" / f"{r['run']}.json"
+        p.parent.mkdir(exist_ok=True)
+        p.write_text(json.dumps(r))
+        paths.append(str(p))
+    cfgp = tmp_path / "parametric.yaml"
+    cfgp.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "pub"
+    assert load_script("parametric").main(["build", str(out), *paths, "--config", str(cfgp),
+                                           "--experiments", str(REF / "experiments_force.csv")]) == 0
+    table = pd.read_csv(out / "cd_obstacles.csv")
+    assert len(table) == 30 * 2 and table["Cd"].notna().all()
+    for st in cfg["parametric"]["studies"]:
+        assert (out / "obstacles" / f"cd_{st['name']}.png").stat().st_size > 10_000
+    text = (out / "obstacles" / "summary.md").read_text()
+    assert "Not yet computed" not in text and "## The screens against the experiments" in text
+    assert (out / "obstacles" / "domain_vs_width.png").exists()

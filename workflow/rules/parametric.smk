@@ -1,0 +1,128 @@
+# The obstacle's parametric studies (config/parametric.yaml, or --config
+# parametric_config=FILE): width, h_o / h_e, wedge apex with two obstacle
+# frictions, arc curvature and the experiments' screens, dry and cohesive, around
+# the study's cannon reference set. Runs done by the sweep's rules (sample,
+# scene_run, summarize_run) under the ids param_*; each finished run recorded
+# under data/obstacles/runs/ (committed, the atlas' record format); the products
+# (data/cd_obstacles.csv, data/obstacles/) built from the records only.
+#   snakemake --cores 2 parametric                  (make parametric)
+#   snakemake --cores 2 parametric_batch --config 'parametric_select={"alpha_c": [0.0]}'
+# A run whose committed record has the current key is not run again.
+import re as _pre
+import yaml as _pyaml
+from snakemake.utils import validate as _pvalidate
+from postproc import atlas_runs as _prec  # noqa: E402
+from postproc import obstacle_study as _pstudy  # noqa: E402
+
+PCONFIG_FILE = config["parametric_config"]
+with open(PCONFIG_FILE) as _f:
+    PCONF = _pyaml.safe_load(_f)
+param_check.check_keys(PCONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), PCONFIG_FILE)
+_pvalidate(PCONF, "../schemas/config.schema.yaml")
+_pvalidate(PCONF["parametric"], "../schemas/parametric.schema.yaml")
+param_check.check_config(PCONF, PCONFIG_FILE)
+check_postproc(PCONF.get("reduction", {}).get("postproc", {}))
+PPUB = PCONF["parametric"]["publish"]
+PREC = f"{PPUB}/obstacles/runs"
+PREDUCTION = PCONF.get("reduction", {}).get("postproc", {})
+PSTUDIES = PCONF["parametric"]["studies"]
+PMEMBERS = _pstudy.study_members(PSTUDIES)     # one name, one obstacle, across the studies
+# every study's obstacles in one sweep: an obstacle in several studies is one set of runs
+_pcfg = dict(PCONF, sweep=dict(PCONF["sweep"], obstacles=[
+    next(o for st in PSTUDIES for o in st["obstacles"] if o["name"] == n) for n in PMEMBERS]))
+param_check.check_config(_pcfg, PCONFIG_FILE)
+_psamples, _pruns = sweep.expand(_pcfg)
+param_check.check_sweep(_pcfg, _psamples, _pruns, PCONFIG_FILE)
+# the studies' own ranks (config/parametric.yaml), whatever the sweep's
+_pranks = int(PCONF["ranks"])
+for _sid, _s in _psamples.items():
+    SAMPLES["param_" + _sid] = dict(_s, ranks=_pranks)
+PARAM_IDS = []
+for _rid, _r in _pruns.items():
+    RUNS["param_" + _rid] = dict(_r, sample="param_" + _r["sample"], reduction=_r.get("reduction", PREDUCTION),
+                                 ranks=_pranks)
+    PARAM_IDS.append("param_" + _rid)
+PARAM_IDS.sort()
+
+PKEYS = {rid: _prec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"])
+         for rid in PARAM_IDS}
+_pforce = str(config.get("parametric_force", False)).lower() in ("1", "true", "yes")
+PTODO = sorted(r for r, k in PKEYS.items() if _pforce or _prec.committed_key(f"{PREC}/{r}.json") != k)
+PTODO_RE = "|".join(_pre.escape(r) for r in PTODO) or "(?!)"
+
+
+def _pselected():
+    """The runs of the batch ``parametric_select`` names (all when it names none)."""
+    sel = config.get("parametric_select") or {}
+    studies, alphas = sel.get("studies") or [], [float(a) for a in sel.get("alpha_c") or []]
+    unknown = sorted(set(studies) - {st["name"] for st in PSTUDIES})
+    if unknown:
+        raise ValueError(f"parametric_select.studies: {unknown} not in {PCONFIG_FILE} "
+                         f"(studies: {', '.join(st['name'] for st in PSTUDIES)})")
+    out = []
+    for rid in PARAM_IDS:
+        r = RUNS[rid]
+        if studies and not set(PMEMBERS[r["obstacle"]]) & set(studies):
+            continue
+        if alphas and not any(abs(r["alpha_c"] - a) < 1e-12 for a in alphas):
+            continue
+        out.append(rid)
+    return out
+
+
+def _precord_spec(w):
+    r = RUNS[w.run]
+    return as_json({"run": w.run, **{k: r[k] for k in ("scene", "obstacle", "alpha_c", "seed", "Fr", "sample",
+                                                       "overrides")}})
+
+
+localrules: parametric_record, parametric_build, parametric, parametric_batch
+
+
+rule parametric_record:
+    input:
+        summary=f"{RESULTS}/runs/{{run}}/summary.json",
+    output:
+        f"{PREC}/{{run}}.json",
+    wildcard_constraints:
+        run=PTODO_RE,
+    params:
+        spec=_precord_spec,
+        key=lambda w: PKEYS[w.run],
+        sample_prov=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/provenance.json",
+    log:
+        f"{RESULTS}/logs/parametric_record_{{run}}.log",
+    shell:
+        "{PY} workflow/scripts/atlas.py record {input.summary} {output} --spec {params.spec} "
+        "--key {params.key} --sample-provenance {params.sample_prov} > {log} 2>&1"
+
+
+rule parametric_build:
+    input:
+        [f"{PREC}/{r}.json" for r in PARAM_IDS],
+    output:
+        table=f"{PPUB}/cd_obstacles.csv",
+        summary=f"{PPUB}/obstacles/summary.md",
+        screens=f"{PPUB}/obstacles/screens_vs_experiments.csv",
+        width=f"{PPUB}/obstacles/width_scaling.csv",
+        plots=[f"{PPUB}/obstacles/cd_{st['name']}.png" for st in PSTUDIES],
+    params:
+        # the lab's screens, when the reference digest is there (a clone without it: no comparison)
+        experiments=lambda w: (f"--experiments {_pexp}" if os.path.isfile(_pexp := os.path.join(
+            PCONF["parametric"]["reference"], "experiments_force.csv")) else ""),
+    log:
+        f"{RESULTS}/logs/parametric_build.log",
+    shell:
+        "{PY} workflow/scripts/parametric.py build {PPUB} {input} --config {PCONFIG_FILE} "
+        "{params.experiments} > {log} 2>&1"
+
+
+rule parametric:
+    input:
+        rules.parametric_build.output,
+
+
+# a batch: only the records of the selected runs (the products wait for all)
+rule parametric_batch:
+    input:
+        [f"{PREC}/{r}.json" for r in _pselected()],
