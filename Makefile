@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run report test verify bench atlas progress clean
+.PHONY: setup apt venv plugin run report test verify bench atlas parametric progress clean
 
 setup: apt venv plugin
 
@@ -73,6 +73,15 @@ FAULTS_DIR    ?= /tmp/faults
 FAULTS_REPORT ?= results/faults.md
 faults: setup
 	$(PY) workflow/scripts/faults.py --workdir $(FAULTS_DIR) --report $(FAULTS_REPORT) --np $(NP)
+
+# the obstacle's parametric studies (config/parametric.yaml -> data/cd_obstacles.csv,
+# data/obstacles/): runs whose record is committed under data/obstacles/runs/ are
+# skipped; FORCE=1 reruns every run; a batch: make parametric SELECT='{"alpha_c": [0.0]}'
+# (and/or "studies": [...]) computes only those runs' records
+parametric: setup
+	$(PY) -m snakemake $(if $(SELECT),parametric_batch,parametric) --cores $(NP) --rerun-incomplete --keep-going \
+	  $(if $(SELECT),--config 'parametric_select=$(SELECT)') $(if $(FORCE),--config parametric_force=true --forcerun sample scene_run)
+	@echo; echo "parametric: $$(pwd)/data/cd_obstacles.csv (plots, summary: data/obstacles/; records: data/obstacles/runs/)"
 
 # after a sweep was killed (kill -9, power loss, OOM): Snakemake's lock stays behind and
 # the next run is refused; this removes it. It removes every lock of this checkout:
