@@ -80,7 +80,8 @@ faults: setup
 # (and/or "studies": [...]) computes only those runs' records
 parametric: setup
 	$(PY) -m snakemake $(if $(SELECT),parametric_batch,parametric) --cores $(NP) --rerun-incomplete --keep-going \
-	  $(if $(SELECT),--config 'parametric_select=$(SELECT)') $(if $(FORCE),--config parametric_force=true --forcerun sample scene_run)
+	  $(if $(SELECT)$(FORCE),--config $(if $(SELECT),'parametric_select=$(SELECT)') $(if $(FORCE),parametric_force=true)) \
+	  $(if $(FORCE),--forcerun sample scene_run)
 	@echo; echo "parametric: $$(pwd)/data/cd_obstacles.csv (plots, summary: data/obstacles/; records: data/obstacles/runs/)"
 
 # after a sweep was killed (kill -9, power loss, OOM): Snakemake's lock stays behind and
