@@ -11,6 +11,8 @@ gran_local    names of the pair/gran/local and wall/gran/local dump columns
 forces        moving average, sigma_mg, steady plateau, F_palier with block-average error
 granular      measurement volumes, thickness, velocity and Phi(y) profiles,
               coordination, dead zone
+wall_contacts a snapshot's grain-wall contacts (planes, mesh bodies), the walls of a
+              run read from its in.deck (moving meshes where they are), for Z
 influence     basal velocity against the distance to the obstacle, influence length D_c
 dimensionless Fr, reference area S_o (choice recorded), Cd
 fits          power-law fits Cd = a Fr^-b by Fr range (R^2, t-based CIs)

@@ -412,7 +412,9 @@ def coordination_number(ids_in_volume: np.ndarray, pair_id1: np.ndarray,
 
 
 def coordination_from_counts(counts: np.ndarray) -> float:
-    """Z from per-grain contact counts (e.g. a ``c_ncontact`` dump column)."""
+    """Z from per-grain contact counts: the mean count. For the study's Z the
+    counts must hold the wall contacts too: a ``c_ncontact`` dump column
+    (grain-grain only) plus :func:`postproc.wall_contacts.wall_contact_counts`."""
     c = np.asarray(counts, dtype=float)
     return float(np.mean(c)) if c.size else float("nan")
 

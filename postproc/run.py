@@ -51,13 +51,21 @@ Optional:
   ``id2`` and optionally ``state`` (e.g. ``{id1: "c_pl[7]", id2: "c_pl[8]",
   state: "c_pl[13]"}``); without it, contact files are not reduced;
   ``ncontact_column`` ["c_ncontact"]: the per-grain contact count column of
-  the particle dumps (``compute contact/atom``), for the coordination number.
+  the particle dumps (``compute contact/atom``: grain-grain contacts only in
+  LIGGGHTS 3.8), for the coordination number.
 
 Measurement choices (scenes.md section 6 and docstrings of the functions used):
 the centre volume (dx = dz = 4 cm at z = obstacle.z_centre, full wall height)
 gives h, the velocity profile (slices of 1 mm), U = its depth average over
 [0, h], Phi = the mean of the sphere-slicing profile over [0, h] and the
-coordination (mean ``c_ncontact`` when that column is dumped); the wall volume
+coordination Z = (2 N_gg + N_gw) / N: per grain of the volume its
+``c_ncontact`` (grain-grain contacts) plus its contacts with the walls and the
+obstacle, counted from the snapshot's geometry and the walls of the run's
+``in.deck`` (:mod:`postproc.wall_contacts`; a moving mesh where it is at the
+snapshot's step), averaged over the volume's grains and the snapshots.
+``Z_gg`` is the grain-grain part alone (the mean ``c_ncontact``), ``Z_gw`` the
+wall part, ``walls`` records the walls counted (``Z`` is None when the run
+folder has no ``in.deck`` or its walls cannot be placed); the wall volume
 (dz = 0.4 cm at z = dz/2) gives the wall velocity and Fr_wall. All are means
 over the snapshots of the force plateau window, moved earlier at each D_o by
 the flow's transit time from there to the face (``station_window``): the
@@ -98,6 +106,7 @@ from .granular import (check_influence_rule, centre_volume,
 from .run_frames import (ContactDurations, DeadZoneSeries, ResidenceTimes, StationMeans,
                          StationVelocity, StripGeometry, make_run_frame)
 from .snapshots import SnapshotSeries, run_analyses
+from .wall_contacts import run_walls
 
 __all__ = ["reduce_run", "load_params", "RunConfig", "influence_options", "check_postproc",
            "station_window_option", "PARTICLE_REQUIRED"]
@@ -293,7 +302,9 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         JSON-serialisable summary: ``F_palier_N``, ``F_palier_sem_N``,
         ``sigma_mg_N``, ``plateau`` (window), ``D_c_m``, ``h_m``, ``U_m_s``,
         ``Phi``, ``Fr``, ``Cd``, ``reference_area`` (S_o and the choice made),
-        wall values, dead zone, contacts, and the profiles at D_c.
+        wall values, ``Z`` (coordination with the wall contacts), ``Z_gg`` and
+        ``Z_gw`` (its grain-grain and grain-wall parts), ``walls`` (the walls
+        counted), dead zone, contacts, and the profiles at D_c.
     """
     run_dir = os.fspath(run_dir)
     if params is None:
@@ -341,9 +352,13 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     wvols = [wall_volume(cfg.x_face, d, height=cfg.wall_height, base_y=cfg.base_y,
                          direction=cfg.direction) for d in grid]
     geo = StripGeometry.of(vols, cfg.z_centre, cfg.R_m)
+    # the walls the grains can touch, as the deck ran them, for Z's grain-wall contacts
+    walls, out["walls"] = run_walls(run_dir)
+    if "error" in out["walls"]:
+        warnings.warn(f"{run_dir}: {out['walls']['error']}; Z is not computed (Z_gg is)", stacklevel=2)
 
     def to_frame(ts, snap):
-        return make_run_frame(ts, snap, cfg, geo, t0)
+        return make_run_frame(ts, snap, cfg, geo, t0, walls)
 
     lag = np.zeros(nD)
     plateau_frames: dict = {}     # pass 1's frames, per file it read whole
@@ -363,6 +378,11 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
         SnapshotSeries(pfiles, t0 - float(lag.max()), t1, cfg.timestep, PARTICLE_REQUIRED),
         [st, DeadZoneSeries(), ResidenceTimes()], to_frame=to_frame, replay=plateau_frames)
     plateau_frames.clear()
+    if walls is not None and walls.unplaced:
+        step, why = sorted(walls.unplaced.items())[0]
+        out["walls"]["unplaced_steps"] = sorted(walls.unplaced)
+        warnings.warn(f"{run_dir}: the walls of {len(walls.unplaced)} snapshot(s) cannot be placed "
+                      f"(step {step}: {why}); Z is not computed (Z_gg is)", stacklevel=2)
     n_snap = len(dz_times)
     out["n_particle_snapshots"] = n_snap
     out["station_window"] = {"choice": cfg.station_window, "D_o_m": grid.tolist(),
@@ -409,12 +429,16 @@ def reduce_run(run_dir, params: Optional[dict] = None) -> dict:
     U_wall_own = depth_average(yw, cfg.direction * vw[:, 0], h_wall, cfg.base_y)
     Phi = mean_over_depth(yp, phi_prof, h, cfg.base_y)
     area = reference_area(cfg.l_o, cfg.h_o, h, cfg.area_choice, cfg.width_correction, cfg.R_m, cfg.shape)
+    # Z and Z_gw only when the walls of every snapshot were placed (the grains of c_ncontact all counted)
+    walls_everywhere = bool(st.zw_n[k]) and (st.zw_n[k] == st.z_n[k] or not st.z_n[k])
     Fp = out["F_palier_N"]
     out.update({
         "h_m": h, "h_sem_m": h_sem, "h_n_snapshots": int(st.h_n[k]),
         "U_m_s": U, "U_grain_mean_m_s": float(st.ugrain_sum[k] / st.ugrain_n[k]),
         "Phi": Phi, "U_wall_m_s": U_wall, "h_wall_m": h_wall, "U_wall_own_depth_m_s": U_wall_own,
-        "Z": float(st.z_sum[k] / st.z_n[k]) if st.z_n[k] else None,
+        "Z": float((st.z_sum[k] + st.zw_sum[k]) / st.z_n[k]) if st.z_n[k] and walls_everywhere else None,
+        "Z_gg": float(st.z_sum[k] / st.z_n[k]) if st.z_n[k] else None,
+        "Z_gw": float(st.zw_sum[k] / st.zw_n[k]) if walls_everywhere else None,
         "Fr": froude(U, h, cfg.g), "Fr_wall": froude(U_wall, h, cfg.g),
         "reference_area": area,
         "Cd": drag_coefficient(Fp, cfg.rho, Phi, U, area["S_o_m2"]),

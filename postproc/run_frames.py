@@ -10,8 +10,10 @@ analyses then read only that frame:
 * :class:`StationVelocity`: the grains' mean velocity at each D_o over the
   force plateau (for the stations' transit lags);
 * :class:`StationMeans`: each station's thickness, velocity and Phi profiles,
-  wall profile and basal velocity, over its own window (the plateau moved
-  earlier by its lag);
+  wall profile, basal velocity and coordination (grain-grain contacts from
+  the dump's ``c_ncontact``, grain-wall contacts counted from the frame's
+  geometry, :mod:`postproc.wall_contacts`), over its own window (the plateau
+  moved earlier by its lag);
 * :class:`DeadZoneSeries`: the dead-zone volume per plateau snapshot;
 * :class:`ResidenceTimes`: how long grains stay in the flow zone;
 * :class:`ContactDurations`: contact lifetimes and states (contact dumps).
@@ -33,6 +35,7 @@ from .dumpio import rename_columns
 from .granular import (PhiAccumulator, SliceAccumulator, basal_velocity_vs_distance,
                        dead_zone_shape, dead_zone_volume, flow_thickness)
 from .snapshots import GUARD_S, Analysis
+from .wall_contacts import DeckWallError
 
 __all__ = ["RunFrame", "StripGeometry", "make_run_frame", "StationVelocity", "StationMeans",
            "DeadZoneSeries", "ResidenceTimes", "ContactDurations"]
@@ -63,7 +66,9 @@ class RunFrame:
     """One particle snapshot as the reduction reads it (SI units).
 
     ``pos``, ``vel``, ``rad``, ``ncont``: the grains of the strip (rows in
-    the snapshot's order; ``ncont`` None when the dump has no contact count);
+    the snapshot's order; ``ncont``, the grain-grain contact count, None when
+    the dump has no contact count); ``nwall``: each one's contacts with the
+    walls and obstacle at the snapshot's step (None when the walls are unknown);
     ``centre``: which of them are in the centre volumes' Z band;
     ``dead_zone_m3`` and ``zone_ids``: the dead-zone volume and the ids in the
     flow zone, for a snapshot of the force plateau only (else None).
@@ -76,17 +81,20 @@ class RunFrame:
     dead_zone_m3: Optional[float] = None
     dead_zone_shape_m: Optional[tuple] = None      # (height, length) of the dead zone
     zone_ids: Optional[np.ndarray] = None
+    nwall: Optional[np.ndarray] = None
 
     @property
     def nbytes(self) -> int:
         """Memory (bytes) of its arrays: what keeping it for a replay costs."""
         return sum(a.nbytes for a in (self.pos, self.vel, self.rad, self.ncont, self.centre,
-                                      self.zone_ids) if a is not None)
+                                      self.zone_ids, self.nwall) if a is not None)
 
 
-def make_run_frame(t_s: float, snap, cfg, geo: StripGeometry, t0_s: float) -> RunFrame:
+def make_run_frame(t_s: float, snap, cfg, geo: StripGeometry, t0_s: float,
+                   walls=None) -> RunFrame:
     """Cut one snapshot into its :class:`RunFrame` (``cfg``: a run.RunConfig;
-    ``t0_s``: start of the force plateau)."""
+    ``t0_s``: start of the force plateau; ``walls``: the run's
+    :class:`postproc.wall_contacts.DeckWalls`, or None)."""
     pos = snap.cols("x", "y", "z")
     near = (pos[:, 0] >= geo.xmin_m - geo.margin_m) & (pos[:, 0] < geo.xmax_m + geo.margin_m)
     npos = pos[near]
@@ -94,6 +102,11 @@ def make_run_frame(t_s: float, snap, cfg, geo: StripGeometry, t0_s: float) -> Ru
     vel, rad = snap.cols("vx", "vy", "vz"), snap["radius"]
     ncont = snap[cfg.ncontact_column][near] if cfg.ncontact_column in snap else None
     fr = RunFrame(npos, vel[near], rad[near], ncont, centre)
+    if walls is not None:           # at the snapshot's step: a moving mesh is where it is then
+        try:
+            fr.nwall = walls.contacts(npos, fr.rad, snap.timestep).astype(np.int16)
+        except DeckWallError as exc:   # a step the deck cannot place: no Z (reduce_run says why)
+            walls.unplaced[int(snap.timestep)] = str(exc)
     if t_s >= t0_s - GUARD_S:      # the dead zone and residence are of the plateau itself
         fr.dead_zone_m3 = dead_zone_volume(pos, vel, rad, cfg.x_face,
                                            cfg.z_centre - cfg.l_o / 2, cfg.z_centre + cfg.l_o / 2,
@@ -143,8 +156,10 @@ class StationMeans(Analysis):
         self.prof = [SliceAccumulator(v, cfg.profile_dy) for v in self.vols]
         self.wprof = [SliceAccumulator(v, cfg.profile_dy) for v in self.wvols]
         self.phis = [PhiAccumulator(v, cfg.phi_dy) for v in self.vols]
-        for name in ("h_sum", "h_sq", "h_n", "hw_sum", "hw_n", "z_sum", "z_n", "ub_sum", "ub_n",
-                     "ugrain_sum", "ugrain_n"):
+        # z_sum, z_n: grain-grain contact ends (c_ncontact) and grains; zw_sum, zw_n: the
+        # same grains' wall contacts (Z = (z_sum + zw_sum) / z_n when both are counted)
+        for name in ("h_sum", "h_sq", "h_n", "hw_sum", "hw_n", "z_sum", "z_n", "zw_sum", "zw_n",
+                     "ub_sum", "ub_n", "ugrain_sum", "ugrain_n"):
             setattr(self, name, np.zeros(nD))     # h_sq: for the thickness' standard error
         self.n_station = np.zeros(nD, dtype=int)
 
@@ -152,6 +167,7 @@ class StationMeans(Analysis):
         cfg = self.cfg
         cpos, cvel, crad = fr.pos[fr.centre], fr.vel[fr.centre], fr.rad[fr.centre]
         ncont = fr.ncont[fr.centre] if fr.ncont is not None else None
+        nwall = fr.nwall[fr.centre] if fr.nwall is not None else None
         active = (ts >= self.t0_s - self.lag_s - GUARD_S) & (ts <= self.t1_s - self.lag_s + GUARD_S)
         self.n_station += active
         for k, v in enumerate(self.vols):
@@ -170,6 +186,9 @@ class StationMeans(Analysis):
             if ncont is not None:
                 self.z_sum[k] += ncont[inside].sum()
                 self.z_n[k] += inside.sum()
+            if nwall is not None:
+                self.zw_sum[k] += nwall[inside].sum()
+                self.zw_n[k] += inside.sum()
         wstrip = fr.pos[:, 2] < WALL_BAND_M + 1e-9
         wnear = fr.pos[:, 2] < WALL_BAND_M + self.geo.margin_m     # with the neighbours, for contacts
         for k, v in enumerate(self.wvols):

@@ -2,8 +2,10 @@
 
 The run folder mimics a scene deck's output: force.csv (fix print), per-step
 dump custom files dump/particles.<step>.txt[.gz] and dump local contact files
-dump/contacts.<step>.txt, params.yaml. The granular state is a steady lattice
-flow with a known velocity field, so every quantity has a closed-form answer.
+dump/contacts.<step>.txt, params.yaml, and the deck's walls (in.deck and the
+obstacle's STL, for the grain-wall contacts of Z). The granular state is a
+steady lattice flow with a known velocity field, so every quantity has a
+closed-form answer.
 """
 
 import json
@@ -74,6 +76,28 @@ PARAMS = {
 
 SNAP_TIMES = [0.10] + [round(0.35 + 0.05 * k, 2) for k in range(9)] + [0.95]
 
+#: The walls of the synthetic run, as a scene deck writes them. The base plane is
+#: 0.1 mm above y = 0, so that the lattice's bottom layer (centres at y = R, resting
+#: on y = 0 at zero overlap) overlaps it: each grain of that layer has one wall contact.
+BASE_Y_DECK = 1e-4
+WALL_DECK = f"""timestep {DT:g}
+fix w_base all wall/gran model walton tangential walton_coulomb primitive type 2 yplane {BASE_Y_DECK:g}
+fix w_zlo all wall/gran model walton tangential walton_coulomb primitive type 2 zplane 0.0
+fix w_zhi all wall/gran model walton tangential walton_coulomb primitive type 2 zplane 0.2
+fix obst all mesh/surface/stress file meshes/obst.stl type 3
+fix w_obst all wall/gran model walton tangential walton_coulomb mesh n_meshes 1 meshes obst
+run 100000
+"""
+
+
+def write_walls(d):
+    """in.deck and meshes/obst.stl: the base, the side walls and the flat obstacle
+    (l_o = h_o = 4 cm, 1 cm deep, face at X_FACE, centred at z = 0.10)."""
+    import meshes
+    (d / "in.deck").write_text(WALL_DECK)
+    faces = meshes.obstacle_faces("flat", 0.04, 0.04, X_FACE, 0.10, depth=0.01)
+    meshes.write_faces(d / "meshes", faces, prefix="obst", merge=True)
+
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
@@ -81,6 +105,7 @@ def run_dir(tmp_path_factory):
     (d / "dump").mkdir()
     force_series().to_csv(d / "force.csv", index=False, float_format="%.9g")
     (d / "params.yaml").write_text(yaml.safe_dump(PARAMS))
+    write_walls(d)
     rows = lattice_state()
     box = ((0.0, 2.0), (0.0, 0.15), (0.0, 0.20))
     cols = list(gran_local_column_names("pl", ("pos", "id", "force"))) + ["c_pl[13]"]
@@ -144,7 +169,102 @@ def test_influence_length_and_flow_at_D_c(summary):
     assert summary["U_wall_own_depth_m_s"] == pytest.approx(U, rel=1e-6)
     assert summary["Phi"] == pytest.approx(expected_phi_mean(), rel=1e-9)
     assert summary["Phi"] == pytest.approx(np.pi / 6, rel=0.01)
-    assert summary["Z"] == pytest.approx(4.0)
+    # Z: c_ncontact (4, grain-grain) plus the base contact of the bottom layer, one
+    # layer in six: (2 N_gg + N_gw) / N = 4 + 1/6
+    assert summary["Z_gg"] == pytest.approx(4.0, rel=1e-12)
+    assert summary["Z_gw"] == pytest.approx(1 / 6, rel=1e-12)
+    assert summary["Z"] == pytest.approx(4 + 1 / 6, rel=1e-12)
+
+
+def test_the_walls_counted_are_recorded(summary):
+    w = summary["walls"]
+    assert w["source"] == "in.deck" and [p["steps"] for p in w["phases"]] == [[0, None]]
+    walls = w["phases"][0]["walls"]
+    assert [(x["fix"], x.get("plane")) for x in walls] == [
+        ("w_base", f"yplane {BASE_Y_DECK:g}"), ("w_zlo", "zplane 0"), ("w_zhi", "zplane 0.2"),
+        ("w_obst", None)]
+    assert walls[-1]["meshes"] == ["obst"] and walls[-1]["files"] == ["meshes/obst.stl"]
+
+
+def test_Z_is_twice_the_grain_contacts_plus_the_wall_contacts_over_the_grains(run_dir, tmp_path):
+    """Random clusters of grains in the centre volume against the obstacle (a
+    new one each snapshot), their c_ncontact their true grain-grain contacts:
+    Z = (2 N_gg + N_gw) / N over the station's snapshots, exactly, N_gw counted
+    here with the distance to the obstacle's box and the base."""
+    from scipy.spatial import cKDTree
+    d = tmp_path / "clusters"
+    shutil.copytree(run_dir, d)
+    for f in (d / "dump").glob("particles.*"):
+        f.unlink()
+    rng = np.random.default_rng(7)
+    box = ((0.0, 2.0), (0.0, 0.15), (0.0, 0.20))
+    lo, hi = np.array([0.5, 0.0, 0.08]), np.array([0.51, 0.04, 0.12])      # the obstacle
+    tot = {"ends": 0, "walls": 0, "n": 0, "base": 0, "obst": 0}
+    for t in SNAP_TIMES:
+        n = int(rng.integers(120, 200))
+        pos = np.column_stack([rng.uniform(0.4605, 0.4995, n), rng.uniform(0.5 * R, 0.05, n),
+                               rng.uniform(0.0805, 0.1195, n)])
+        # and a column of grains against the face, some on the base
+        k = 12
+        face = np.column_stack([X_FACE - rng.uniform(0.3, 1.2, k) * R, np.linspace(0.6 * R, 0.045, k),
+                                rng.uniform(0.082, 0.118, k)])
+        pos = np.vstack([pos, face])
+        rad = R * rng.uniform(0.9, 1.1, len(pos))
+        pairs = cKDTree(pos).query_pairs(2.2 * R, output_type="ndarray")
+        touch = np.linalg.norm(pos[pairs[:, 0]] - pos[pairs[:, 1]], axis=1) < rad[pairs[:, 0]] + rad[pairs[:, 1]]
+        pairs = pairs[touch]
+        ncont = np.bincount(pairs.ravel(), minlength=len(pos))
+        gap = np.maximum(np.maximum(lo - pos, pos - hi), 0.0)
+        on_obst = np.linalg.norm(gap, axis=1) < rad
+        on_base = np.abs(pos[:, 1] - BASE_Y_DECK) < rad
+        rows = np.zeros((len(pos), len(PARTICLE_COLUMNS)))
+        rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3:6] = np.arange(1, len(pos) + 1), 1, rad, pos
+        rows[:, 6] = 1.0
+        rows[:, 12] = ncont
+        step = int(round(t / DT))
+        write_dump(d / "dump" / f"particles.{step}.txt",
+                   [dict(timestep=step, columns=PARTICLE_COLUMNS, data=rows, box=box)])
+        if 0.3 < t < 0.8:                      # the force plateau: the station's window
+            tot["ends"] += 2 * len(pairs)
+            tot["walls"] += int(on_obst.sum() + on_base.sum())
+            tot["n"] += len(pos)
+            tot["base"] += int(on_base.sum())
+            tot["obst"] += int(on_obst.sum())
+    assert tot["base"] > 20 and tot["obst"] > 50         # both kinds of wall contact are there
+    p = json.loads(json.dumps(PARAMS))
+    p["postproc"].update({"D_c": 0.02, "station_window": "force"})
+    s = reduce_run(d, p)
+    assert s["D_c_m"] == pytest.approx(0.02)
+    assert s["measurement"]["centre_volume"]["x_c_m"] == pytest.approx(0.48)
+    assert s["station_window"]["n_snapshots"][s["station_window"]["D_o_m"].index(0.02)] == 9
+    assert s["Z"] == pytest.approx((tot["ends"] + tot["walls"]) / tot["n"], rel=1e-12)
+    assert s["Z_gg"] == pytest.approx(tot["ends"] / tot["n"], rel=1e-12)
+    assert s["Z_gw"] == pytest.approx(tot["walls"] / tot["n"], rel=1e-12)
+
+
+def test_Z_needs_the_walls(run_dir, tmp_path):
+    """Without its deck a run's walls are unknown: no Z, the grain-grain part only,
+    and the record says why; a deck whose walls cannot be placed warns."""
+    d = tmp_path / "nodeck"
+    shutil.copytree(run_dir, d)
+    (d / "in.deck").unlink()
+    s = reduce_run(d)
+    assert s["Z"] is None and s["Z_gw"] is None and s["Z_gg"] == pytest.approx(4.0)
+    assert s["walls"]["source"] is None and "no in.deck" in s["walls"]["note"]
+    (d / "in.deck").write_text(WALL_DECK.replace("run 100000", "fix spin all move/mesh mesh obst rotate "
+                                            "origin 0 0 0 axis 0 0 1 period 1\nrun 100000"))
+    with pytest.warns(UserWarning, match="linear only.*Z is not computed"):
+        s = reduce_run(d)
+    assert s["Z"] is None and s["Z_gg"] == pytest.approx(4.0) and "linear only" in s["walls"]["error"]
+    # walls that change after a run the deck cannot count (in a loop): the snapshots
+    # cannot be placed, so no Z either
+    (d / "in.deck").write_text(WALL_DECK.replace("run 100000", "label again\nrun 100\nfix w_top all "
+                                                 "wall/gran model walton primitive type 2 yplane 0.2\n"
+                                                 "run 100000"))
+    with pytest.warns(UserWarning, match="cannot be placed.*Z is not computed"):
+        s = reduce_run(d)
+    assert s["Z"] is None and s["Z_gw"] is None and s["Z_gg"] == pytest.approx(4.0)
+    assert set(s["walls"]["unplaced_steps"]) >= {int(round(t / DT)) for t in SNAP_TIMES if 0.3 < t < 0.8}
 
 
 def test_froude_and_drag(summary):
