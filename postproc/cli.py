@@ -5,10 +5,12 @@
 * ``plot-profiles RUN_DIR -o profiles.png``: profiles at D_c.
 * ``fit TABLE.csv [-o cd_fr.png] [--ranges 0.32:1.6,1.6:4.4,...]``: power-law
   fits Cd = a Fr^-b per range on a CSV with columns ``Fr`` and ``Cd``.
-* ``cd --Fr FR --alpha-c A [--obstacle r44] [--atlas data/cd_atlas_fits.csv]
+* ``cd --Fr FR --alpha-c A [--obstacle r44|<a studies' obstacle>] [--atlas data/cd_atlas_fits.csv]
   [--json] [--level 0.95] [--h H_m --U U_m_s --phi PHI [--width W_m --height H_m]
   [--rho 2500]]``: Cd with its prediction interval from the atlas fits
-  (:func:`postproc.atlas.predict`), and the force with ``--h --U --phi``.
+  (:func:`postproc.atlas.predict`), and the force with ``--h --U --phi``; an
+  obstacle of the parametric studies (``--obstacles data/cd_obstacles.csv``) gets
+  the atlas' Cd times its measured shape ratio (:func:`postproc.atlas.predict_obstacle`).
   Fr = U / sqrt(9.81 h) when ``--Fr`` is not given. Exit status 2 out of the
   atlas' domain, for a missing atlas file or bad arguments.
 """
@@ -23,6 +25,8 @@ from pathlib import Path
 
 #: The atlas fits file, relative to the current directory or else the repository root.
 DEFAULT_ATLAS = "data/cd_atlas_fits.csv"
+#: The parametric studies' table (other obstacles than the atlas' own).
+DEFAULT_OBSTACLES = "data/cd_obstacles.csv"
 
 
 def _ranges(text: str):
@@ -88,7 +92,11 @@ def main(argv=None) -> int:
     cd.add_argument("--Fr", type=_number("Fr", 0), help="Froude number of the imposed flow")
     cd.add_argument("--alpha-c", dest="alpha_c", required=True,
                     type=_number("alpha_c", 0, lo_open=False), help="adhesion ratio (0 = dry)")
-    cd.add_argument("--obstacle", default="r44")
+    cd.add_argument("--obstacle", default="r44",
+                    help="the atlas' obstacle (r44), or one of the parametric studies' "
+                         f"({DEFAULT_OBSTACLES}: the atlas' Cd times its shape ratio)")
+    cd.add_argument("--obstacles", default=DEFAULT_OBSTACLES,
+                    help=f"the parametric studies' table (default {DEFAULT_OBSTACLES})")
     cd.add_argument("--atlas", default=DEFAULT_ATLAS,
                     help=f"fits CSV (default {DEFAULT_ATLAS}, here or in the repository)")
     cd.add_argument("--json", action="store_true", help="print one JSON object")
@@ -193,11 +201,22 @@ def _cmd_cd(args, parser) -> int:
               file=sys.stderr)
         return 2
     import pandas as pd
-    from .atlas import OutOfDomain, force, predict
+    from .atlas import OutOfDomain, force, predict, predict_obstacle
     fits = pd.read_csv(path)
+    table = None
     try:
-        p = predict(fits, fr, args.alpha_c, args.obstacle, level=args.level,
-                    extra_rel_sd=args.extra_rel_sd)
+        if args.obstacle in set(fits["obstacle"].astype(str)):
+            p = predict(fits, fr, args.alpha_c, args.obstacle, level=args.level,
+                        extra_rel_sd=args.extra_rel_sd)
+        else:
+            tpath = find_atlas(args.obstacles)
+            if tpath is None:
+                known = ", ".join(sorted(map(str, fits["obstacle"].unique())))
+                raise OutOfDomain(f"obstacle = {args.obstacle!r} is not in the atlas (computed: {known}) "
+                                  f"and the parametric studies' table {args.obstacles} is not there")
+            table = pd.read_csv(tpath)
+            p = predict_obstacle(fits, table, fr, args.alpha_c, args.obstacle, level=args.level,
+                                 extra_rel_sd=args.extra_rel_sd)
     except OutOfDomain as e:
         print(f"out of the atlas' domain: {e}", file=sys.stderr)
         return 2
@@ -208,6 +227,11 @@ def _cmd_cd(args, parser) -> int:
     f = None
     if want_force:
         rows = fits[fits["obstacle"].astype(str) == args.obstacle]
+        if table is not None:
+            # the studies' obstacle: its own size, shape and area rule
+            g = p["geometry"]
+            rows = pd.DataFrame([{"obstacle_width_m": g["width_m"], "obstacle_height_m": g["height_m"],
+                                  "area_rule": g["area_rule"]}])
         geom = {}
         for key, col in (("width", "obstacle_width_m"), ("height", "obstacle_height_m")):
             v = getattr(args, key)
@@ -223,7 +247,8 @@ def _cmd_cd(args, parser) -> int:
         rule = ";".join(sorted(set(";".join(map(str, rules)).split(";")) - {""})) or "min"
         try:
             f = force(p, args.h, args.U, args.phi, geom["width"], geom["height"],
-                      rho_kg_m3=args.rho, area_rule=rule)
+                      rho_kg_m3=args.rho, area_rule=rule,
+                      shape=(p.get("geometry") or {}).get("shape") or "flat")
         except ValueError as e:
             print(f"error: force: {e}", file=sys.stderr)
             return 2
@@ -242,6 +267,8 @@ def _cmd_cd(args, parser) -> int:
               f"  (n = {u['n']}, weight {u['weight']:.3g}, evaluated at Fr {u['at_Fr']:.4g})")
     print(f"  local power law used: Cd = {p['a']:.4g} Fr^-{p['b']:.4g}")
     print(f"  interpolation: {p['interpolation']}")
+    if p.get("Fr_assumption"):
+        print(f"  note: {p['Fr_assumption']}")
     if f is not None:
         print(f"F = {f['F_N']:.4g} N   ({pct} interval {f['F_lo_N']:.4g} .. {f['F_hi_N']:.4g} N)")
         print(f"  F = 0.5 rho Phi U^2 S_o Cd: rho = {f['rho_kg_m3']:g} kg/m^3, Phi = "

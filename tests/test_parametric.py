@@ -199,3 +199,50 @@ def test_build_writes_the_table_plots_and_summary(tmp_path):
     text = (out / "obstacles" / "summary.md").read_text()
     assert "Not yet computed" not in text and "## The screens against the experiments" in text
     assert (out / "obstacles" / "domain_vs_width.png").exists()
+
+
+def _studies_table(tmp_path):
+    recs = []
+    for a, cd_r, cd_w in ((0.0, 1.8, 1.2), (0.5, 2.1, 1.5), (1.0, 3.0, 2.4)):
+        for s, e in ((1, -0.02), (2, 0.0), (3, 0.02)):
+            recs.append(_record("r44", a, s, cd_r * (1 + e)))
+            recs.append(_record("wedge60_mu0", a, s, cd_w * (1 - e), shape="wedge", apex_deg=60.0))
+            recs.append(_record("c4", a, s, cd_r * (1 + e), shape="disc"))
+    t = S.obstacle_table(S.runs_frame(recs, 0.04, R_M), {})
+    path = tmp_path / "cd_obstacles.csv"
+    t.to_csv(path, index=False)
+    return t, path
+
+
+def test_another_obstacle_s_cd_is_the_atlas_times_its_shape_ratio(tmp_path):
+    from postproc.atlas import OutOfDomain, predict, predict_obstacle
+    fits = pd.read_csv(ROOT / "data" / "cd_atlas_fits.csv")
+    table, _ = _studies_table(tmp_path)
+    ref = predict(fits, 4.8, 0.0, "r44")
+    p = predict_obstacle(fits, table, 4.8, 0.0, "wedge60_mu0")
+    assert p["shape_ratio"] == pytest.approx(1.2 / 1.8, rel=1e-9)
+    assert p["Cd"] == pytest.approx(ref["Cd"] * 1.2 / 1.8)
+    assert p["lo"] < p["Cd"] * ref["lo"] / ref["Cd"] and p["hi"] > p["Cd"] * ref["hi"] / ref["Cd"]
+    assert p["Fr_assumption"] is None and p["geometry"]["shape"] == "wedge"
+    # between computed alpha_c: ln ratio linear
+    q = predict_obstacle(fits, table, 4.8, 0.25, "wedge60_mu0")
+    assert q["shape_ratio"] == pytest.approx(math.sqrt((1.2 / 1.8) * (1.5 / 2.1)), rel=1e-9)
+    # another Fr: the ratio is an assumption, said so
+    assert "assumed independent of Fr" in predict_obstacle(fits, table, 3.0, 0.0, "wedge60_mu0")["Fr_assumption"]
+    with pytest.raises(OutOfDomain, match=r"'wedge45' is in neither .* \(computed: c4, r44, wedge60_mu0\)"):
+        predict_obstacle(fits, table, 4.8, 0.0, "wedge45")
+    with pytest.raises(OutOfDomain, match="alpha_c = 1.5 is outside"):
+        predict_obstacle(fits, table, 4.8, 1.5, "wedge60_mu0")
+
+
+def test_cd_command_takes_a_studies_obstacle_and_its_own_area(tmp_path, capsys):
+    from postproc.cli import main
+    _, path = _studies_table(tmp_path)
+    args = ["cd", "--Fr", "4.8", "--alpha-c", "0", "--obstacles", str(path), "--json"]
+    assert main([*args, "--obstacle", "c4", "--h", "0.04", "--U", "3.0", "--phi", "0.5"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    from postproc.dimensionless import disc_area_below_m2
+    assert out["S_o_m2"] == pytest.approx(disc_area_below_m2(0.04, 0.04))
+    assert out["F_N"] == pytest.approx(0.5 * 2500 * 0.5 * 9.0 * out["S_o_m2"] * out["Cd"])
+    assert main([*args, "--obstacle", "nope"]) == 2
+    assert "neither the atlas nor the parametric studies" in capsys.readouterr().err

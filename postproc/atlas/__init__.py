@@ -17,6 +17,8 @@ Modules
 ``check``    the alpha_c interpolation's left-one-out check and its error
              added to the fits
 ``plot``     the atlas figure
+``obstacles`` another obstacle's Cd: the atlas' times its shape ratio from the
+             parametric studies (data/cd_obstacles.csv)
 
 Every name is importable from ``postproc.atlas`` itself.
 """
@@ -27,6 +29,7 @@ from .table import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES,
 from .predict import force, lagrange_weights, parse_area_rule, predict
 from .check import interpolation_check, with_alpha_interpolation_error
 from .plot import plot_atlas
+from .obstacles import predict_obstacle, shape_ratio
 
 __all__ = [
     "OutOfDomain", "RUN_COLUMNS", "REQUIRED_RUN_COLUMNS", "ATLAS_COLUMNS", "FIT_COLUMNS",

@@ -260,12 +260,13 @@ def parse_area_rule(rule: str) -> tuple:
 
 def force(Cd_pred: dict, h_m: float, U_m_s: float, Phi: float, width_m: float,
           height_m: float, rho_kg_m3: float = 2500.0, area_rule: str = "min",
-          width_correction: bool = False, R_m: float = 2.466e-3) -> dict:
+          width_correction: bool = False, R_m: float = 2.466e-3, shape: str = "flat") -> dict:
     """Force F = 0.5 rho Phi U^2 S_o Cd (N) with its interval from Cd's (lo, hi).
 
     S_o from :func:`postproc.dimensionless.reference_area` with the atlas' rule
     (``area_rule`` "min"/"max" or its formula; a formula with ``l_o + 2 R_m``
-    turns the width correction on, R_m the mean grain radius in m).
+    turns the width correction on, R_m the mean grain radius in m; ``shape``
+    the obstacle's: a disc's S_o is its area under the flow).
     """
     for name, v in (("h_m", h_m), ("U_m_s", U_m_s), ("width_m", width_m),
                     ("height_m", height_m), ("rho_kg_m3", rho_kg_m3)):
@@ -275,7 +276,7 @@ def force(Cd_pred: dict, h_m: float, U_m_s: float, Phi: float, width_m: float,
         raise ValueError(f"Phi must be in (0, 0.74], got {Phi}")
     choice, wc = parse_area_rule(area_rule)
     wc = bool(width_correction) or wc
-    area = reference_area(width_m, height_m, h_m, choice, wc, R_m if wc else None)
+    area = reference_area(width_m, height_m, h_m, choice, wc, R_m if wc else None, shape=shape)
     q = 0.5 * rho_kg_m3 * Phi * U_m_s ** 2 * area["S_o_m2"]
     return {"F_N": q * Cd_pred["Cd"], "F_lo_N": q * Cd_pred["lo"], "F_hi_N": q * Cd_pred["hi"],
             "S_o_m2": area["S_o_m2"], "area_formula": area["formula"],
