@@ -12,7 +12,10 @@ overrides), never a sample file:
 - cannon: the grains fed (Phi_i x feed_length x flume width x h_i / V_grain,
   the most there are at once; they are deleted as they pass) for
   ``cannon.duration`` (feed_length / V_i + tail when not given);
-- slow drag: the deposit's bed for travel / speed.
+- slow drag: the deposit's bed for travel / speed;
+- full flume: the fill's lattice (fill_factor x the reservoir at a solid
+  fraction of 0.42) for rest.max_time + flow.duration (flow only from a
+  reused fill).
 
 Wall time = particle-steps / (rate per rank x ranks) x safety + overhead;
 memory = (Python + ranks x LIGGGHTS base + grains x bytes per grain) x safety.
@@ -61,7 +64,7 @@ def _deposit_grains(deposit_overrides: dict | None) -> tuple[dict, float]:
 
 def run_size(scene: str, overrides: dict | None, deposit_overrides: dict | None = None) -> dict:
     """{grains, steps, particle_steps, dt_s} of a run: ``scene`` (deposit,
-    cannon, slow_drag), its overrides of the scene defaults, and (cannon, slow
+    cannon, slow_drag, full_flume), its overrides of the scene defaults, and (cannon, slow
     drag) the overrides of the deposit its sample comes from."""
     if scene == "deposit":
         p, grains = _deposit_grains(overrides)
@@ -81,8 +84,17 @@ def run_size(scene: str, overrides: dict | None, deposit_overrides: dict | None 
         depth = float(p["obstacle"].get("depth") or 0.0)
         travel = float(p["mould"]["length"]) - float(dr["start_gap"]) - float(dr["end_gap"]) - depth
         t_s = max(travel, 0.0) / float(dr["speed"])
+    elif scene == "full_flume":
+        p = merge(default_params("full_flume"), overrides or {})
+        r, f = p["reservoir"], p["fill"]
+        # the fill's lattice (fill_factor x the reservoir's height at a solid fraction
+        # of about 0.42) for at most rest.max_time, then the flow: an upper bound
+        v_res = float(r["length"]) * float(p["flume"]["width"]) * 0.5 * (
+            float(r["height_upper"]) + float(r["height_at_gate"]))
+        grains = 0.42 * float(f["fill_factor"]) * v_res / _grain_volume_m3(p)
+        t_s = float(p["flow"]["duration"]) + (0.0 if f.get("from_data") else float(p["rest"]["max_time"]))
     else:
-        raise ValueError(f"scene = {scene!r}: no size model (deposit, cannon, slow_drag)")
+        raise ValueError(f"scene = {scene!r}: no size model (deposit, cannon, slow_drag, full_flume)")
     dt_s = scene_time_step(p)["time_step"]
     steps = max(1, int(math.ceil(float(t_s) / dt_s)))
     grains = max(1, int(math.ceil(grains)))

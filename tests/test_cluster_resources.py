@@ -37,6 +37,43 @@ def test_slow_drag_size_is_its_deposit_bed_for_travel_over_speed():
     assert size["steps"] == math.ceil(travel / 0.25 / scene_time_step(p)["time_step"])
 
 
+def test_full_flume_size_is_its_fill_lattice_for_the_fill_and_the_flow():
+    ov = {"reservoir": {"length": 0.5}, "flow": {"duration": 1.0}}
+    size = cluster.run_size("full_flume", ov)
+    p = merge(default_params("full_flume"), ov)
+    r = p["reservoir"]
+    v_res = 0.5 * p["flume"]["width"] * 0.5 * (r["height_upper"] + r["height_at_gate"])
+    assert size["grains"] == math.ceil(0.42 * p["fill"]["fill_factor"] * v_res / _v_grain(p))
+    dt = scene_time_step(p)["time_step"]
+    assert size["steps"] == math.ceil((1.0 + p["rest"]["max_time"]) / dt)
+    # a reused fill: the flow only
+    reused = cluster.run_size("full_flume", merge(ov, {"fill": {"from_data": "fill.data"}}))
+    assert reused["steps"] == math.ceil(1.0 / dt)
+
+
+def test_validation_jobs_ask_for_their_ranks_one_cpu_each_and_their_size():
+    """The validation's LIGGGHTS rules carry the same resources as the sweep's
+    (a SLURM profile turns them into -n, --cpus-per-task, -t and --mem)."""
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", "full_flume_validation",
+                        "--config", "results=/tmp/_vres_unused"], cwd=root, capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    jobs = re.findall(r"^rule (\w+):\n(?:    .*\n)*?    resources: (.*)$", p.stdout, re.M)
+    liggghts = {name: res for name, res in jobs if name in ("vsample", "vrun", "vrun_flume_full")}
+    assert set(liggghts) == {"vsample", "vrun", "vrun_flume_full"}
+    for name, res in jobs:
+        if name in liggghts:
+            assert "tasks=2" in res and "cpus_per_task=1" in res and "mpi=mpirun" in res, (name, res)
+            assert int(re.search(r"runtime=(\d+)", res).group(1)) >= cluster.RUNTIME_MIN_FLOOR
+            assert int(re.search(r"mem_mb=(\d+)", res).group(1)) >= cluster.MEM_MB_FLOOR
+    full = dict(jobs)["vrun_flume_full"]
+    assert int(re.search(r"runtime=(\d+)", full).group(1)) > 60     # hours of fill and flow, not the floor
+
+
 def test_deposit_size_is_bounded_by_its_rest_limit():
     size = cluster.run_size("deposit", {"rest": {"max_time": 1.0}})
     p = default_params("deposit")
@@ -70,5 +107,5 @@ def test_bad_input_names_the_parameter():
         cluster.mem_mb(size, 2.5)
     with pytest.raises(ValueError, match="attempt = 0"):
         cluster.runtime_min(size, 2, attempt=0)
-    with pytest.raises(ValueError, match="scene = 'full_flume'"):
-        cluster.run_size("full_flume", {})
+    with pytest.raises(ValueError, match="scene = 'flume'.*no size model"):
+        cluster.run_size("flume", {})

@@ -23,6 +23,12 @@ rule vsample:
         overrides=lambda w: as_json(VSAMPLES[w.sample]["overrides"]),
         outdir=lambda w, output: os.path.dirname(output.sample),
     threads: VRANKS
+    resources:
+        mpi=mpi_resource(VRANKS),
+        tasks=VRANKS,
+        cpus_per_task=1,
+        runtime=lambda w, attempt: cluster.runtime_min(vsize_sample(w.sample), VRANKS, attempt),
+        mem_mb=lambda w: cluster.mem_mb(vsize_sample(w.sample), VRANKS),
     log:
         f"{VWORK}/logs/sample_{{sample}}.log",
     shell:
@@ -44,6 +50,12 @@ rule vrun:
         postproc=lambda w: vpostproc_of(w.run),
         instrument=lambda w: "--instrument" if VRUNS[w.run]["group"] == "stability" else "",
     threads: VRANKS
+    resources:
+        mpi=mpi_resource(VRANKS),
+        tasks=VRANKS,
+        cpus_per_task=1,
+        runtime=lambda w, attempt: cluster.runtime_min(vsize_run(w.run), VRANKS, attempt),
+        mem_mb=lambda w: cluster.mem_mb(vsize_run(w.run), VRANKS),
     log:
         f"{VWORK}/logs/run_{{run}}.log",
     shell:
@@ -63,6 +75,12 @@ rule vrun_flume_full:
     # MPI ranks = threads: capped by --cores, changed with --set-threads vrun_flume_full=N;
     # not a param, so a finished run is not redone for another rank count (same deck hash)
     threads: VFULL_RANKS
+    resources:
+        mpi=mpi_resource(VFULL_RANKS),
+        tasks=VFULL_RANKS,
+        cpus_per_task=1,
+        runtime=lambda w, attempt: cluster.runtime_min(vsize_run("flume_full"), VFULL_RANKS, attempt),
+        mem_mb=lambda w: cluster.mem_mb(vsize_run("flume_full"), VFULL_RANKS),
     log:
         f"{VWORK}/logs/run_flume_full.log",
     shell:
@@ -81,6 +99,12 @@ rule vrun_flume_variant:
         outdir=lambda w, output: os.path.dirname(output[0]),
         postproc=lambda w: vpostproc_of(f"flume_full_{w.variant}"),
     threads: VFULL_RANKS
+    resources:
+        mpi=mpi_resource(VFULL_RANKS),
+        tasks=VFULL_RANKS,
+        cpus_per_task=1,
+        runtime=lambda w, attempt: cluster.runtime_min(vsize_run(f"flume_full_{w.variant}"), VFULL_RANKS, attempt),
+        mem_mb=lambda w: cluster.mem_mb(vsize_run(f"flume_full_{w.variant}"), VFULL_RANKS),
     log:
         f"{VWORK}/logs/run_flume_full_{{variant}}.log",
     shell:

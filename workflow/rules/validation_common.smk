@@ -47,6 +47,17 @@ def vreport_sections(wildcards):
     return [f"{VRES}/validation_table.md"] + [ancient(s) for s in VSECTIONS if os.path.exists(s)]
 
 
+def vsize_sample(sample):
+    return cluster.run_size("deposit", VSAMPLES[sample]["overrides"])
+
+
+def vsize_run(run):
+    """The run's size for the scheduler (decks/cluster.py), as the sweep's runs."""
+    r = VRUNS[run]
+    s = r.get("sample")
+    return cluster.run_size(r["scene"], r.get("overrides"), VSAMPLES[s]["overrides"] if s else None)
+
+
 def vrun_json(name):
     return as_json(VRUNS[name])
 
