@@ -105,6 +105,8 @@ def domain_measures(summary: dict) -> dict:
     return {"V_zm_m3": _f(dz.get("V_zm_m3")), "l_zm_m": _f(dz.get("l_zm_m")),
             "dead_zone_height_m": _f(dz.get("height_m")), "dead_zone_extent_m": _f(dz.get("length_m")),
             "D_c_influence_m": _f(inf.get("D_c_m")), "D_c_rule": inf.get("rule"),
+            # the basal-velocity peak between the grid's points (the grid is 2 cm)
+            "D_peak_subgrid_m": _f(inf.get("D_peak_subgrid_m")),
             "Z": _f(summary.get("Z")), "Z_gg": _f(summary.get("Z_gg"))}
 
 

@@ -36,7 +36,7 @@ TABLE_COLUMNS = (
     "mesh_length_m", "S_o_m2", "area_rule", "Cd", "Cd_sd", "Cd_sem", "Cd_wc", "Cd_wc_sd",
     "F_palier_N", "F_palier_sd_N", "F_normal_N", "F_tangential_N", "F_y_N",
     "V_zm_m3", "V_zm_sd_m3", "l_zm_m", "dead_zone_height_m", "dead_zone_extent_m",
-    "D_c_influence_m", "D_c_influence_sd_m", "Z", "pressure_Pa",
+    "D_c_influence_m", "D_c_influence_sd_m", "D_peak_m", "Z", "pressure_Pa",
     "wall_time_s", "commit", "plugin_version", "liggghts_version", "deck_sha256", "runs",
 )
 
@@ -91,6 +91,7 @@ def runs_frame(records: Iterable[dict], flow_thickness_m: float, R_m: float) -> 
             "dead_zone_height_m": _num(dom.get("dead_zone_height_m")),
             "dead_zone_extent_m": _num(dom.get("dead_zone_extent_m")),
             "D_c_influence_m": _num(dom.get("D_c_influence_m")), "Z": _num(dom.get("Z")),
+            "D_peak_m": _num(dom.get("D_peak_subgrid_m")),
             "wall_time_s": _num(r.get("wall_time_s")), "commit": r.get("commit"),
             "plugin_version": r.get("plugin_version"), "liggghts_version": r.get("liggghts_version"),
             "deck_sha256": r.get("deck_sha256"),
@@ -112,7 +113,8 @@ def obstacle_table(runs: pd.DataFrame, members: dict[str, list[str]]) -> pd.Data
     out = []
     first = ("shape", "width_m", "height_m", "apex_deg", "curvature", "elevation_m", "friction_deg",
              "h_o_over_h_e", "mesh_width_m", "mesh_height_m", "mesh_length_m", "S_o_m2", "area_rule")
-    mean = ("F_normal_N", "F_tangential_N", "F_y_N", "l_zm_m", "dead_zone_height_m", "dead_zone_extent_m", "Z")
+    mean = ("F_normal_N", "F_tangential_N", "F_y_N", "l_zm_m", "dead_zone_height_m", "dead_zone_extent_m", "Z",
+            "D_peak_m")
     for (obst, alpha, fr), g in runs.groupby(["obstacle", "alpha_c", "Fr"], sort=True):
         n = int(g["Cd"].notna().sum())
         row = {"obstacle": obst, "studies": ";".join(members.get(obst, [])), "alpha_c": alpha, "Fr": fr,
@@ -199,7 +201,8 @@ def width_scaling(runs: pd.DataFrame, obstacles: list[str]) -> pd.DataFrame:
         for name, y in (("V_zm_m3", g["V_zm_m3"]), ("l_zm_m", g["l_zm_m"]),
                         ("dead_zone_extent_m", g["dead_zone_extent_m"]),
                         ("dead_zone_height_m", g["dead_zone_height_m"]),
-                        ("D_c_influence_m", g["D_c_influence_m"]), ("pressure_Pa", pressure),
+                        ("D_c_influence_m", g["D_c_influence_m"]), ("D_peak_m", g["D_peak_m"]),
+                        ("pressure_Pa", pressure),
                         ("Cd", g["Cd"])):
             f = power_fit(g["width_m"].to_numpy(), np.asarray(y, float))
             rows.append({"alpha_c": alpha, "quantity": name, **f})
