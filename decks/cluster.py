@@ -123,3 +123,24 @@ def mem_mb(size: dict, ranks: int) -> int:
     mb = PYTHON_MB + ranks * LIGGGHTS_RANK_MB + size["grains"] * LIGGGHTS_KB_PER_GRAIN / 1000.0
     mb *= SAFETY_FACTOR
     return max(MEM_MB_FLOOR, int(math.ceil(mb / 100.0)) * 100)
+
+
+#: bytes a grain's line takes in a particle dump (13 columns, 10 digits: 88 measured)
+DUMP_BYTES_PER_GRAIN = 100
+#: bytes a grain takes in a restart file (positions, velocities, history; an upper bound)
+RESTART_BYTES_PER_GRAIN = 400
+
+
+def output_bytes(scene: str, params: dict, deposit_overrides: dict | None = None) -> int:
+    """An upper bound of what a run writes (bytes): its particle dumps (the
+    most grains at once for every snapshot), its two restart files and 1 MB
+    of logs and force rows; ``params`` the scene's parameters (or overrides)."""
+    size = run_size(scene, params, deposit_overrides)
+    p = merge(default_params(scene), params or {})
+    out = p.get("output") or {}
+    dt = size["dt_s"]
+    every_s = float(out.get("dump_every_s") or 0.0)
+    n_dumps = int(size["steps"] * dt / every_s) + 1 if every_s > 0 else 0
+    restarts = 2 if float(out.get("restart_every_s") or 0.0) > 0 else 0
+    return int(size["grains"] * (n_dumps * DUMP_BYTES_PER_GRAIN + restarts * RESTART_BYTES_PER_GRAIN) + 1e6)
+

@@ -292,13 +292,13 @@ def case_corrupt(env: Env, ref: Path) -> dict:
     rows = [("dump cut in half", f"{dump.relative_to(R)} (in the plateau); that run's summary.json and "
                                  f"cd_table.csv removed"),
             ("sweep again", f"exit {rc1}; jobs: {_rerun_text(s1.jobs())}"),
-            ("summarize_run's error", quote(slog, "refused")),
+            ("summarize_run's error", quote(slog.replace(str(env.work), "$FAULTS_DIR"), "refused")),
             ("summary.json of that run", "absent" if not (run / "summary.json").exists() else "**written**"),
             ("the other runs' summaries", f"{len(others)} of {len(runs) - 1} kept"),
             ("cd_table.csv", "not built" if no_table1 else "**built**"),
             ("sample.data cut in half", f"{sample.relative_to(R)} (newer than the runs: Snakemake reruns each)"),
             ("sweep again ", f"exit {rc2}; jobs: {_rerun_text(s2.jobs())}"),
-            ("the runs' error", quote(rlogs, "cut short")),
+            ("the runs' error", quote(rlogs.replace(str(env.work), "$FAULTS_DIR"), "cut short")),
             ("cd_table.csv ", "not built" if no_table2 else "**built**")]
     notes = ["A restart file cut short is never read: LIGGGHTS 3.8 does not fail on one, it spins "
              "and writes its log without end (tried by hand: a restart file cut to half its size kept "
@@ -342,7 +342,8 @@ def case_disk_full(env: Env, ref: Path) -> dict:
         leftovers = [str(p) for p in R.rglob(".*.tmp")]
         text = s1.log() + " ".join(p.read_text(errors="replace") for p in R.glob("logs/*.log"))
         enospc = "No space left on device" in text
-        err = next((line.strip() for line in text.splitlines() if "No space left" in line), "")
+        err = next((line.strip() for line in text.replace(str(env.work), "$FAULTS_DIR").splitlines()
+                    if "No space left" in line), "")
         subprocess.run(["mount", "-o", "remount,size=2g", str(mnt)], check=True)
         s2 = env.sweep("full_disk_again", R)
         t0 = time.time()
@@ -355,7 +356,7 @@ def case_disk_full(env: Env, ref: Path) -> dict:
     finally:
         subprocess.run(["umount", str(mnt)], capture_output=True)
     # the job's own error goes to its log, on the full disk: it may be lost; Snakemake's is not
-    ok = (rc1 != 0 and intact == len(finished_runs) and not leftovers and rc2 == 0
+    ok = (rc1 != 0 and enospc and intact == len(finished_runs) and not leftovers and rc2 == 0
           and not recomputed and not touched and cmp is not None and cmp["bitwise"])
     rows = [("results folder", f"a tmpfs of {size / 1e6:.1f} MB (the reference's deposit and logs, and 1.5 of its "
                                f"{len(runs)} run folders)"),
@@ -363,7 +364,7 @@ def case_disk_full(env: Env, ref: Path) -> dict:
                       f"interrupted: {_fmt_jobs(F.running_jobs(jobs1))}"),
             ("the error", f"`{err[:300]}`" if enospc else "no 'No space left on device' in Snakemake's output "
                           "or the job logs (those are on the full disk); Snakemake's: "
-                          + _quote_error(s1.log())),
+                          + _quote_error(s1.log().replace(str(env.work), "$FAULTS_DIR"))),
             ("finished runs' force.csv bitwise equal to the reference's", f"{intact} of {len(finished_runs)} "
                                                                          f"(all run folders: {eq} of {n})"),
             ("temporary files left", ", ".join(leftovers) or "none"),
@@ -372,7 +373,11 @@ def case_disk_full(env: Env, ref: Path) -> dict:
             ("cd_table.csv against the reference", F.table_verdict(cmp))]
     return {"title": "3. A disk that fills", "ok": ok, "rows": rows,
             "notes": ["A real filesystem that fills (tmpfs, as root), not a simulation; the writers' "
-                      "ENOSPC and EACCES are also unit-tested by patching (tests/test_faults_files.py)."]}
+                      "ENOSPC and EACCES are also unit-tested by patching (tests/test_faults_files.py). "
+                      "A run is refused before it starts when its output (an upper bound: "
+                      "decks.cluster.output_bytes) does not fit in the free space "
+                      "(decks.scenes.runner.check_free_space): its message reaches its log while the disk "
+                      "still has room, and no run is cut short by a full disk."]}
 
 
 def run_all(src: Path, work: Path, py: str, ranks: int = 2, timeout_s: float = 1200.0,

@@ -321,3 +321,22 @@ def test_a_resumed_force_series_is_joined_at_the_restart_point_or_refused_with_a
     assert not join_resumed_force_rows(f) and f.read_text() == holed
     f.write_text(head + old)                                            # nothing appended
     assert join_resumed_force_rows(f) and f.read_text() == head + old
+
+
+def test_a_run_that_cannot_fit_on_its_disk_is_refused_before_it_starts(tmp_path, monkeypatch):
+    """The pre-flight check: the run's output bound against the free space,
+    with a message naming the sizes (a disk that fills mid-run loses the log)."""
+    import shutil
+    from decks import cluster, scenes
+    from decks.scenes import runner
+    from conftest import write_bcc_sample
+    p = scenes.default_params("cannon")
+    p["sample"] = str(write_bcc_sample(tmp_path / "sample.data", 0.3, 0.2, 0.045, 2.466e-3, 2500.0, "t"))
+    need = cluster.output_bytes("cannon", p)
+    assert 50e6 < need < 400e6                          # 1 m of feed, dumps every 0.01 s
+    Usage = type(shutil.disk_usage(tmp_path))
+    monkeypatch.setattr(shutil, "disk_usage", lambda _: Usage(10**9, 10**9 - 10**6, 10**6))
+    with pytest.raises(runner.DiskSpaceError, match=r"No space left on device for this run: it writes at most "
+                                                    r"about \d+ MB, 1.0 MB are free"):
+        runner.run_scene("cannon", p, tmp_path / "run")
+    assert not (tmp_path / "run" / "log.liggghts").exists()          # LIGGGHTS never started

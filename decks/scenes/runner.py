@@ -45,6 +45,7 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
         f.unlink()
     restarts = whole
     deck = render_scene(scene, params, outdir)
+    check_free_space(scene, params, outdir)
     new_hash = deck_hash(deck.read_text())
     res = None
     if resume and restarts and scene in RESTARTABLE and old_hash == new_hash:
@@ -82,6 +83,31 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     if after is not None:
         after(check_params(scene, params, outdir), outdir)
     return res
+
+
+class DiskSpaceError(RuntimeError):
+    """Too little free space for what a run writes: refused before it starts."""
+
+
+def check_free_space(scene: str, params: dict, outdir: Path) -> None:
+    """Refuse a run whose output (an upper bound: decks.cluster.output_bytes,
+    less what its folder already holds) does not fit on its disk, before it
+    starts: a disk that fills mid-run loses the run's log (on that disk) and
+    can cost the force rows a restart would need."""
+    import shutil
+
+    from ..cluster import output_bytes
+    try:
+        need = output_bytes(scene, params)
+    except (ValueError, KeyError):
+        return                        # no size model for this parameter set: nothing to check
+    have = sum(f.stat().st_size for f in Path(outdir).rglob("*") if f.is_file())
+    free = shutil.disk_usage(outdir).free
+    if need - have > free:
+        raise DiskSpaceError(f"No space left on device for this run: it writes at most about "
+                             f"{need / 1e6:.0f} MB, {free / 1e6:.1f} MB are free on the disk of {outdir}; "
+                             "free some space (or give the results another disk) and run the same command "
+                             "again: finished runs are kept")
 
 
 def last_output_mtime_ns(outdir: Path) -> int | None:
