@@ -86,6 +86,8 @@ rule atlas_record:
         spec=_arecord_spec,
         key=lambda w: AKEYS[w.run],
         sample_prov=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/provenance.json",
+    # a finished run's reduction and record first: a session that stops loses no finished run
+    priority: 10
     log:
         f"{RESULTS}/logs/atlas_record_{{run}}.log",
     shell:

@@ -90,6 +90,8 @@ rule parametric_record:
         spec=_precord_spec,
         key=lambda w: PKEYS[w.run],
         sample_prov=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/provenance.json",
+    # a finished run's reduction and record first: a session that stops loses no finished run
+    priority: 10
     log:
         f"{RESULTS}/logs/parametric_record_{{run}}.log",
     shell:

@@ -41,6 +41,8 @@ rule summarize_run:
         # a run's own reduction (the atlas'), else the sweep's
         reduction=lambda w: as_json(RUNS[w.run].get("reduction", config.get("reduction", {}).get("postproc", {}))),
         run_dir=lambda w: f"{RESULTS}/runs/{w.run}",
+    # a finished run's reduction and record first: a session that stops loses no finished run
+    priority: 10
     log:
         f"{RESULTS}/logs/summary_{{run}}.log",
     shell:
