@@ -103,3 +103,28 @@ def test_disc_reference_area_is_the_disc_under_the_flow_as_in_the_experiments():
         assert reference_area(0.06, 0.04, 0.03, shape=shape)["S_o_m2"] == pytest.approx(0.06 * 0.03)
     with pytest.raises(ValueError, match="shape must be"):
         reference_area(0.04, 0.04, 0.03, shape="cone")
+
+
+@pytest.mark.parametrize("obstacle", OBSTACLES, ids=[o["name"] for o in OBSTACLES])
+def test_the_summary_records_the_obstacle_as_meshed(tmp_path, obstacle):
+    """summarize_run's mesh extents (what the cd_table's obstacle_mesh_* columns
+    carry) are the spans of the STL files the deck loads: the label's width
+    and height, the extent along the flow its depth (plus a wedge's or an
+    arc's length)."""
+    from conftest import load_script
+    cfg = {"sweep": {"Fr": [4.8], "alpha_c": [0.0], "obstacles": [obstacle], "seeds": [1]}}
+    _, runs = sweep.expand(cfg)
+    (run,) = runs.values()
+    params = sweep.deep_merge(scenes.default_params("cannon"), run["overrides"])
+    params["sample"] = str(_lattice_sample(tmp_path / "sample.data"))
+    scenes.render_scene("cannon", params, tmp_path / "run")
+    ext = load_script("summarize_run").mesh_extent(tmp_path / "run")
+    o = yaml.safe_load((tmp_path / "run" / "params.yaml").read_text())["obstacle"]
+    # STL stores float32: about 0.1 um at the obstacle's x of 0.6 m
+    rel, tol = (4e-3, 1e-6) if o["shape"] == "disc" else (1e-9, 1e-6)
+    assert ext["z"] == pytest.approx(o["width"], rel=rel, abs=tol)
+    assert ext["y"] == pytest.approx(o["height"], rel=rel, abs=tol)
+    assert ext["x"] == pytest.approx(meshes.obstacle_extent(o["shape"], o["width"], o["depth"],
+                                                            o.get("apex_deg") or 90.0, o.get("curvature") or 0.0),
+                                     abs=1e-6)
+    assert load_script("summarize_run").mesh_extent(tmp_path) is None      # no meshes: none

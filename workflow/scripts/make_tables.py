@@ -8,7 +8,8 @@ cd_table columns: run, scene, obstacle, alpha_c, seed, Fr_target, Fr, Cd,
 Cd_sem (uncertainty from the block-averaged F_palier), F_palier_N,
 F_palier_sem_N, U_m_s, h_m, Phi, D_c_m, reference_area (min / max),
 area_rule (the formula), width_correction, S_o_m2, the obstacle as run
-(obstacle_shape, _width_m, _height_m, _apex_deg, _curvature, _elevation_m), wall time,
+(obstacle_shape, _width_m, _height_m, _apex_deg, _curvature, _elevation_m) and as
+meshed (obstacle_mesh_width_m, _height_m, _length_m: the STL spans), wall time,
 particle-steps/s, ranks, LIGGGHTS version, deck hash.  Fits: Cd = a Fr^-b by
 least squares in log space per (alpha_c, obstacle, Fr range), with R^2 and
 95 % confidence intervals (postproc.fits).
@@ -50,6 +51,10 @@ def row_of(summary: dict, name: str) -> dict:
         "obstacle_shape": geom.get("shape"), "obstacle_width_m": geom.get("width"),
         "obstacle_height_m": geom.get("height"), "obstacle_apex_deg": geom.get("apex_deg"),
         "obstacle_curvature": geom.get("curvature"), "obstacle_elevation_m": geom.get("elevation"),
+        # and as meshed: the spans of the STL files the deck loaded (across, up, along the flow)
+        "obstacle_mesh_width_m": (geom.get("mesh_extent_m") or {}).get("z"),
+        "obstacle_mesh_height_m": (geom.get("mesh_extent_m") or {}).get("y"),
+        "obstacle_mesh_length_m": (geom.get("mesh_extent_m") or {}).get("x"),
         "speed_m_s": summary.get("speed_m_s"),
         "wall_time_s": prov.get("wall_time_s"), "particle_steps_per_s": prov.get("particle_steps_per_s"),
         "ranks": prov.get("ranks"), "liggghts_version": prov.get("liggghts_version"),
