@@ -6,9 +6,11 @@ One row of :func:`obstacle_table` per (obstacle, alpha_c, Fr): the obstacle's
 real geometry (from the run's own record: shape, width, height, apex, curvature,
 elevation, the meshes' extents, the grain-obstacle friction), the seed mean of
 Cd with its between-seed sd, Cd with the (l_o + 2 R_m) width correction, the
-plateau force and its X split into face-normal and tangential parts (wedges
-and arcs), the mobilized domain (dead-zone volume, length, height, extent; the
-influence length D_c from the basal velocity; Z at D_c), the studies that hold
+plateau force and, for wedges and arcs, its X part carried by the faces'
+normal pressure and the rest (friction, and the contacts on edges, whose
+normal is no face's: at a sharp apex most of it), the mobilized domain
+(dead-zone volume, length, height, extent; the influence length D_c from the
+basal velocity; Z at D_c), the studies that hold
 the obstacle, and the provenance (commit, LIGGGHTS and plugin versions, deck
 hashes, wall time).
 
@@ -34,7 +36,7 @@ TABLE_COLUMNS = (
     "obstacle", "studies", "alpha_c", "Fr", "n_seeds", "shape", "width_m", "height_m", "apex_deg",
     "curvature", "elevation_m", "friction_deg", "h_o_over_h_e", "mesh_width_m", "mesh_height_m",
     "mesh_length_m", "S_o_m2", "area_rule", "Cd", "Cd_sd", "Cd_sem", "Cd_wc", "Cd_wc_sd",
-    "F_palier_N", "F_palier_sd_N", "F_normal_N", "F_tangential_N", "F_y_N",
+    "F_palier_N", "F_palier_sd_N", "F_face_normal_N", "F_face_rest_N", "F_y_N",
     "V_zm_m3", "V_zm_sd_m3", "l_zm_m", "dead_zone_height_m", "dead_zone_extent_m",
     "D_c_influence_m", "D_c_influence_sd_m", "D_peak_m", "Z", "pressure_Pa",
     "wall_time_s", "commit", "plugin_version", "liggghts_version", "deck_sha256", "runs",
@@ -85,7 +87,9 @@ def runs_frame(records: Iterable[dict], flow_thickness_m: float, R_m: float) -> 
             "S_o_m2": _num(r.get("S_o_m2")), "area_rule": r.get("area_rule"),
             "Cd": cd, "Cd_wc": cd * w / (w + 2.0 * R_m),
             "F_palier_N": _num(r.get("F_palier_N")),
-            "F_normal_N": _num(fc.get("mean_fn_N")), "F_tangential_N": _num(fc.get("mean_ft_N")),
+            # split per planar face (wedges, arcs): the faces' normal pressure, and the rest
+            # of the X force (friction, and contacts on the edges, e.g. a wedge's apex)
+            "F_face_normal_N": _num(fc.get("mean_fn_N")), "F_face_rest_N": _num(fc.get("mean_ft_N")),
             "F_y_N": _num(fc.get("mean_fy_N")),
             "V_zm_m3": _num(dom.get("V_zm_m3")), "l_zm_m": _num(dom.get("l_zm_m")),
             "dead_zone_height_m": _num(dom.get("dead_zone_height_m")),
@@ -113,7 +117,7 @@ def obstacle_table(runs: pd.DataFrame, members: dict[str, list[str]]) -> pd.Data
     out = []
     first = ("shape", "width_m", "height_m", "apex_deg", "curvature", "elevation_m", "friction_deg",
              "h_o_over_h_e", "mesh_width_m", "mesh_height_m", "mesh_length_m", "S_o_m2", "area_rule")
-    mean = ("F_normal_N", "F_tangential_N", "F_y_N", "l_zm_m", "dead_zone_height_m", "dead_zone_extent_m", "Z",
+    mean = ("F_face_normal_N", "F_face_rest_N", "F_y_N", "l_zm_m", "dead_zone_height_m", "dead_zone_extent_m", "Z",
             "D_peak_m")
     for (obst, alpha, fr), g in runs.groupby(["obstacle", "alpha_c", "Fr"], sort=True):
         n = int(g["Cd"].notna().sum())

@@ -55,7 +55,14 @@ def vsize_run(run):
     """The run's size for the scheduler (decks/cluster.py), as the sweep's runs."""
     r = VRUNS[run]
     s = r.get("sample")
-    return cluster.run_size(r["scene"], r.get("overrides"), VSAMPLES[s]["overrides"] if s else None)
+    dep = VSAMPLES[s]["overrides"] if s else None
+    try:
+        return cluster.run_size(r["scene"], r.get("overrides"), dep)
+    except ValueError:
+        # a run meant to be refused by its own step check (the stability cases): sized
+        # at the safe step, so the DAG builds and the run fails with its own message
+        ov = {k: v for k, v in (r.get("overrides") or {}).items() if k not in ("time_step", "time_step_fraction")}
+        return cluster.run_size(r["scene"], ov, dep)
 
 
 def vrun_json(name):

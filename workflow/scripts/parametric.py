@@ -57,8 +57,8 @@ def cmd_build(a) -> int:
         if len(have):
             P.plot_study(table, st, sub / f"cd_{st['name']}.png", sub / f"cd_{st['name']}.svg")
             cols = ["obstacle", "alpha_c", "n_seeds", "shape", "width_m", "height_m", "apex_deg", "curvature",
-                    "friction_deg", "h_o_over_h_e", "Cd", "Cd_sd", "Cd_wc", "F_palier_N", "F_normal_N",
-                    "F_tangential_N", "l_zm_m", "D_c_influence_m"]
+                    "friction_deg", "h_o_over_h_e", "Cd", "Cd_sd", "Cd_wc", "F_palier_N", "F_face_normal_N",
+                    "F_face_rest_N", "l_zm_m", "D_c_influence_m"]
             order = {n: i for i, n in enumerate(names)}
             show = have.assign(_o=have["obstacle"].map(order)).sort_values(["alpha_c", "_o"])
             lines += [markdown_table(show, cols), "", f"![{st['name']}](cd_{st['name']}.png)", ""]
