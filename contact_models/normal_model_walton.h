@@ -12,15 +12,33 @@
      k_s = harmonic mean of nu^X k_n^X         (handed to walton_coulomb)
 
    History: delta_c (plastic overlap: where the k2 line crosses F_n = 0),
-   state.  With f2 = k2 (delta - delta_c) the trial force on the k2 line:
+   state [, delta_prev: stateClassification 1 only].  With
+   f2 = k2 (delta - delta_c) the trial force on the k2 line, the default
+   (stateClassification 0, trial_force; decision 0005):
 
-   | state | condition                    | F_n       | delta_c update          |
-   |-------|------------------------------|-----------|-------------------------|
-   | 1     | f2 >= k1 delta               | k1 delta  | delta (1 - k1/k2)       |
-   | 2     | 0 < f2 < k1 delta            | f2        | kept                    |
-   | 3     | alpha_c = 0 and f2 <= 0      | 0         | kept                    |
-   | 3     | -k3 delta < f2 <= 0          | f2 (< 0)  | kept                    |
-   | 4     | f2 <= -k3 delta              | -k3 delta | delta (k2 + k3) / k2    |
+   | state | condition                    | F_n       | delta_c update          | k_s used (sidata.kt)  |
+   |-------|------------------------------|-----------|-------------------------|-----------------------|
+   | 1     | f2 >= k1 delta               | k1 delta  | delta (1 - k1/k2)       | k_s                   |
+   | 2     | 0 < f2 < k1 delta            | f2        | kept                    | k_s k2/k1             |
+   | 3     | alpha_c = 0 and f2 <= 0      | 0         | kept                    | 0                     |
+   | 3     | -k3 delta < f2 <= 0          | f2 (< 0)  | kept                    | k_s k2/k1 (*)         |
+   | 4     | f2 <= -k3 delta              | -k3 delta | delta (k2 + k3) / k2    | k_s k2/k1 (*)         |
+
+   (*) adhesiveTangentialStiffness 1 (k1): plain k_s in the adhesive
+   states 3 and 4 (state 2 keeps k_s k2/k1, contact_laws.md section 4).
+
+   stateClassification 1 (overlap_rate): the same lines, F_n and delta_c
+   updates per state, but the state is taken from the study's table read
+   literally, by the sign of rate = delta - delta_prev (state_by_rate
+   below): at most one transition per step (1 -> 2 -> 3 where the first
+   separating step crosses delta_c), no clipping to the k1 / -k3 envelope.
+   It needs delta_prev in the history, added only when the property is 1
+   where pair_style / fix wall/gran create the model (else an error at
+   set-up).  Both readings agree, bit for bit, while each step crosses at
+   most one of the k1, 0, -k3 lines (reversals inside states 1 and 4
+   included); they differ when one step crosses two (a fast separation
+   from state 2 past the -k3 line: trial_force goes to 4, the table to 3
+   with F_n below -k3 delta and delta_c kept).  Decision 0029.
 
    Tracking delta_c in state 1 (the k2 line through the current point) is
    the state table of contact_laws.md written without the overlap-rate
@@ -37,7 +55,8 @@
      with r = k2/k1 = 1/e_n^2 and a = k3/k1 = alpha_c.
    It is handed to the tangential model in sidata.Ft (a field that no
    shipped LIGGGHTS model uses) and the state-dependent tangential stiffness
-   in sidata.kt:  k_s (state 1), k_s k2/k1 (states 2, 3 adhesive, 4),
+   in sidata.kt:  k_s (state 1), k_s k2/k1 (states 2, 3 adhesive, 4; k_s
+   in 3 adhesive and 4 with adhesiveTangentialStiffness 1),
    0 (state 3 of the non-adhesive law).  No viscous damping.
 
    Primitive (plane) walls are one-sided: a plane contact keeps its first
@@ -52,9 +71,16 @@
    whenever grains are inserted or the time step changes, every grain i and
    every type j (a type without atoms is a wall: mirror grain of radius
    R_i) give dt_crit = min( sqrt(m_i / max(k2, k3)), sqrt(J_i / (k_s2 R_i^2)) ),
-   J = 2/5 m R^2, k_s2 = k_s k2/k1.  The run stops if
+   J = 2/5 m R^2, k_s2 = k_s k2/k1 (state 2's, the largest with either
+   adhesiveTangentialStiffness).  The run stops if
    timestep > criticalTimeStepFactor * dt_crit (optional global scalar
    property, default 0.5; see README "Time step").
+
+   Switches (optional global scalars, 0 = default = absent; decision 0029):
+     adhesiveTangentialStiffness  0 k2_over_k1 | 1 k1
+     stateClassification          0 trial_force | 1 overlap_rate
+   (state4Tangential: tangential model walton_coulomb.)  Any other value
+   stops the run at set-up naming the property and its two readings.
 ------------------------------------------------------------------------- */
 
 #ifdef NORMAL_MODEL
@@ -89,6 +115,7 @@ namespace ContactModels {
       stiffnessModulus_(NULL), stiffnessRatio_(NULL),
       k2_over_k1_(NULL), alpha_(NULL),
       one_minus_k1_over_k2_(NULL), k4_over_k2_(NULL), adhesion_factor_(NULL),
+      kt_adhesive_ratio_(NULL), by_rate_(false),
       max_type_(0), checked_natoms_(-1), checked_dt_(-1.0)
     {
       history_offset_ = hsetup->add_history_value("walton_delta_c", "0");
@@ -101,6 +128,13 @@ namespace ContactModels {
         hsetup->add_history_value("walton_wall_ny", "0");
         hsetup->add_history_value("walton_wall_nz", "0");
       }
+      // stateClassification 1 (overlap_rate) only: the overlap of the step
+      // before (the rate's sign).  The history's layout is fixed here, when
+      // pair_style / fix wall/gran creates the model, so the property must be
+      // defined before those lines; without it the history is unchanged.
+      prev_offset_ = -1;
+      if (WaltonProperties::choice_on_at_creation(lmp, "stateClassification", "model walton"))
+        prev_offset_ = hsetup->add_history_value("walton_delta_prev", "0");
     }
 
     ~NormalModel()
@@ -109,6 +143,7 @@ namespace ContactModels {
       WaltonProperties::free_matrix(one_minus_k1_over_k2_);
       WaltonProperties::free_matrix(k4_over_k2_);
       WaltonProperties::free_matrix(adhesion_factor_);
+      WaltonProperties::free_matrix(kt_adhesive_ratio_);
     }
 
     inline void registerSettings(Settings &) {}
@@ -126,10 +161,22 @@ namespace ContactModels {
       WaltonProperties::free_matrix(one_minus_k1_over_k2_);
       WaltonProperties::free_matrix(k4_over_k2_);
       WaltonProperties::free_matrix(adhesion_factor_);
+      WaltonProperties::free_matrix(kt_adhesive_ratio_);
+      // switches (decision 0029), checked at every set-up like the properties
+      const int kt_k1 = WaltonProperties::choice(lmp, "adhesiveTangentialStiffness", "model walton",
+                                                 "k2_over_k1", "k1");
+      by_rate_ = WaltonProperties::choice(lmp, "stateClassification", "model walton",
+                                          "trial_force", "overlap_rate") == 1;
+      if (by_rate_ && prev_offset_ < 0)
+        error->all(FLERR, "model walton: stateClassification 1 (overlap_rate) keeps the previous "
+                          "overlap in the contact history, whose layout is fixed when the model is "
+                          "created: define fix property/global stateClassification before pair_style "
+                          "and fix wall/gran");
       k2_over_k1_ = WaltonProperties::new_matrix(n);
       one_minus_k1_over_k2_ = WaltonProperties::new_matrix(n);
       k4_over_k2_ = WaltonProperties::new_matrix(n);
       adhesion_factor_ = WaltonProperties::new_matrix(n);
+      kt_adhesive_ratio_ = WaltonProperties::new_matrix(n);
       for (int i = 1; i < n; i++)
         for (int j = 1; j < n; j++) {
           const double e = coefficientRestitution_[i][j];
@@ -139,6 +186,7 @@ namespace ContactModels {
           one_minus_k1_over_k2_[i][j] = 1.0 - e * e;
           k4_over_k2_[i][j] = (r + a) / r;         // (k2 + k3)/k2
           adhesion_factor_[i][j] = a * r / (r + a); // k3 k2 / ((k2 + k3) k1)
+          kt_adhesive_ratio_[i][j] = kt_k1 ? 1.0 : r; // k_s multiplier, adhesive states 3, 4
         }
       safety_factor_ = WaltonProperties::critical_time_step_factor(lmp, "model walton");
       checked_natoms_ = -1;                        // re-check at the next pass
@@ -170,7 +218,19 @@ namespace ContactModels {
       int state;
       const double f2 = k2 * (deltan - delta_c);
       const double f1 = k1 * deltan;
-      if (f2 >= f1) {
+      const double kta = ks * kt_adhesive_ratio_[itype][jtype];  // k_s k2/k1, or k_s (switch)
+      if (by_rate_) {
+        // stateClassification 1: the state table read literally (below)
+        state = state_by_rate(history, deltan, f1, f2, k3);
+        switch (state) {
+          case 1:  Fn = f1; kt = ks;
+                   delta_c = deltan * one_minus_k1_over_k2_[itype][jtype]; break;
+          case 2:  Fn = f2; kt = ks * r21; break;
+          case 3:  if (k3 <= 0.0) { Fn = 0.0; kt = 0.0; } else { Fn = f2; kt = kta; } break;
+          default: Fn = -k3 * deltan; kt = kta;
+                   delta_c = deltan * k4_over_k2_[itype][jtype]; break;
+        }
+      } else if (f2 >= f1) {
         state = 1; Fn = f1; kt = ks;
         delta_c = deltan * one_minus_k1_over_k2_[itype][jtype];
       } else if (f2 > 0.0) {
@@ -178,15 +238,16 @@ namespace ContactModels {
       } else if (k3 <= 0.0) {
         state = 3; Fn = 0.0; kt = 0.0;
       } else if (f2 > -k3 * deltan) {
-        state = 3; Fn = f2; kt = ks * r21;
+        state = 3; Fn = f2; kt = kta;
       } else {
-        state = 4; Fn = -k3 * deltan; kt = ks * r21;
+        state = 4; Fn = -k3 * deltan; kt = kta;
         delta_c = deltan * k4_over_k2_[itype][jtype];
       }
 
       if (sidata.computeflag && sidata.shearupdate) {
         history[0] = delta_c;
         history[1] = (double) state;
+        if (prev_offset_ >= 0) sidata.contact_history[prev_offset_] = deltan;
       }
 
       sidata.Fn = Fn;
@@ -221,6 +282,7 @@ namespace ContactModels {
       double * const history = &scdata.contact_history[history_offset_];
       history[0] = 0.0;
       history[1] = 0.0;
+      if (prev_offset_ >= 0) scdata.contact_history[prev_offset_] = 0.0;
       if (wall_normal_offset_ >= 0) {
         double * const n0 = &scdata.contact_history[wall_normal_offset_];
         n0[0] = n0[1] = n0[2] = 0.0;
@@ -243,6 +305,31 @@ namespace ContactModels {
     inline void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
   private:
+    // stateClassification 1 (overlap_rate): the study's state table
+    // (contact_laws.md sections 2, 3) read literally, the transitions taken
+    // by the sign of the overlap rate between the last two steps, at most one
+    // per step (but 1 -> 2 -> 3 when the first separating step already
+    // crosses delta_c), and no clipping to the k1 / -k3 envelope:
+    //   0 (new) -> 1;  1, rate < 0 -> 2 (delta_c = delta_max (1 - k1/k2):
+    //   the value kept at the previous step in 1);  2, rate > 0, f2 >= k1 delta
+    //   -> 1;  2, rate < 0, f2 <= 0 -> 3;  3, rate > 0, f2 > 0 -> 2;
+    //   3, rate < 0, alpha_c > 0, f2 <= -k3 delta -> 4;  4, rate > 0 -> 3.
+    // A zero rate keeps the state.  f2 uses the kept delta_c.
+    inline int state_by_rate(const double * history, double deltan, double f1, double f2, double k3) const
+    {
+      const double rate = deltan - history[prev_offset_ - history_offset_];
+      int state = (int) history[1];
+      if (state == 0) state = 1;
+      else if (state == 1 && rate < 0.0) state = 2;
+      else if (state == 2 && rate > 0.0 && f2 >= f1) state = 1;
+      else if (state == 2 && rate < 0.0 && f2 <= 0.0) state = 3;
+      else if (state == 3 && rate > 0.0 && f2 > 0.0) state = 2;
+      else if (state == 3 && rate < 0.0 && k3 > 0.0 && f2 <= -k3 * deltan) state = 4;
+      else if (state == 4 && rate > 0.0) state = 3;
+      if (state == 2 && rate < 0.0 && f2 <= 0.0) state = 3;   // 1 -> 2 -> 3 in one step
+      return state;
+    }
+
     // LIGGGHTS' primitive planes are two-sided (primitive_wall_definitions.h):
     // a grain pressed past its centre into a soft wall would be pushed out of
     // the far side.  The study's walls are solid boxes; here a plane contact
@@ -381,9 +468,12 @@ namespace ContactModels {
     double ** one_minus_k1_over_k2_;
     double ** k4_over_k2_;
     double ** adhesion_factor_;
+    double ** kt_adhesive_ratio_;   // k2/k1, or 1 with adhesiveTangentialStiffness 1
+    bool by_rate_;                  // stateClassification 1
     double safety_factor_;
     int history_offset_;
     int wall_normal_offset_;
+    int prev_offset_;               // the previous overlap (stateClassification 1 only), else -1
     int max_type_;
     bigint checked_natoms_;
     double checked_dt_;

@@ -14,12 +14,18 @@
         i.e. F_max = tan(phi) (F_n - F_n^adh) >= 0; a trial force above
         F_max is scaled back onto it (sliding).
 
-   | normal state (walton) | k_s used                   | F_s^coh         |
-   |-----------------------|----------------------------|-----------------|
-   | 1 loading             | k_s                        | -F_n^adh tan phi |
-   | 2 un/reloading        | k_s k2/k1 = k_s / e_n^2    | idem            |
-   | 3 non-adhesive        | 0 (F_n = 0, so F_s = 0)    | 0               |
-   | 3, 4 adhesive         | k_s / e_n^2 (see README)   | idem            |
+   | normal state (walton) | k_s used                   | F_max (state4Tangential 0: net_normal) | 1: bonded              |
+   |-----------------------|----------------------------|----------------------------------------|------------------------|
+   | 1 loading             | k_s                        | tan phi (F_n - F_n^adh)                | idem                   |
+   | 2 un/reloading        | k_s k2/k1 = k_s / e_n^2    | idem                                   | idem                   |
+   | 3 non-adhesive        | 0 (F_n = 0, so F_s = 0)    | 0                                      | 0                      |
+   | 3 adhesive (F_n < 0)  | k_s / e_n^2 (*)            | tan phi (F_n - F_n^adh)                | -F_n^adh tan phi (higher) |
+   | 4 adhesive            | k_s / e_n^2 (*)            | 0: F_n = F_n^adh = -k3 delta, no F_s   | -F_n^adh tan phi = k3 delta tan phi |
+
+   (*) k_s with the normal model's adhesiveTangentialStiffness 1 (k1).
+   bonded: F_max = tan(phi) max(F_n, 0) + F_s^coh, the bonded spring kept
+   in state 4, held by the cohesion alone; the same arithmetic as the
+   default wherever F_n >= 0.  Decision 0029.
 
    k_s(state) and F_n^adh come from the normal model in sidata.kt and
    sidata.Ft; this model therefore requires "model walton".
@@ -48,7 +54,7 @@ namespace ContactModels {
   public:
     TangentialModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
       TangentialModelBase(lmp, hsetup, c),
-      coeffFrict_(NULL)
+      coeffFrict_(NULL), bonded_(false)
     {
       history_offset_ = hsetup->add_history_value("walton_fsx", "1");
       hsetup->add_history_value("walton_fsy", "1");
@@ -67,6 +73,8 @@ namespace ContactModels {
     inline void connectToProperties(PropertyRegistry & registry)
     {
       WaltonProperties::connect_friction(registry, "tangential walton_coulomb", coeffFrict_);
+      bonded_ = WaltonProperties::choice(lmp, "state4Tangential", "tangential walton_coulomb",
+                                         "net_normal", "bonded") == 1;
     }
 
     inline void surfacesIntersect(const SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
@@ -100,8 +108,10 @@ namespace ContactModels {
         F2 -= kdt * sidata.vtr2;
         F3 -= kdt * sidata.vtr3;
       }
-      // 3. Coulomb limit with cohesion
-      double Fmax = coeffFrict_[sidata.itype][sidata.jtype] * (sidata.Fn - sidata.Ft);
+      // 3. Coulomb limit with cohesion; state4Tangential 1 (bonded): an
+      //    attractive F_n counts as 0, the cohesion F_s^coh alone remains
+      const double Fn_lim = (bonded_ && sidata.Fn < 0.0) ? 0.0 : sidata.Fn;
+      double Fmax = coeffFrict_[sidata.itype][sidata.jtype] * (Fn_lim - sidata.Ft);
       if (Fmax < 0.0) Fmax = 0.0;
       const double mag2 = F1 * F1 + F2 * F2 + F3 * F3;
       if (mag2 > Fmax * Fmax) {
@@ -154,6 +164,7 @@ namespace ContactModels {
 
   private:
     double ** coeffFrict_;
+    bool bonded_;          // state4Tangential 1
     int history_offset_;
   };
 

@@ -7,6 +7,11 @@
      coefficientFriction    peratomtypepair  tan(phi) (-)   >= 0
      adhesionRatio          peratomtypepair  alpha_c (-)    >= 0, optional (0)
      criticalTimeStepFactor scalar           C_t  (-)       in (0, 2], optional (0.5)
+   Switches the reference leaves open (optional scalars, 0 or 1; absent = 0,
+   today's reading; decks key materials.choices.*, decision 0029):
+     adhesiveTangentialStiffness scalar  0 k2_over_k1 | 1 k1          (walton)
+     stateClassification         scalar  0 trial_force | 1 overlap_rate (walton)
+     state4Tangential            scalar  0 net_normal | 1 bonded      (walton_coulomb)
    Errors name the property and the type or type pair, at set-up.
 ------------------------------------------------------------------------- */
 #ifndef WALTON_PROPERTIES_H_
@@ -161,6 +166,38 @@ namespace WaltonProperties {
       lmp->error->all(FLERR, msg);
     }
     return c;
+  }
+
+  // --- switches (decision 0029): 0 = the default reading, 1 = the other ---
+  inline LAMMPS_NS::FixPropertyGlobal * find_choice(LAMMPS_NS::LAMMPS * lmp, const char * name, const char * caller)
+  {
+    return static_cast<LAMMPS_NS::FixPropertyGlobal *>(
+        lmp->modify->find_fix_property(name, "property/global", "scalar", 0, 0, caller, false));
+  }
+
+  // at set-up: the switch's value, 0 when the property is absent; any other
+  // value than 0 or 1 stops the run naming the key and its two readings
+  inline int choice(LAMMPS_NS::LAMMPS * lmp, const char * name, const char * caller,
+                    const char * reading0, const char * reading1)
+  {
+    LAMMPS_NS::FixPropertyGlobal * f = find_choice(lmp, name, caller);
+    if (!f) return 0;
+    const double c = f->compute_scalar();
+    if (!(c == 0.0 || c == 1.0)) {
+      static char msg[384];   // static: see fail_type
+      snprintf(msg, sizeof(msg), "%s: %s is %g, allowed 0 (%s, the default) or 1 (%s)",
+               caller, name, c, reading0, reading1);
+      lmp->error->all(FLERR, msg);
+    }
+    return (int) c;
+  }
+
+  // when a model is created (pair_style, fix wall/gran): whether the switch
+  // is already given as 1 (a value checked later, at set-up, by choice())
+  inline bool choice_on_at_creation(LAMMPS_NS::LAMMPS * lmp, const char * name, const char * caller)
+  {
+    LAMMPS_NS::FixPropertyGlobal * f = find_choice(lmp, name, caller);
+    return f && f->compute_scalar() == 1.0;
   }
 }
 

@@ -21,6 +21,22 @@ common:
     E_n_divided_by: 1.0            # 10 for the cohesive runs (parameters.yaml cohesive_runs)
     wall_E_n_divided_by: null      # null: as E_n_divided_by (the study); 1 keeps the PVC walls at the dry stiffness
     critical_time_step_factor: 0.5 # the plugin stops LIGGGHTS above this x dt_crit
+    # readings of the cohesive law that the reference leaves open (decision 0029,
+    # docs/contact_models.md "Switches the reference leaves open"); the defaults
+    # are today's law, kept pending issue 22's measurement; a deck gets a
+    # `fix property/global` line only for a value other than the default
+    choices:
+      # k_s in the adhesive states 3 and 4: k2_over_k1 (k_s k2/k1, as in state 2;
+      # decision 0002) or k1 (plain k_s there); state 2 keeps k_s k2/k1 either way
+      adhesive_tangential_stiffness: k2_over_k1
+      # the normal state: trial_force (f2 = k2 (delta - delta_c) against the k1, 0
+      # and -k3 lines; decision 0005) or overlap_rate (the state table read
+      # literally, by the sign of the overlap rate; one more contact history value)
+      state_classification: trial_force
+      # the Coulomb limit: net_normal (tan(phi) (F_n - F_n^adh), zero in state 4)
+      # or bonded (tan(phi) max(F_n, 0) + F_s^coh: the cohesion alone holds the
+      # spring in state 4, and a higher limit in state 3)
+      state4_tangential: net_normal
   time_step_fraction: 0.25         # dt = fraction x dt_crit (about 1e-5 s for the reference grains)
   time_step: null                  # or an explicit step (s), checked against the safe step
   neighbor_skin: 1.0e-3            # m (about 0.2 grain diameter)

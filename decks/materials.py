@@ -17,6 +17,35 @@ from .params import ParameterError, number, positive, value
 #: atom types of the scene decks, in deck order (type 1 grain, 2 wall, 3 obstacle)
 TYPES = ("grain", "wall", "obstacle")
 
+#: switches of the cohesive law that the reference leaves open (decision 0029,
+#: docs/contact_models.md): ``materials.choices.<key>`` -> (the plugin's
+#: optional global scalar property, (reading 0 = the default, reading 1)).
+#: A deck gets the property line only for a value other than the default.
+CHOICES = {
+    # k_s in the adhesive states 3 and 4: k_s k2/k1 (decision 0002) or plain k_s
+    "adhesive_tangential_stiffness": ("adhesiveTangentialStiffness", ("k2_over_k1", "k1")),
+    # the normal state: the trial force against the k1, 0, -k3 lines (decision
+    # 0005) or the state table read literally with the overlap rate's sign
+    "state_classification": ("stateClassification", ("trial_force", "overlap_rate")),
+    # the Coulomb limit: tan(phi) (F_n - F_n^adh) (0 in state 4), or
+    # tan(phi) max(F_n, 0) + F_s^coh (the bonded spring kept in state 4)
+    "state4_tangential": ("state4Tangential", ("net_normal", "bonded")),
+}
+
+
+def check_choices(choices: dict, where: str = "materials.choices") -> None:
+    """Refuse an unknown switch or a value that is not one of its two readings."""
+    if not isinstance(choices, dict):
+        raise ParameterError(f"{where} = {choices!r}: must be a mapping of "
+                             f"{', '.join(CHOICES)}")
+    for key, v in choices.items():
+        if key not in CHOICES:
+            raise ParameterError(f"{where}.{key}: unknown switch (known: {', '.join(CHOICES)})")
+        default, other = CHOICES[key][1]
+        if v not in (default, other):
+            raise ParameterError(f"{where}.{key} = {v!r}: allowed {default!r} (the default) "
+                                 f"or {other!r}")
+
 
 @dataclass
 class Materials:
@@ -24,12 +53,25 @@ class Materials:
 
     ``per_type[name] = {"E_n": Pa, "nu": -}``;
     ``per_pair["a-b"] = {"e_n": -, "friction_deg": deg, "alpha_c": -}``
-    (pair keys in either order; alpha_c optional, default 0).
+    (pair keys in either order; alpha_c optional, default 0);
+    ``choices[key]`` the cohesive law's switches (:data:`CHOICES`; absent:
+    the default reading).
     """
 
     types: list[str]
     per_type: dict[str, dict]
     per_pair: dict[str, dict] = field(default_factory=dict)
+    choices: dict[str, str] = field(default_factory=dict)
+
+    def choice(self, key: str) -> str:
+        """The reading of switch ``key`` (its default when not given)."""
+        return self.choices.get(key, CHOICES[key][1][0])
+
+    @property
+    def history_values(self) -> int:
+        """Contact history values of a grain-grain contact (walton, walton_coulomb):
+        delta_c, state, [delta_prev with state_classification overlap_rate], fs (3)."""
+        return 5 + (self.choice("state_classification") == "overlap_rate")
 
     def type_id(self, name: str) -> int:
         return self.types.index(name) + 1
@@ -64,6 +106,7 @@ class Materials:
                 al = p.get("alpha_c", 0.0)
                 if not al >= 0:
                     raise ParameterError(f"materials.{a}-{b}.alpha_c = {al}, allowed >= 0")
+        check_choices(self.choices)
 
     def matrix(self, key: str, default=None, transform=lambda v: v) -> list[float]:
         out = []
@@ -82,10 +125,29 @@ def _fmt(values) -> str:
     return " ".join(f"{v:.10g}" for v in values)
 
 
-def material_lines(m: Materials, time_step_factor: float | None = None, check: bool = True) -> str:
+def choice_lines(m: Materials) -> str:
+    """The ``fix property/global`` lines of the switches of ``m`` that are not
+    at their default (:data:`CHOICES`; "" for the defaults).  They must come
+    before ``pair_style`` and ``fix wall/gran``: with state_classification
+    overlap_rate the contact history gets one more value when the model is
+    created."""
+    check_choices(m.choices)
+    lines = []
+    for key, (prop, readings) in CHOICES.items():
+        v = m.choice(key)
+        if v != readings[0]:
+            lines.append(f"fix m_{prop} all property/global {prop} scalar {readings.index(v)}"
+                         f"    # materials.choices.{key}: {v}")
+    return "\n".join(lines)
+
+
+def material_lines(m: Materials, time_step_factor: float | None = None, check: bool = True,
+                   choices: bool = True) -> str:
     """The ``fix property/global`` lines of the walton laws for ``m``.
 
-    ``check=False`` skips the Python range checks (to test the plugin's own)."""
+    ``check=False`` skips the Python range checks (to test the plugin's own);
+    ``choices=False`` leaves out the switches' lines (:func:`choice_lines`;
+    the scene decks write them before ``pair_style``)."""
     if check:
         m.check()
     n = len(m.types)
@@ -104,6 +166,8 @@ def material_lines(m: Materials, time_step_factor: float | None = None, check: b
     if time_step_factor is not None:
         lines.append(f"fix m_dt all property/global criticalTimeStepFactor scalar "
                      f"{time_step_factor:.6g}")
+    if choices and choice_lines(m):
+        lines.append(choice_lines(m))
     return "\n".join(lines)
 
 
@@ -172,7 +236,9 @@ def scene_materials(p: dict) -> Materials:
     # wall/obstacle pairs never touch each other: any valid value
     for a, b in (("wall", "wall"), ("wall", "obstacle"), ("obstacle", "obstacle")):
         pairs.setdefault(f"{a}-{b}", {"e_n": 0.5, "friction_deg": 0.0})
-    m = Materials(list(TYPES), per_type, pairs)
+    choices = mp.get("choices") or {}
+    check_choices(choices)
+    m = Materials(list(TYPES), per_type, pairs, dict(choices))
     m.check()
     return m
 

@@ -112,7 +112,9 @@ def read_contact_dump(path: str | Path) -> dict:
 
     Returns arrays step, delta_m, Fn_N (on the line of centres, positive
     repulsive), Ft_N (magnitude of the tangential force),
-    delta_c_m, state.  Steps without a contact are absent.
+    delta_c_m, state.  Steps without a contact are absent.  The overlap is
+    the last column (the history has one more value, the previous overlap,
+    with materials.choices.state_classification overlap_rate).
     """
     steps, rows = [], []
     lines = Path(path).read_text().splitlines()
@@ -139,25 +141,35 @@ def read_contact_dump(path: str | Path) -> dict:
     n = (x1 - x2) / np.linalg.norm(x1 - x2, axis=1)[:, None]
     fn = np.einsum("ij,ij->i", force, n)
     ft = np.linalg.norm(force - fn[:, None] * n, axis=1)
-    return {"step": np.array(steps), "delta_m": a[:, 17], "Fn_N": fn, "Ft_N": ft,
+    return {"step": np.array(steps), "delta_m": a[:, -1], "Fn_N": fn, "Ft_N": ft,
             "delta_c_m": a[:, 12], "state": a[:, 13].astype(int), "first_id": ids}
 
 
 def run_path(workdir: str | Path, segments: list[tuple[float, int]], materials: Materials | None = None,
              radius_m: float = R_MEAN, density: float = GLASS_DENSITY, dt_s: float = 1.0e-6,
              gap_m: float = 0.0, orbit_period_s: float | None = None, orbit_steps: int = 0,
-             dump_every: int = 1) -> dict:
-    """Drive grain 2 by ``segments`` [(vx m/s, steps)] against held grain 1."""
+             dump_every: int = 1, exact: bool = False) -> dict:
+    """Drive grain 2 by ``segments`` [(vx m/s, steps)] against held grain 1.
+
+    ``exact``: every value of contacts.txt with 17 digits (doubles exactly,
+    to compare two runs bit for bit); the dump's text is ``out["dump_text"]``."""
     m = materials or two_type_materials()
+    nh = m.history_values
+    if exact:
+        fmt = " ".join(["%.17g"] * (13 + nh))
+    else:
+        fmt = " ".join(["%.15g"] * 6 + ["%g"] * 3 + ["%.12g"] * 4 + ["%g"] + ["%.12g"] * (nh - 1))
     params = dict(radius_m=radius_m, density=density, dt_s=dt_s, gap_m=gap_m,
                   segments=segments, ntypes=len(m.types), materials=material_lines(m),
-                  skin_m=0.2 * radius_m, dump_every=dump_every)
+                  skin_m=0.2 * radius_m, dump_every=dump_every, n_history=nh, dump_format=fmt)
     if orbit_period_s is not None:
         params.update(orbit_period_s=orbit_period_s, orbit_steps=orbit_steps)
     workdir = Path(workdir)
     run_deck(render_deck("verification_path.in.j2", params), workdir)
     out = read_contact_dump(workdir / "contacts.txt")
     out["k"] = contact_stiffnesses(m, "grain", "grain", radius_m, radius_m)
+    if exact:
+        out["dump_text"] = (workdir / "contacts.txt").read_text()
     return out
 
 

@@ -18,14 +18,26 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..materials import grain_radii, material_lines, scene_materials
+from ..materials import choice_lines, grain_radii, material_lines, scene_materials
 from ..params import ParameterError, merge, number, positive
 from ..render import deck_hash, render_deck
 from ..timestep import scene_time_step
 
-#: Columns of ``dump/contacts.*.txt`` (compute pair/gran/local id force history delta).
+#: Columns of ``dump/contacts.*.txt`` (compute pair/gran/local id force history delta);
+#: with ``materials.choices.state_classification: overlap_rate`` the history
+#: has ``delta_prev`` after ``state`` (:func:`contact_columns`).
 CONTACT_COLUMNS = ["id1", "id2", "periodic", "fx", "fy", "fz", "delta_c", "state",
                    "fsx", "fsy", "fsz", "delta"]
+#: the integer columns of the contact dump (the others: %.10g)
+_INT_CONTACT_COLUMNS = ("id1", "id2", "periodic", "state")
+
+
+def contact_columns(m) -> list[str]:
+    """The contact dump's columns for materials ``m``."""
+    if m.history_values == 5:
+        return list(CONTACT_COLUMNS)
+    i = CONTACT_COLUMNS.index("state") + 1
+    return CONTACT_COLUMNS[:i] + ["delta_prev"] + CONTACT_COLUMNS[i:]
 #: Columns of ``dump/particles.<step>.txt``.
 PARTICLE_COLUMNS = ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz",
                     "omegax", "omegay", "omegaz", "c_ncontact"]
@@ -60,13 +72,17 @@ def common_deck_vars(p: dict) -> dict:
     m = scene_materials(p)
     r, rmin, rmax, rho = grain_radii(p)
     d = dict(ts)
-    d["materials"] = material_lines(m, time_step_factor=float(p["materials"]["critical_time_step_factor"]))
+    d["materials"] = material_lines(m, time_step_factor=float(p["materials"]["critical_time_step_factor"]),
+                                    choices=False)
+    d["choices"] = choice_lines(m)       # before pair_style ("" with the defaults)
     d["r_mean"], d["r_min"], d["r_max"], d["density"] = r, rmin, rmax, rho
     d["skin"] = positive(p, "neighbor_skin")
     d["out"] = output_intervals(p, ts["time_step"])
     d["gravity"] = positive(p, "gravity")
     d["particle_columns"] = " ".join(PARTICLE_COLUMNS[:-1]) + " c_ncontact"
-    d["contact_columns"] = CONTACT_COLUMNS
+    d["contact_columns"] = contact_columns(m)
+    d["contact_format"] = " ".join("%d" if c in _INT_CONTACT_COLUMNS else "%.10g"
+                                   for c in d["contact_columns"])
     d["resume_from"] = p.get("resume_from")      # restart file: continue the flow phase
     return d
 
@@ -99,7 +115,7 @@ def write_deck(scene: str, template: str, p: dict, d: dict, outdir: Path) -> Pat
     record["time_step_info"] = {k: plain(d[k]) for k in ("dt_crit", "safe_step", "limiting_pair")}
     record["output"] = merge(record.get("output", {}), {
         "force_file": "force.csv", "particles": "dump/particles.<step>.txt",
-        "particle_columns": PARTICLE_COLUMNS, "contact_columns": CONTACT_COLUMNS,
+        "particle_columns": PARTICLE_COLUMNS, "contact_columns": d["contact_columns"],
         "contacts": "dump/contacts.<step>.txt" if d["out"]["contacts_every"] else None,
         "dump_every_steps": d["out"]["dump_every"], "contacts_every_steps": d["out"]["contacts_every"]})
     record["deck_sha256"] = deck_hash(text)

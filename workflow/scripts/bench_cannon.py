@@ -191,7 +191,9 @@ def builtin_deck(deck: str, model: str, record: dict) -> str:
     from decks.materials import builtin_hooke_lines, material_lines, scene_materials
     _, normal, tangential = MODELS[model]
     m = scene_materials(record)
-    walton_lines = material_lines(m, time_step_factor=float(record["materials"]["critical_time_step_factor"]))
+    # the switches' lines (materials.choices) stand before pair_style, apart: left as they are
+    walton_lines = material_lines(m, time_step_factor=float(record["materials"]["critical_time_step_factor"]),
+                                  choices=False)
     if walton_lines not in deck:
         raise RuntimeError("cannon deck: walton property lines not found")
     gg = record["materials"]["pairs"]["grain-grain"]
