@@ -11,7 +11,7 @@
 # studies (r44) is one set of runs.
 # Checked as any sweep config, and its parametric section by
 # workflow/schemas/parametric.schema.yaml (config/README.md).
-ranks: 1            # ~14 000 grains: two 1-rank runs at a time beat one 2-rank run (docs/benchmarks.md)
+ranks: 2            # one run at a time on 2 cores: 6.2-6.8 M particle-steps/s, against 5.6 for two 1-rank runs at once (r44, this set)
 gravity: 9.81
 
 sweep:
