@@ -96,7 +96,24 @@ cannon:
     roi_height: 0.25               # m: grains above are deleted
     upstream_margin: 0.02          # m behind the sample's back
     feed_exclusion: true           # feed grains far from x_feed skip neighbour lists, walls, gravity (exact; README)
-    feed_exclusion_chunk: 0.005    # m of feed travel per chunk (the active zone's margin grows with it)
+    feed_exclusion_chunk: 0.005    # m of feed travel per chunk (the active zone's margin grows with it; feed_adhesion false: the feed type's lag)
+    # cohesive-run choices the reference leaves open (docs/scenes.md, decision 0030; issue 22):
+    # how the contacts start at the launch. "fresh": the deposit sample as read back
+    # (no contact history, overlaps removed), all grains at V_i at t = 0; "relaxed":
+    # the placed sample first rests for relax_time s with the run's adhesion on (walls,
+    # obstacle, no feed zone yet), then every grain gets the velocity (V_i, 0, 0) and the flow
+    # starts at t = 0 with those contacts kept (needs feed_exclusion: false: an idle
+    # feed grain leaves the neighbour lists, and its contacts' history with it)
+    cohesive_start: fresh
+    relax_time: 0.25               # s of the relaxed start: below 1e-5 J/kg (the deposit's rest) from 0.23 s at h_i 1.5 and 4 cm (relax.csv)
+    # gravity of the relaxed start: "normal" the flume gravity's part normal to the base
+    # (g cos a along -y: the sample's weight on the base, no slope to slide down);
+    # "flume" the flume's own (the sample slides: base friction 19 deg < 43 deg)
+    relax_gravity: normal
+    # adhesion between the feed (x < x_feed) and the flow: true, one grain type (the
+    # study's reading); false, feed grains are type 4 (grain-grain but alpha_c = 0
+    # with type 1) and become type 1 at the first chunk boundary after they leave the zone
+    feed_adhesion: true
   output:
     dump_every_s: 0.01
   # deck instrumentation of the validation's stability runs (docs/validation.md, Stability)
@@ -108,6 +125,12 @@ cannon:
 slow_drag:
   scene: slow_drag
   sample: null                     # path to a deposit's sample.data (required; deposit with trim_walls [])
+  # how the bed's deposit settled (docs/scenes.md, decision 0030; issue 22): "dry" with the
+  # deposit's own materials, made cohesive at the drag (the bed shared by every alpha_c);
+  # "settled" with the run's adhesion and stiffness (materials.pairs.grain-grain.alpha_c,
+  # E_n_divided_by, wall_E_n_divided_by): decks.sweep.expand gives each alpha_c its own
+  # bed, and the run refuses a bed whose deposit record (params.yaml) differs
+  bed_adhesion: dry
   mould: {length: 0.45, width: 0.20}
   obstacle:
     screen: null                   # as in cannon.obstacle

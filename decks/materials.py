@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 # ParameterError lives with the parameter helpers; importable from here as before
 from .params import ParameterError, number, positive, value
 
-#: atom types of the scene decks, in deck order (type 1 grain, 2 wall, 3 obstacle)
+#: atom types of the scene decks, in deck order (type 1 grain, 2 wall, 3 obstacle;
+#: a cannon with ``cannon.feed_adhesion: false`` adds 4, its feed grains: :func:`with_feed_type`)
 TYPES = ("grain", "wall", "obstacle")
 
 #: switches of the cohesive law that the reference leaves open (decision 0029,
@@ -241,6 +242,29 @@ def scene_materials(p: dict) -> Materials:
     m = Materials(list(TYPES), per_type, pairs, dict(choices))
     m.check()
     return m
+
+
+#: the fourth atom type of a cannon with ``cannon.feed_adhesion: false``: feed grains
+FEED_TYPE = "feed"
+
+
+def with_feed_type(m: Materials) -> Materials:
+    """``m`` with a fourth atom type, the cannon's feed grains (``cannon.feed_adhesion:
+    false``): the grain's element parameters and every pair of the grain's, but no
+    adhesion with the flow's grains (feed-grain alpha_c = 0); feed-feed is grain-grain
+    (alpha_c kept: the feed holds together as the flow's grains do)."""
+    g = "grain"
+    per_type = dict(m.per_type)
+    per_type[FEED_TYPE] = dict(m.per_type[g])
+    pairs = dict(m.per_pair)
+    for other in m.types:
+        if other != g:
+            pairs[f"{FEED_TYPE}-{other}"] = dict(m.pair(g, other))
+    pairs[f"{FEED_TYPE}-{g}"] = {**m.pair(g, g), "alpha_c": 0.0}
+    pairs[f"{FEED_TYPE}-{FEED_TYPE}"] = dict(m.pair(g, g))
+    out = Materials(list(m.types) + [FEED_TYPE], per_type, pairs)
+    out.check()
+    return out
 
 
 def grain_radii(p: dict) -> tuple[float, float, float, float]:

@@ -42,6 +42,7 @@ from .datafile import write_atoms_data
 from .params import DEFAULTS_FILE, ParameterError, default_params, merge
 from .schema_keys import check_keys
 from .scenes.common import common_deck_vars
+from .sweep import SETTLED_BED_KEYS
 
 __all__ = ["ConfigError", "unknown_keys", "check_keys", "config_problems", "check_config",
            "sweep_problems", "check_sweep", "validation_problems", "check_validation", "known_params"]
@@ -221,6 +222,24 @@ def config_problems(config: dict) -> list[str]:
                 if key in d:
                     out.append(f"{prefix}{key} = {_short(d[key])}: set by "
                                f"{'sweep.seeds' if key == 'seed' else 'the pipeline'}, not here")
+    # a settled slow-drag bed takes its run's adhesion and stiffness (decks.sweep.settled_bed_overrides):
+    # the same keys given to its deposit would be overwritten
+    settled = [("scene_defaults.slow_drag.", sd.get("slow_drag"))] + \
+        [(f"sweep.by_alpha_c[{i}].scene_defaults.", e.get("scene_defaults"))
+         for i, e in enumerate(sw.get("by_alpha_c") or [])
+         if isinstance(e, dict) and e.get("method") == "slow_drag"]
+    settled = [at for at, d in settled if isinstance(d, dict) and d.get("bed_adhesion") == "settled"]
+    if settled:
+        deposit_sections = [("samples.slow_drag.", smp.get("slow_drag"))] + \
+            [(f"sweep.by_alpha_c[{i}].samples.", e.get("samples"))
+             for i, e in enumerate(sw.get("by_alpha_c") or [])
+             if isinstance(e, dict) and e.get("method") == "slow_drag"]
+        for prefix, d in deposit_sections:
+            for key in SETTLED_BED_KEYS:
+                parts = key.split(".")
+                if isinstance(d, dict) and _has(d, parts):
+                    out.append(f"{prefix}{key} = {_short(_get(d, parts))}: set from each run's own value "
+                               f"in a settled bed ({settled[0]}bed_adhesion = 'settled'), not here")
     # the sweep's obstacles: the scenes' obstacle keys, unique names
     obstacle_keys = {}
     for m in methods:

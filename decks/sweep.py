@@ -12,7 +12,13 @@ import hashlib
 import json
 import math
 
+from .params import default_params as _scene_defaults
 from .params import merge as _scene_merge
+
+#: the deposit keys a slow drag's bed takes from its run when ``bed_adhesion`` is
+#: ``settled`` (the run's adhesion and stiffness: its contact law, decision 0030)
+SETTLED_BED_KEYS = ("materials.pairs.grain-grain.alpha_c", "materials.E_n_divided_by",
+                    "materials.wall_E_n_divided_by")
 
 
 def deep_merge(base: dict, override: dict | None) -> dict:
@@ -66,6 +72,22 @@ def deposit_overrides(config: dict, method: str, seed: int) -> dict:
     return ov
 
 
+def bed_adhesion(run_overrides: dict) -> str:
+    """A slow-drag run's ``bed_adhesion`` (its overrides over decks/defaults.yaml)."""
+    return (run_overrides or {}).get("bed_adhesion", _scene_defaults("slow_drag").get("bed_adhesion", "dry"))
+
+
+def settled_bed_overrides(run_overrides: dict) -> dict:
+    """The deposit overrides of a ``settled`` slow-drag bed: the run's grain-grain
+    alpha_c and stiffness divisors (:data:`SETTLED_BED_KEYS`, as the run has them
+    over decks/defaults.yaml), so that each alpha_c (and divisor) has its own bed."""
+    m = _scene_merge(_scene_defaults("slow_drag"), run_overrides)["materials"]
+    wall = m.get("wall_E_n_divided_by")
+    return {"materials": {"E_n_divided_by": float(m["E_n_divided_by"]),
+                          "wall_E_n_divided_by": None if wall is None else float(wall),
+                          "pairs": {"grain-grain": {"alpha_c": float(m["pairs"]["grain-grain"].get("alpha_c", 0.0))}}}}
+
+
 def by_alpha_entries(sw: dict, method: str, alpha: float) -> list[dict]:
     """The ``sweep.by_alpha_c`` entries that apply to (method, alpha_c), in order:
     settings some alpha_c need and others do not (a cohesive slow drag's longer
@@ -86,6 +108,8 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
     overrides)`` gives the thickness h (m) that sets the speed (the deck
     defaults otherwise).  A ``by_alpha_c`` entry's ``samples`` and
     ``scene_defaults`` are merged over the config's for its method and alpha_c.
+    A slow drag with ``bed_adhesion: settled`` has its bed deposited with its own
+    adhesion and stiffness (:func:`settled_bed_overrides`): a sample per alpha_c.
     """
     sw = config["sweep"]
     g = float(config.get("gravity", 9.81))
@@ -102,8 +126,6 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
                     dep = deposit_overrides(config, method, seed)
                     for e in entries:
                         dep = deep_merge(dep, e.get("samples") or {})
-                    sid = f"{method}_s{seed}_{short_hash(dep)}"
-                    samples[sid] = {"method": method, "seed": seed, "overrides": dep}
                     ov = scene_overrides(config, method)
                     for e in entries:
                         ov = deep_merge(ov, e.get("scene_defaults") or {})
@@ -126,6 +148,11 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
                             "pairs": {"grain-grain": {"alpha_c": float(alpha)}}}})
                     elif alpha:
                         ov = deep_merge(ov, {"materials": {"pairs": {"grain-grain": {"alpha_c": float(alpha)}}}})
+                    if method == "slow_drag" and bed_adhesion(ov) == "settled":
+                        # the bed settles with the run's contact law: its own sample
+                        dep = deep_merge(dep, settled_bed_overrides(ov))
+                    sid = f"{method}_s{seed}_{short_hash(dep)}"
+                    samples[sid] = {"method": method, "seed": seed, "overrides": dep}
                     rid = f"{method}_{obstacle['name']}_a{tag(alpha)}_Fr{tag(fr)}_s{seed}"
                     runs[rid] = {"scene": method, "sample": sid, "Fr": float(fr), "alpha_c": float(alpha),
                                  "obstacle": obstacle["name"], "seed": int(seed), "speed_m_s": speed,

@@ -98,6 +98,16 @@ BAD_SWEEP = {
                                 "sweep.obstacles[0].z_centre = 0.05 m: the obstacle does not fit between the walls"),
     "screen and width": ({"sweep/obstacles": [{"name": "x", "screen": "r44", "width": 0.05}]},
                          "sweep.obstacles[0].width = 0.05 conflicts with obstacle.screen = 'r44' (which sets width = 0.04)"),
+    # the cohesive-run switches (decision 0030): their allowed values, and what they need
+    "cohesive start": ({"scene_defaults/cannon/cannon/cohesive_start": "warm"},
+                       "scene_defaults.cannon.cannon.cohesive_start = 'warm': allowed 'fresh', 'relaxed'"),
+    "relaxed start with the feed exclusion": ({"scene_defaults/cannon/cannon/cohesive_start": "relaxed"},
+                                              "scene_defaults.cannon.cannon.cohesive_start = 'relaxed' needs "
+                                              "cannon.feed_exclusion: false"),
+    "feed adhesion": ({"scene_defaults/cannon/cannon/feed_adhesion": "no"},
+                      "scene_defaults.cannon.cannon.feed_adhesion = 'no': must be true or false"),
+    "slow-drag bed adhesion": ({"sweep/Fr": [0.8], "scene_defaults/slow_drag/bed_adhesion": "wet"},
+                               "scene_defaults.slow_drag.bed_adhesion = 'wet': allowed 'dry', 'settled'"),
     "set by the sweep": ({"scene_defaults/cannon/cannon/V_i": 3.0},
                          "scene_defaults.cannon.cannon.V_i = 3.0: set by sweep.Fr"),
     "slow-drag bed in its mould": ({"sweep/Fr": [0.8], "scene_defaults/slow_drag/mould": {"length": 0.3}},

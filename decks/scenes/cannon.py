@@ -16,6 +16,18 @@ downstream). Idle feed grains are left out of the neighbour lists, ghosts,
 walls and gravity (:func:`feed_exclusion_plan`, ``cannon.feed_exclusion``).
 Gravity g (sin a, -cos a, 0).
 
+Cohesive-run switches (decision 0030, defaults as before them):
+``cannon.cohesive_start`` ``fresh`` (the placed sample's contacts start at
+the launch, t = 0) or ``relaxed`` (:func:`relax_plan`: the placed sample
+first rests ``relax_time`` s with the run's adhesion, walls and obstacle on,
+two end walls at its back and front and no feeding zone yet, under
+``relax_gravity``; then the end walls go and every grain gets the
+velocity (V_i, 0, 0) (its rotation kept) and ``reset_timestep 0``: the flow's steps, times
+and outputs are those of a fresh start, its contacts those of the rest);
+``cannon.feed_adhesion`` true (one grain type) or false (:func:`feed_type_plan`:
+feed grains are type 4, no adhesion with type 1, and turn type 1 at the
+first chunk boundary after they leave the feeding zone).
+
 ``instrument`` (the validation's stability runs, :func:`instrument_plan`):
 an energy ledger and overlap monitor written to ``ledger.csv`` every
 ``energy_ledger_every`` steps (columns :data:`LEDGER_COLUMNS`), gravity on
@@ -34,10 +46,11 @@ from pathlib import Path
 import numpy as np
 
 from ..datafile import read_sample, write_atoms_data
+from ..materials import FEED_TYPE, grain_radii, material_lines, scene_materials, with_feed_type
 from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacle_meshes
 from ..params import ParameterError, number, positive, with_defaults
 from ..samples import describe_sample, remove_overlaps, sample_file, sample_seen_from_run
-from ..timestep import scene_time_step
+from ..timestep import critical_time_step, scene_time_step
 from .common import common_deck_vars, gravity_vector, step_count, write_deck
 
 
@@ -114,6 +127,67 @@ def feed_exclusion_plan(x_feed_m: float, V_i_m_s: float, dt_s: float, n_steps: i
     return {"chunk_steps": n, "n_chunks": max(1, -(-n_steps // n)), "x_active": x_active}
 
 
+#: values of ``cannon.cohesive_start`` and ``cannon.relax_gravity``
+COHESIVE_STARTS = ("fresh", "relaxed")
+RELAX_GRAVITIES = ("normal", "flume")
+#: columns of ``relax.csv`` (the relaxed start's kinetic energy)
+RELAX_COLUMNS = "time_s,ke_per_mass_J_kg,erot_per_mass_J_kg"
+
+
+def cohesive_switches(p: dict) -> dict:
+    """The checked cohesive-run switches of a cannon parameter set:
+    ``{cohesive_start, relax_time, relax_gravity, feed_adhesion}`` (ParameterError
+    naming the key and its allowed values)."""
+    c = p["cannon"]
+    start = c.get("cohesive_start", "fresh")
+    if start not in COHESIVE_STARTS:
+        raise ParameterError(f"cannon.cohesive_start = {start!r}: allowed {', '.join(map(repr, COHESIVE_STARTS))}")
+    grav = c.get("relax_gravity", "normal")
+    if grav not in RELAX_GRAVITIES:
+        raise ParameterError(f"cannon.relax_gravity = {grav!r}: allowed {', '.join(map(repr, RELAX_GRAVITIES))}")
+    relax_time = positive(p, "cannon.relax_time")
+    fa = c.get("feed_adhesion", True)
+    if not isinstance(fa, bool):
+        raise ParameterError(f"cannon.feed_adhesion = {fa!r}: must be true or false")
+    if start == "relaxed" and c.get("feed_exclusion", True):
+        raise ParameterError("cannon.cohesive_start = 'relaxed' needs cannon.feed_exclusion: false "
+                             "(an idle feed grain is left out of the neighbour lists, and its "
+                             "contacts' history with it: the relaxed contacts would start afresh "
+                             "when it rejoins the active group)")
+    return {"cohesive_start": start, "relax_time": relax_time, "relax_gravity": grav,
+            "feed_adhesion": fa}
+
+
+def relax_plan(relax_time_s: float, dt_s: float, g: float, incl_rad: float, gravity: str,
+               check_every: int) -> dict:
+    """The relaxed start: ``{n_steps, every, gravity, gvec}``: steps of ``dt_s`` in
+    ``relax_time_s``, relax.csv's interval (the thermo interval, at least 20 rows),
+    and the relaxation's gravity (``normal``: g cos a along -y; ``flume``: the flume's)."""
+    n = step_count(relax_time_s, dt_s)
+    every = max(1, min(int(check_every), n // 20 or 1))
+    if gravity == "normal":
+        return {"n_steps": n, "every": every, "gravity": g * math.cos(incl_rad), "gvec": [0.0, -1.0, 0.0]}
+    return {"n_steps": n, "every": every, "gravity": g,
+            "gvec": [math.sin(incl_rad), -math.cos(incl_rad), 0.0]}
+
+
+def feed_type_plan(p: dict, time_step_s: float, chunk_steps: int) -> dict:
+    """``cannon.feed_adhesion: false``: the material lines with the feed type 4
+    (:func:`decks.materials.with_feed_type`), its chunk (steps between two
+    retypings) and the time step checked with the four types (the feed pairs are
+    the grain's, but for alpha_c = 0 with type 1: the limiting pair and dt_crit
+    are those of the three types; ParameterError if not)."""
+    m = with_feed_type(scene_materials(p))
+    r, rmin, rmax, rho = grain_radii(p)
+    dt_crit, pair = critical_time_step(m, {"grain": (rmin, rmax, rho), FEED_TYPE: (rmin, rmax, rho)})
+    factor = float(p["materials"]["critical_time_step_factor"])
+    if time_step_s > factor * dt_crit * (1 + 1e-12):
+        raise ParameterError(f"cannon.feed_adhesion = false: time step {time_step_s:.4g} s is above the "
+                             f"safe step {factor * dt_crit:.4g} s of the four types (pair {pair})")
+    return {"type": 4, "chunk_steps": int(chunk_steps), "dt_crit": dt_crit, "limiting_pair": pair,
+            "materials": material_lines(m, time_step_factor=factor)}
+
+
 #: columns of ``ledger.csv`` (``instrument.energy_ledger_every``)
 LEDGER_COLUMNS = "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"
 
@@ -155,6 +229,7 @@ def check_cannon(params: dict, run_dir=None) -> dict:
     if not isinstance(p["cannon"].get("feed_exclusion", True), bool):
         raise ParameterError(f"cannon.feed_exclusion = {p['cannon']['feed_exclusion']!r}: must be true or false")
     number(p, "cannon.feed_exclusion_chunk", 0.0, 0.05, lo_open=True)
+    cohesive_switches(p)
     if roi <= max(h, o["height"] + o["elevation"]):
         raise ParameterError(f"cannon.roi_height = {roi:g} m: must be above the flow and the obstacle")
     if p["cannon"].get("duration") is None:
@@ -188,8 +263,14 @@ def render_cannon(params: dict, outdir) -> Path:
     box = [[x_back - float(c["upstream_margin"]), x_rear + float(c["pass_margin"])],
            [-0.005, float(c["roi_height"])], [-0.005, W + 0.005]]
     V = float(c["V_i"])
+    sw = cohesive_switches(p)
+    relaxed = sw["cohesive_start"] == "relaxed"
+    fa = sw["feed_adhesion"]
+    # relaxed: the sample rests before the launch (velocities given in the deck);
+    # feed_adhesion false: a fourth atom type in the data file (the deck sets it)
+    data_kw = {} if fa else {"ntypes": 4}
     write_atoms_data(outdir / "sample_placed.data", placed["radius"], placed["density"], pos, box,
-                     vel=[V, 0.0, 0.0], title="cannon sample")
+                     vel=[0.0 if relaxed else V, 0.0, 0.0], title="cannon sample", **data_kw)
     g = gravity_vector(p)
     dt = d["time_step"]
     d.update({"box": box, "gvec": g, "x_feed": x_feed, "obst": ob, "width": W,
@@ -197,8 +278,29 @@ def render_cannon(params: dict, outdir) -> Path:
     d["feed_exclusion"] = feed_exclusion_plan(x_feed, V, dt, d["n_steps"], d["r_max"], d["skin"],
                                               float(c["feed_exclusion_chunk"])) \
         if c.get("feed_exclusion", True) else None
-    ins = instrument_plan(p)
     a = math.radians(float(p["flume"]["inclination_deg"]))
+    d["relax"] = relax_plan(sw["relax_time"], dt, d["gravity"], a, sw["relax_gravity"],
+                            d["out"]["thermo_every"]) if relaxed else None
+    if relaxed:
+        # the end walls of the rest: the sample's back (grain surfaces at x >= 0) and front (x_feed)
+        d["relax"].update({"columns": RELAX_COLUMNS, "x_back": x_back, "x_front": x_feed})
+    d["feed_type"] = None
+    if not fa:
+        # the chunks of the retyping: the exclusion's when it is on, else the same rule
+        n_chunk = d["feed_exclusion"]["chunk_steps"] if d["feed_exclusion"] else \
+            feed_exclusion_plan(x_feed, V, dt, d["n_steps"], d["r_max"], d["skin"],
+                                float(c["feed_exclusion_chunk"]))["chunk_steps"]
+        ft = feed_type_plan(p, dt, n_chunk)
+        d["materials"] = ft.pop("materials")
+        ft["n_chunks"] = max(1, -(-d["n_steps"] // n_chunk))
+        ft["lag_s"] = n_chunk * dt
+        ft["lag_feed_travel_m"] = n_chunk * dt * V
+        d["feed_type"] = ft
+    # the flow's chunk loop: the exclusion's, else the retyping's (None: one run)
+    d["chunks"] = d["feed_exclusion"] or (
+        {"chunk_steps": d["feed_type"]["chunk_steps"], "n_chunks": d["feed_type"]["n_chunks"]}
+        if d["feed_type"] else None)
+    ins = instrument_plan(p)
     d["ledger"] = {"every": ins["energy_ledger_every"], "sin_a": math.sin(a), "cos_a": math.cos(a),
                    "columns": LEDGER_COLUMNS} if ins["energy_ledger_every"] else None
     d["gravity_on_all"] = ins["gravity_on_all"]
@@ -216,6 +318,14 @@ def render_cannon(params: dict, outdir) -> Path:
                    "force_scale_N": 0.5 * rho_bulk * V * V * area,
                    "force_scale_note": "0.5 rho Phi V_i^2 l_o min(h_o, h_i)",
                    "feed_exclusion": d["feed_exclusion"]}
+    if relaxed:
+        d["record"]["relax"] = {"n_steps": d["relax"]["n_steps"], "gravity_m_s2": d["relax"]["gravity"],
+                                "gravity_vector": d["relax"]["gvec"], "end_walls_x": [x_back, x_feed],
+                                "ke_file": "relax.csv", "ke_every_steps": d["relax"]["every"]}
+    if d["feed_type"]:
+        d["record"]["feed_type"] = {k: d["feed_type"][k] for k in
+                                    ("type", "chunk_steps", "n_chunks", "lag_s", "lag_feed_travel_m",
+                                     "dt_crit", "limiting_pair")}
     if "time_step_in_deck" in d:
         d["record"]["time_step_in_deck"] = d["time_step_in_deck"]
     return write_deck("cannon", "cannon.j2", p, d, outdir)

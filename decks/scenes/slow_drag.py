@@ -6,12 +6,25 @@ in its frame, grains come from -X as in the cannon, and the drag force is
 +X); grains overlapping its start position are removed; the bed's resting
 overlaps with the mould walls are removed before it is read. Gravity
 (0, -g, 0). force.csv adds ``x_face_m``.
+
+``bed_adhesion`` (decision 0030, issue 22): ``dry`` (the default) reads any
+bed, as made by the deposit (dry: its own materials; the run's adhesion acts
+from the drag on); ``settled`` says that the bed settled with the run's own
+adhesion and stiffness (decks.sweep.settled_bed_overrides gives each alpha_c
+its own deposit): the deck is refused unless the deposit's record
+(``params.yaml`` beside ``sample.data``) has the run's
+``materials.pairs.grain-grain.alpha_c``, ``E_n_divided_by`` and
+``wall_E_n_divided_by``. Either way the bed is read from a data file: its
+contacts start without history at the drag (the switch changes the bed's
+structure, not its contact history).
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from ..datafile import read_sample, write_atoms_data
 from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacle_meshes
@@ -19,6 +32,47 @@ from ..params import ParameterError, number, positive, with_defaults
 from ..samples import remove_overlaps, sample_file, sample_seen_from_run
 from ..timestep import scene_time_step
 from .common import common_deck_vars, step_count, write_deck
+
+#: values of ``bed_adhesion``
+BED_ADHESIONS = ("dry", "settled")
+#: what a settled bed's deposit must share with the run (decks.sweep.SETTLED_BED_KEYS)
+SETTLED_KEYS = (("materials", "pairs", "grain-grain", "alpha_c"), ("materials", "E_n_divided_by"),
+                ("materials", "wall_E_n_divided_by"))
+
+
+def _dig(d, parts, default=None):
+    for k in parts:
+        if not isinstance(d, dict) or k not in d:
+            return default
+        d = d[k]
+    return d
+
+
+def check_settled_bed(p: dict, sample: Path) -> dict:
+    """``bed_adhesion: settled``: the deposit record beside ``sample`` (its
+    ``params.yaml``) must have the run's alpha_c and stiffness divisors;
+    ParameterError naming the key otherwise. Returns what it compared."""
+    rec_file = Path(sample).parent / "params.yaml"
+    if not rec_file.is_file():
+        raise ParameterError(f"bed_adhesion = 'settled': no deposit record {rec_file.name} beside the "
+                             f"sample {Path(sample).name} (cannot tell how the bed settled)")
+    rec = yaml.safe_load(rec_file.read_text()) or {}
+    if rec.get("scene") != "deposit":
+        raise ParameterError(f"bed_adhesion = 'settled': {rec_file.name} beside the sample is not a "
+                             f"deposit's record (scene = {rec.get('scene')!r})")
+    out = {}
+    for parts in SETTLED_KEYS:
+        key = ".".join(parts)
+        want = _dig(p, parts, 0.0 if parts[-1] == "alpha_c" else None)
+        got = _dig(rec, parts, 0.0 if parts[-1] == "alpha_c" else None)
+        same = (want is None and got is None) or (
+            want is not None and got is not None and math.isclose(float(want), float(got), rel_tol=1e-12, abs_tol=0.0))
+        if not same:
+            raise ParameterError(f"bed_adhesion = 'settled': the bed's deposit settled with {key} = {got!r}, "
+                                 f"the run has {want!r} (a settled bed is deposited with the run's "
+                                 "adhesion and stiffness: decks.sweep.settled_bed_overrides)")
+        out[key] = want
+    return out
 
 
 def check_slow_drag(params: dict, run_dir=None) -> dict:
@@ -32,6 +86,9 @@ def check_slow_drag(params: dict, run_dir=None) -> dict:
     if o["shape"] != "flat":
         raise ParameterError(f"obstacle.shape = {o['shape']!r}: the slow drag uses a flat obstacle")
     p["obstacle"] = o
+    bed = p.get("bed_adhesion", "dry")
+    if bed not in BED_ADHESIONS:
+        raise ParameterError(f"bed_adhesion = {bed!r}: allowed {', '.join(map(repr, BED_ADHESIONS))}")
     V = positive(p, "drag.speed")
     g0 = number(p, "drag.start_gap", 0.0)
     g1 = number(p, "drag.end_gap", 0.0)
@@ -62,7 +119,9 @@ def render_slow_drag(params: dict, outdir) -> Path:
     outdir = Path(outdir)
     p = check_slow_drag(params, outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    s = read_sample(sample_seen_from_run(p, outdir))
+    sample = sample_seen_from_run(p, outdir)
+    settled = check_settled_bed(p, sample) if p.get("bed_adhesion", "dry") == "settled" else None
+    s = read_sample(sample)
     d = common_deck_vars(p)
     L, W = float(p["mould"]["length"]), float(p["mould"]["width"])
     o = p["obstacle"]
@@ -85,5 +144,7 @@ def render_slow_drag(params: dict, outdir) -> Path:
               "ref_point": [x_front0, o["elevation"] + o["height"] / 2, o["z_centre"]]})
     d["record"] = {"n_grains_bed": int(len(s["radius"])), "box": box, "n_steps": d["n_steps"],
                    "obstacle_projected_area": ob["projected_area"]}
+    if settled is not None:
+        d["record"]["bed_settled_with"] = settled
     return write_deck("slow_drag", "slow_drag.j2", p, d, outdir)
 
