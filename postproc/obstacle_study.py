@@ -165,9 +165,10 @@ def screens_vs_experiments(table: pd.DataFrame, experiments: pd.DataFrame, bead_
                          "lab_Cd_over_r44": lab.loc[scr, "Cd_Phi_0.40"] / lab.loc["r44", "Cd_Phi_0.40"],
                          "F_N": g.loc[scr, "F_palier_N"], "F_lab_N": lab.loc[scr, "F_palier_N"],
                          "S_o_m2": g.loc[scr, "S_o_m2"], "S_o_lab_m2": lab.loc[scr, "S_o_m2"]})
-    df = pd.DataFrame(rows)
-    if len(df):
-        df["ratio_diff"] = df["Cd_over_r44"] / df["lab_Cd_over_r44"] - 1.0
+    cols = ["screen", "alpha_c", "Fr", "Cd", "Cd_sd", "Cd_over_r44", "Cd_lab_phi040", "Cd_lab_phi059",
+            "lab_Cd_over_r44", "F_N", "F_lab_N", "S_o_m2", "S_o_lab_m2"]
+    df = pd.DataFrame(rows, columns=cols)          # the columns even before r44 is computed
+    df["ratio_diff"] = df["Cd_over_r44"] / df["lab_Cd_over_r44"] - 1.0
     return df
 
 

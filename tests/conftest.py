@@ -42,3 +42,20 @@ def write_bcc_sample(path, L, W, H, r, density, title):
     pos = np.concatenate(pts)
     return write_atoms_data(path, np.full(len(pos), r), density, pos,
                             [[0.0, L], [0.0, H], [0.0, W]], title=title)
+
+
+def snakemake_dry(*args):
+    """(exit status, output) of ``snakemake -n --cores 2 ARGS`` in the checkout."""
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=ROOT,
+                       capture_output=True, text=True)
+    return p.returncode, p.stdout + p.stderr
+
+
+def job_counts(text):
+    """Snakemake's "Job stats" table as {rule: count}."""
+    import re
+    block = text.split("Job stats:")[1] if "Job stats:" in text else ""
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
+

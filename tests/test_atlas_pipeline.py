@@ -2,7 +2,6 @@
 the trim and cost tables, the build from records, and the committed atlas."""
 import json
 import math
-import re
 import subprocess
 import sys
 from pathlib import Path
@@ -12,6 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from conftest import job_counts, snakemake_dry
 from decks import sweep
 from postproc import atlas as A
 from postproc import atlas_runs as R
@@ -20,15 +20,6 @@ ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data"
 
 
-def _dry(*args):
-    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=ROOT,
-                       capture_output=True, text=True)
-    return p.returncode, p.stdout + p.stderr
-
-
-def _counts(text):
-    block = text.split("Job stats:")[1] if "Job stats:" in text else ""
-    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
 
 
 def _small_atlas_config(tmp_path):
@@ -138,9 +129,9 @@ def test_cost_table_counts_each_deposit_once():
 
 def test_atlas_dag_runs_every_point_and_the_reference_check(tmp_path):
     cfg, path = _small_atlas_config(tmp_path)
-    rc, out = _dry("atlas", "--config", f"atlas_config={path}", f"results={tmp_path / 'res'}")
+    rc, out = snakemake_dry("atlas", "--config", f"atlas_config={path}", f"results={tmp_path / 'res'}")
     assert rc == 0, out
-    c = _counts(out)
+    c = job_counts(out)
     n_atlas = 4 * 2 * 2              # (2 slow drag + 2 cannon) x 2 alpha_c x 2 seeds
     n_ref = 4 * 2 * 2                # every point is a check point here
     assert c["scene_run"] == c["atlas_record"] == n_atlas + n_ref
@@ -159,25 +150,25 @@ def test_a_committed_record_of_the_current_key_is_not_run_again(tmp_path):
     rec_dir.mkdir(parents=True)
     (rec_dir / f"atlas_{rid}.json").write_text(json.dumps({"run": f"atlas_{rid}", "key": key}))
     args = ("atlas", "--config", f"atlas_config={path}", f"results={tmp_path / 'res'}")
-    rc, out = _dry(*args)
+    rc, out = snakemake_dry(*args)
     assert rc == 0, out
-    assert _counts(out)["scene_run"] == 31
+    assert job_counts(out)["scene_run"] == 31
     assert f"runs/atlas_{rid}/provenance.json" not in out
     # forced: run again
-    rc, out = _dry(*args, "atlas_force=true")
+    rc, out = snakemake_dry(*args, "atlas_force=true")
     assert rc == 0, out
-    assert _counts(out)["scene_run"] == 32
+    assert job_counts(out)["scene_run"] == 32
     # a record of another key (the run's parameters changed since) is stale
     (rec_dir / f"atlas_{rid}.json").write_text(json.dumps({"run": f"atlas_{rid}", "key": "0" * 16}))
-    rc, out = _dry(*args)
-    assert _counts(out)["scene_run"] == 32
+    rc, out = snakemake_dry(*args)
+    assert job_counts(out)["scene_run"] == 32
 
 
 def test_a_check_point_outside_the_atlas_sweep_is_refused(tmp_path):
     cfg, path = _small_atlas_config(tmp_path)
     cfg["atlas"]["reference_size"]["check"]["Fr_by_method"]["cannon"] = [3.0]
     path.write_text(yaml.safe_dump(cfg))
-    rc, out = _dry("atlas", "--config", f"atlas_config={path}")
+    rc, out = snakemake_dry("atlas", "--config", f"atlas_config={path}")
     assert rc != 0
     assert "atlas.reference_size.check points not in the atlas sweep" in out and "cannon_r44_a0_Fr3_s1" in out
 

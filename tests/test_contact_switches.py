@@ -292,11 +292,11 @@ def test_overlap_rate_keeps_the_previous_overlap_in_the_history(tmp_path):
     delta_prev, fs): the overlap of the step, read as the previous one at the
     next step; none without the switch."""
     seg = press_to(2.8e-5)
-    r = run_path(tmp_path / "rate", seg, materials=mat(state_classification="overlap_rate"))
+    run_path(tmp_path / "rate", seg, materials=mat(state_classification="overlap_rate"))
     a = np.loadtxt([l for l in (tmp_path / "rate" / "contacts.txt").read_text().splitlines()
                     if l[:1] in "-0123456789" and len(l.split()) > 10])
     assert a.shape[1] == 19 and np.array_equal(a[:, 14], a[:, 18])
-    d = run_path(tmp_path / "trial", seg, materials=mat())
+    run_path(tmp_path / "trial", seg, materials=mat())
     assert "c_cpl[18] \n" in (tmp_path / "trial" / "in.deck").read_text()
 
 

@@ -4,9 +4,6 @@ batches and the skip of committed runs, and the table, comparisons and
 scaling fits built from run records."""
 import json
 import math
-import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import load_script
+from conftest import job_counts, load_script, snakemake_dry
 from decks import param_check, sweep
 from decks.config_errors import ConfigError
 from postproc import atlas_runs as R
@@ -25,15 +22,6 @@ REF = ROOT.parent / "shared" / "reference"
 R_M = 2.466e-3
 
 
-def _dry(*args):
-    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=ROOT,
-                       capture_output=True, text=True)
-    return p.returncode, p.stdout + p.stderr
-
-
-def _counts(text):
-    block = text.split("Job stats:")[1] if "Job stats:" in text else ""
-    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
 
 
 def _config():
@@ -46,9 +34,9 @@ def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies(
     assert members["r44"] == ["screens", "width", "height", "arc"]
     n_obst = len(members)
     assert n_obst == 30
-    rc, out = _dry("parametric", "--config", "results=/tmp/_param_dag_unused")
+    rc, out = snakemake_dry("parametric", "--config", "results=/tmp/_param_dag_unused")
     assert rc == 0, out
-    c = _counts(out)
+    c = job_counts(out)
     n = n_obst * 3 * 3           # x alpha_c 0, 0.5, 1 x 3 seeds (those without a committed record)
     committed = len(list((ROOT / "data" / "obstacles" / "runs").glob("*.json")))
     assert c["scene_run"] + committed == n
@@ -60,12 +48,12 @@ def test_a_batch_is_the_selected_studies_and_alpha_c(tmp_path):
     cfg["parametric"]["publish"] = str(tmp_path / "pub")          # no committed record here
     path = tmp_path / "parametric.yaml"
     path.write_text(yaml.safe_dump(cfg))
-    rc, out = _dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
+    rc, out = snakemake_dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
                    'parametric_select={"studies": ["wedge"], "alpha_c": [1.0]}')
     assert rc == 0, out
-    assert _counts(out)["scene_run"] == 12 * 3             # 12 wedge-study obstacles x 3 seeds
+    assert job_counts(out)["scene_run"] == 12 * 3             # 12 wedge-study obstacles x 3 seeds
     assert "param_cannon_wedge30_mu36_a1_Fr4p8_s2" in out and "_a0_" not in out
-    rc, out = _dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
+    rc, out = snakemake_dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
                    'parametric_select={"studies": ["widht"]}')
     assert rc != 0 and "parametric_select.studies: ['widht'] not in" in out
 
@@ -84,12 +72,12 @@ def test_a_committed_record_of_the_current_key_is_not_run_again(tmp_path):
     rec.mkdir(parents=True)
     (rec / f"param_{rid}.json").write_text(json.dumps({"run": f"param_{rid}", "key": key}))
     args = ("parametric", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}")
-    rc, out = _dry(*args)
+    rc, out = snakemake_dry(*args)
     assert rc == 0, out
-    assert _counts(out)["scene_run"] == 5 * 9 - 1
+    assert job_counts(out)["scene_run"] == 5 * 9 - 1
     assert f"runs/param_{rid}/provenance.json" not in out
-    rc, out = _dry(*args, "parametric_force=true")
-    assert _counts(out)["scene_run"] == 5 * 9
+    rc, out = snakemake_dry(*args, "parametric_force=true")
+    assert job_counts(out)["scene_run"] == 5 * 9
 
 
 def test_one_name_one_obstacle_across_studies():

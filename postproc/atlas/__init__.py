@@ -35,5 +35,5 @@ __all__ = [
     "OutOfDomain", "RUN_COLUMNS", "REQUIRED_RUN_COLUMNS", "ATLAS_COLUMNS", "FIT_COLUMNS",
     "STUDY_ATLAS_RANGES", "PUBLISHED_REFERENCES", "runs_frame", "aggregate", "fit_atlas",
     "predict", "lagrange_weights", "force", "parse_area_rule", "interpolation_check",
-    "with_alpha_interpolation_error", "plot_atlas",
+    "with_alpha_interpolation_error", "plot_atlas", "predict_obstacle", "shape_ratio",
 ]
