@@ -112,7 +112,9 @@ def test_the_scene_decks_print_cpu_and_flush_each_thermo_line():
     thermo line written when printed (LIGGGHTS buffers its log otherwise)."""
     for scene in ("deposit", "cannon", "slow_drag", "full_flume"):
         text = (ROOT / "decks" / "templates" / f"{scene}.j2").read_text()
-        style = [ln for ln in text.splitlines() if ln.startswith("thermo_style")]
-        modify = [ln for ln in text.splitlines() if ln.startswith("thermo_modify")]
-        assert len(style) == 1 and style[0].split()[-1] == "cpu", (scene, style)
-        assert len(modify) == 1 and "flush yes" in modify[0], (scene, modify)
+        lines = text.splitlines()
+        style = [i for i, ln in enumerate(lines) if ln.startswith("thermo_style")]
+        assert style, scene
+        for i in style:           # a thermo_style resets thermo_modify: each needs its own
+            assert lines[i].split()[-1] == "cpu", (scene, lines[i])
+            assert lines[i + 1].startswith("thermo_modify") and "flush yes" in lines[i + 1], (scene, lines[i + 1])
