@@ -20,14 +20,14 @@ with open(PCONFIG_FILE) as _f:
 param_check.check_keys(PCONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), PCONFIG_FILE)
 _pvalidate(PCONF, "../schemas/config.schema.yaml")
 _pvalidate(PCONF["parametric"], "../schemas/parametric.schema.yaml")
-param_check.check_config(PCONF, PCONFIG_FILE)
 check_postproc(PCONF.get("reduction", {}).get("postproc", {}))
 PPUB = PCONF["parametric"]["publish"]
 PREC = f"{PPUB}/obstacles/runs"
 PREDUCTION = PCONF.get("reduction", {}).get("postproc", {})
 PSTUDIES = PCONF["parametric"]["studies"]
 PMEMBERS = _pstudy.study_members(PSTUDIES)     # one name, one obstacle, across the studies
-# every study's obstacles in one sweep: an obstacle in several studies is one set of runs
+# every study's obstacles in one sweep: an obstacle in several studies is one set of runs;
+# the config is checked as that sweep (its own sweep.obstacles is replaced)
 _pcfg = dict(PCONF, sweep=dict(PCONF["sweep"], obstacles=[
     next(o for st in PSTUDIES for o in st["obstacles"] if o["name"] == n) for n in PMEMBERS]))
 param_check.check_config(_pcfg, PCONFIG_FILE)
