@@ -34,13 +34,16 @@ def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies(
     assert members["r44"] == ["screens", "width", "height", "arc"]
     n_obst = len(members)
     assert n_obst == 30
-    rc, out = snakemake_dry("parametric", "--config", "results=/tmp/_param_dag_unused")
+    n = n_obst * 3 * 3           # x alpha_c 0, 0.5, 1 x 3 seeds
+    rc, out = snakemake_dry("parametric", "--config", "results=/tmp/_param_dag_unused", "parametric_force=true")
     assert rc == 0, out
     c = job_counts(out)
-    n = n_obst * 3 * 3           # x alpha_c 0, 0.5, 1 x 3 seeds (those without a committed record)
+    assert c["scene_run"] == n and c.get("parametric_build") == 1
+    # without force: only the runs without a committed record (none once the studies are done)
+    rc, out = snakemake_dry("parametric", "--config", "results=/tmp/_param_dag_unused")
+    assert rc == 0, out
     committed = len(list((ROOT / "data" / "obstacles" / "runs").glob("*.json")))
-    assert c["scene_run"] + committed == n
-    assert c.get("parametric_build") == 1
+    assert job_counts(out).get("scene_run", 0) + committed == n
 
 
 def test_a_batch_is_the_selected_studies_and_alpha_c(tmp_path):
@@ -234,3 +237,23 @@ def test_cd_command_takes_a_studies_obstacle_and_its_own_area(tmp_path, capsys):
     assert out["F_N"] == pytest.approx(0.5 * 2500 * 0.5 * 9.0 * out["S_o_m2"] * out["Cd"])
     assert main([*args, "--obstacle", "nope"]) == 2
     assert "neither the atlas nor the parametric studies" in capsys.readouterr().err
+
+
+def test_cd_command_model_band_for_a_studies_obstacle(tmp_path, capsys):
+    """--model-band on a studies' obstacle: r44's band, said to apply to any obstacle."""
+    from postproc.atlas import predict_obstacle
+    from postproc.cli import main
+    table, path = _studies_table(tmp_path)
+    choices = tmp_path / "cohesive_choices.csv"
+    pd.DataFrame([{"choice": c, "open": True, "method": "cannon", "Fr": 4.8, "alpha_c": a,
+                   "rel_change": r, "rel_change_sem": 0.01}
+                  for c, a, r in (("tangential_k1", 0.5, 0.06), ("rolling", 0.5, -0.09),
+                                  ("tangential_k1", 1.0, 0.04))]).to_csv(choices, index=False)
+    assert main(["cd", "--Fr", "4.8", "--alpha-c", "0.5", "--obstacle", "wedge60_mu0",
+                 "--obstacles", str(path), "--choices", str(choices), "--model-band", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    p = predict_obstacle(pd.read_csv(ROOT / "data" / "cd_atlas_fits.csv"), table, 4.8, 0.5, "wedge60_mu0")
+    assert out["model_band_rel"] == pytest.approx(0.09) and out["model_band_choice"] == "rolling"
+    assert "any obstacle (here wedge60_mu0)" in out["model_band_rule"]
+    assert out["hi"] == pytest.approx(p["hi"] * 1.09, rel=1e-12)
+    assert out["lo"] == pytest.approx(p["lo"] / 1.09, rel=1e-12)

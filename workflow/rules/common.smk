@@ -1,6 +1,7 @@
 # The sweep, expanded from the config (decks/sweep.py), and the
 # helpers the rules share.
 import json
+import re
 import sys
 
 from decks import cluster, param_check, sweep
@@ -65,3 +66,20 @@ def run_labels(run):
     labels = {k: r[k] for k in ("scene", "alpha_c", "obstacle", "seed", "speed_m_s", "thickness_m")}
     labels["Fr_target"] = r["Fr"]
     return labels
+
+
+def record_spec(w):
+    """What a committed run record keeps of the sweep's run (rules atlas_record,
+    parametric_record, choice_record: workflow/scripts/atlas.py record --spec)."""
+    r = RUNS[w.run]
+    return as_json({"run": w.run, **{k: r[k] for k in ("scene", "obstacle", "alpha_c", "seed", "Fr", "sample",
+                                                       "overrides")}})
+
+
+def runs_to_record(keys, rec_dir, force):
+    """(run ids, their wildcard regex) of the runs whose committed record under
+    ``rec_dir`` is missing or has another key than ``keys[run]`` (all, forced);
+    the regex matches none when there are none."""
+    from postproc.atlas_runs import committed_key
+    todo = sorted(r for r, k in keys.items() if force or committed_key(f"{rec_dir}/{r}.json") != k)
+    return todo, "|".join(re.escape(r) for r in todo) or "(?!)"

@@ -8,7 +8,6 @@
 #   snakemake --cores 2 parametric                  (make parametric)
 #   snakemake --cores 2 parametric_batch --config 'parametric_select={"alpha_c": [0.0]}'
 # A run whose committed record has the current key is not run again.
-import re as _pre
 import yaml as _pyaml
 from snakemake.utils import validate as _pvalidate
 from postproc import atlas_runs as _prec  # noqa: E402
@@ -47,8 +46,7 @@ PARAM_IDS.sort()
 PKEYS = {rid: _prec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"])
          for rid in PARAM_IDS}
 _pforce = str(config.get("parametric_force", False)).lower() in ("1", "true", "yes")
-PTODO = sorted(r for r, k in PKEYS.items() if _pforce or _prec.committed_key(f"{PREC}/{r}.json") != k)
-PTODO_RE = "|".join(_pre.escape(r) for r in PTODO) or "(?!)"
+PTODO, PTODO_RE = runs_to_record(PKEYS, PREC, _pforce)
 
 
 def _pselected():
@@ -70,11 +68,6 @@ def _pselected():
     return out
 
 
-def _precord_spec(w):
-    r = RUNS[w.run]
-    return as_json({"run": w.run, **{k: r[k] for k in ("scene", "obstacle", "alpha_c", "seed", "Fr", "sample",
-                                                       "overrides")}})
-
 
 localrules: parametric_record, parametric_build, parametric, parametric_batch
 
@@ -87,7 +80,7 @@ rule parametric_record:
     wildcard_constraints:
         run=PTODO_RE,
     params:
-        spec=_precord_spec,
+        spec=record_spec,
         key=lambda w: PKEYS[w.run],
         sample_prov=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/provenance.json",
     # a finished run's reduction and record first: a session that stops loses no finished run
