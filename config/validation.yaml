@@ -152,6 +152,10 @@ stability:
     dt_at_safe:     {overrides: {time_step_fraction: 0.5}}          # = criticalTimeStepFactor 0.5
     dt_1p05_python: {overrides: {time_step_fraction: 0.525}, expect: python_guard}
     dt_1p05_liggghts: {overrides: {time_step_fraction: 0.5}, timestep_factor: 1.05, expect: liggghts_guard}
+    # dump_contacts: true (off unless asked) also dumps a case's contacts at its ledger lines
+    # (grain pairs, obstacle, plane walls; about 90 MB per 0.1 s of a 4000-grain cannon) and
+    # adds the ledger with the energy stored in them (docs/validation.md, "Energy ledger of
+    # cohesive runs"), e.g.  alpha1: {overrides: {...}, dump_contacts: true}
   limits:
     max_overlap_over_R: 0.50      # grain-grain and obstacle; flagged above (the study's soft contacts: 0.1-0.3 R)
     max_wall_overlap_over_R: 1.0  # soft PVC base/side walls: a centre through the wall

@@ -54,7 +54,8 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
                density: float = GLASS_DENSITY, dt_fraction: float = 0.02,
                duration_factor: float = 3.0, drift_m_s: float = 0.0, np_ranks: int = 1,
                processors: str | None = None, box_m: float = 0.05, nsteps: int | None = None,
-               trace_every: int = 10, trace_spin: bool = False) -> dict:
+               trace_every: int = 10, trace_spin: bool = False,
+               contacts_every: int | None = None) -> dict:
     """Head-on collision; returns velocities before/after and the restitution.
 
     ``target``: grain (two equal grains, relative speed ``v_impact_m_s``),
@@ -62,6 +63,8 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
     ``duration_factor`` times the non-adhesive collision time after contact.
     ``drift_m_s`` (along y) makes the impact oblique; ``trace_spin`` adds
     grain 1's vy, omega_z and force (fx, fy) to the trace's columns.
+    ``contacts_every`` (target grain): the contact dumped every that many
+    steps (17 digits), returned as ``out["contacts"]`` (:func:`read_contact_dump`).
     """
     m = materials or two_type_materials()
     dt_crit, _ = critical_time_step(m, {"grain": (radius_m, radius_m, density)})
@@ -84,6 +87,8 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
                   trace_every=trace_every)
     if trace_spin:
         params["trace_spin"] = True
+    if contacts_every:
+        params.update(contacts_every=int(contacts_every), n_history=m.history_values)
     if processors:
         params["processors"] = processors
     if target == "mesh":
@@ -101,7 +106,8 @@ def run_binary(workdir: str | Path, target: str = "grain", v_impact_m_s: float =
     else:
         v_after = vx1
     trace = np.loadtxt(workdir / "trace.txt", skiprows=1, ndmin=2)
-    return {"restitution": v_after / v_impact_m_s, "v_after_m_s": v_after, "gap_end_m": gap_end,
+    extra = {"contacts": read_contact_dump(workdir / "contacts.txt")} if contacts_every and target == "grain" else {}
+    return {**extra, "restitution": v_after / v_impact_m_s, "v_after_m_s": v_after, "gap_end_m": gap_end,
             "dt_s": dt, "dt_crit_s": dt_crit, "nsteps": nsteps, "k1": k1, "k2": k2,
             "m_eff": m_eff, "max_overlap_m": float(max(0.0, -trace[:, 1].min())),
             "trace": trace, "loop_time_s": res.loop_time_s}

@@ -133,7 +133,8 @@ def cheapest_within(rows: Sequence[dict], tol: float, cost_key: str = "wall_time
     return best
 
 
-def energy_ledger(t, ke, erot, pe, w_c, atoms, n0: Optional[int] = None) -> dict:
+def energy_ledger(t, ke, erot, pe, w_c, atoms, n0: Optional[int] = None,
+                  stored_J=None, adhesive_J=None) -> dict:
     """Energy balance of a run, in J, over the window before the first atom
     is deleted (the ledger cannot follow the energy of deleted grains).
 
@@ -150,6 +151,18 @@ def energy_ledger(t, ke, erot, pe, w_c, atoms, n0: Optional[int] = None) -> dict
     (most negative over the window), ``max_drop_frac`` (largest decrease of
     the dissipated energy between two lines, relative to the input: contacts
     cannot give energy back beyond what they store), ``t_end_s``, ``n_lines``.
+
+    ``stored_J`` (per line: the energy held in the contacts,
+    :mod:`postproc.contact_energy`): counted as what it is, not as a loss.
+    The input then includes the stored energy of the first line, and
+    dissipated = input - remaining - stored; ``dissipated_J``,
+    ``dissipated_frac``, ``min_dissipated_frac`` and ``max_drop_frac`` are
+    those of that ledger, the same without the stored term under
+    ``*_without_stored``; ``stored_J`` (at the window end), ``stored_start_J``,
+    ``max_abs_stored_frac`` (of the input), ``t_max_drop_s`` (the line ending
+    the largest drop; None without one) and, with ``adhesive_J`` (the adhesive part of the
+    stored energy, <= 0), ``adhesive_J`` at the end and its most negative
+    ``min_adhesive_J``.  Without ``stored_J`` the result is the one above.
     """
     t, ke, erot, pe, w_c, atoms = (np.asarray(a, float) for a in (t, ke, erot, pe, w_c, atoms))
     if t.size < 2:
@@ -161,17 +174,42 @@ def energy_ledger(t, ke, erot, pe, w_c, atoms, n0: Optional[int] = None) -> dict
     sl = slice(0, end)
     e_in = ke[0] + erot[0] + (pe[0] - pe[sl]) + (w_c[sl] - w_c[0])
     remaining = ke[sl] + erot[sl]
-    diss = e_in - remaining
+    finite = bool(np.isfinite(np.concatenate([ke, erot, pe, w_c])).all())
+    base = {"t_end_s": float(t[end - 1]), "n_lines": int(end), "finite": finite,
+            "all_atoms_window": bool(drop.size == 0)}
+    if stored_J is None:
+        return {"input_J": float(e_in[-1]), "remaining_J": float(remaining[-1]),
+                **_dissipation(e_in - remaining, e_in), **base}
+    stored = np.asarray(stored_J, float)
+    if stored.shape != t.shape:
+        raise ValueError(f"energy ledger: stored_J has {stored.size} values for {t.size} lines")
+    e_in_s = e_in + stored[0]
+    diss = e_in_s - remaining - stored[sl]
+    out = {"input_J": float(e_in_s[-1]), "remaining_J": float(remaining[-1]),
+           **_dissipation(diss, e_in_s), **base}
+    out.update({f"{k.replace('_J', '')}_without_stored{'_J' if k.endswith('_J') else ''}": v
+                for k, v in _dissipation(e_in - remaining, e_in).items()})
+    scale = np.maximum(np.abs(e_in_s), 1e-300)
+    dd = np.diff(diss) / scale[1:]
+    out.update(stored_J=float(stored[end - 1]), stored_start_J=float(stored[0]),
+               max_abs_stored_frac=float(np.max(np.abs(stored[sl]) / scale)),
+               t_max_drop_s=float(t[1 + int(np.argmin(dd))]) if dd.size and dd.min() < 0 else None)
+    out["finite"] = finite and bool(np.isfinite(stored).all())
+    if adhesive_J is not None:
+        adh = np.asarray(adhesive_J, float)
+        out.update(adhesive_J=float(adh[end - 1]), min_adhesive_J=float(np.min(adh[sl])))
+    return out
+
+
+def _dissipation(diss, e_in) -> dict:
+    """The dissipation figures of a ledger (energy_ledger): at the end, its
+    most negative fraction of the input, its largest drop between two lines."""
     scale = np.maximum(np.abs(e_in), 1e-300)
     frac = diss / scale
     dd = np.diff(diss) / scale[1:]
-    finite = bool(np.isfinite(np.concatenate([ke, erot, pe, w_c])).all())
-    return {"input_J": float(e_in[-1]), "remaining_J": float(remaining[-1]),
-            "dissipated_J": float(diss[-1]), "dissipated_frac": float(frac[-1]),
+    return {"dissipated_J": float(diss[-1]), "dissipated_frac": float(frac[-1]),
             "min_dissipated_frac": float(np.min(frac)),
-            "max_drop_frac": float(max(0.0, -np.min(dd))) if dd.size else 0.0,
-            "t_end_s": float(t[end - 1]), "n_lines": int(end), "finite": finite,
-            "all_atoms_window": bool(drop.size == 0)}
+            "max_drop_frac": float(max(0.0, -np.min(dd))) if dd.size else 0.0}
 
 
 def unexplained_losses(snaps: Sequence[dict], box, dt_dump_s: float, g: float = 9.81,

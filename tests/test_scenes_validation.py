@@ -278,6 +278,55 @@ def test_instrument_errors_name_the_value(sample, tmp_path, over, name):
     with pytest.raises(scenes.ParameterError, match=name.replace(".", r"\.")):
         scenes.render_cannon(_cannon(sample, instrument=over), tmp_path)
 
+def test_contacts_at_ledger_render(sample, tmp_path):
+    """instrument.contacts_at_ledger: the contacts at the ledger lines (pairs in
+    the scene's contact dump, written "%.0f" for the integer-valued columns,
+    not "%d"; the obstacle's mesh contacts; the plane walls' forces) and the
+    feed's power in the ledger; without it the deck is the ledger's alone."""
+    ins = {"energy_ledger_every": 20, "gravity_on_all": True}
+    led = scenes.render_cannon(_cannon(sample, instrument=ins), tmp_path / "l").read_text()
+    deck = scenes.render_cannon(_cannon(sample, instrument=dict(ins, contacts_at_ledger=True)),
+                                tmp_path / "c").read_text()
+    rec = yaml.safe_load((tmp_path / "c" / "params.yaml").read_text())
+    assert "store_force" not in led and "wall/gran/local" not in led and "p_feed_W" not in led
+    assert led == scenes.render_cannon(_cannon(sample, instrument=dict(ins, contacts_at_ledger=False)),
+                                       tmp_path / "l2").read_text()
+    assert deck.count("store_force yes") == 3
+    assert "dump contacts all local 20 dump/contacts.*.txt" in deck
+    assert "dump vl_obst all local 20 dump/obstacle_contacts.*.txt" in deck
+    assert "dump vl_planes all custom 20 dump/plane_forces.*.txt id radius y z f_force_w_base[1]" in deck
+    # one pair/gran/local compute (LIGGGHTS allows one): the ledger's overlap from the dump's
+    assert sum(l.startswith("compute") and "pair/gran/local" in l for l in deck.splitlines()) == 1
+    assert "reduce max c_pgl[12]" in deck
+    fmt = next(l for l in deck.splitlines() if l.startswith("dump_modify contacts format"))
+    assert fmt.split('"')[1].split() == ["%.0f"] * 3 + ["%.10g"] * 4 + ["%.0f"] + ["%.10g"] * 4
+    assert ',${vl_pc}" file ledger.csv' in deck and 'title "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m,p_feed_W"' in deck
+    lc = rec["derived"]["ledger_contacts"]
+    assert lc["every"] == 20 and rec["output"]["contacts_every_steps"] == 20
+    assert lc["obstacle_columns"][:8] == ["mesh_id", "tri_id", "id1", "fx", "fy", "fz", "delta_c", "state"]
+    assert len(lc["obstacle_columns"]) == 15 and [w["fix"] for w in lc["planes"]] == ["w_base", "w_zlo", "w_zhi"]
+    assert lc["planes"][2]["position_m"] == 0.10 and lc["planes"][2]["normal_sign"] == -1.0
+    # the overlap_rate reading's extra history value: in the pair and the mesh columns
+    deck2 = scenes.render_cannon(_cannon(sample, instrument=dict(ins, contacts_at_ledger=True),
+                                         materials={"choices": {"state_classification": "overlap_rate"}}),
+                                 tmp_path / "o").read_text()
+    rec2 = yaml.safe_load((tmp_path / "o" / "params.yaml").read_text())
+    assert "delta_prev" in rec2["derived"]["ledger_contacts"]["obstacle_columns"] and "c_pgl[13]" in deck2
+
+
+@pytest.mark.parametrize("over,match", [
+    ({"instrument": {"contacts_at_ledger": True}}, "needs instrument.energy_ledger_every"),
+    ({"instrument": {"energy_ledger_every": 5, "contacts_at_ledger": "yes"}}, "instrument.contacts_at_ledger"),
+    ({"instrument": {"energy_ledger_every": 5, "contacts_at_ledger": True}, "cannon": {"feed_adhesion": False}},
+     "needs cannon.feed_adhesion true"),
+    ({"instrument": {"energy_ledger_every": 5, "contacts_at_ledger": True}, "output": {"contacts_every_s": 0.01}},
+     "output.contacts_every_s"),
+])
+def test_contacts_at_ledger_errors(sample, tmp_path, over, match):
+    with pytest.raises(scenes.ParameterError, match=match):
+        scenes.render_cannon(_cannon(sample, **over), tmp_path)
+
+
 def test_full_flume_fill_gravity(tmp_path):
     """The fill settles under gravity normal to the base by default, and the
     flume's inclined gravity replaces it at the gate opening; "inclined" keeps

@@ -1,4 +1,5 @@
 """postproc.compare and postproc.validation (specs, tables): pure functions on small data."""
+import copy
 import math
 from pathlib import Path
 
@@ -8,7 +9,7 @@ import yaml
 
 from conftest import load_script
 from postproc import compare
-from postproc.validation import report, scatter, sensitivity, specs, table
+from postproc.validation import reductions, report, scatter, sensitivity, specs, table
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -78,6 +79,50 @@ def test_energy_ledger_free_fall_and_creation():
     assert e["input_J"] == pytest.approx(0.5) and e["dissipated_frac"] == pytest.approx(-1.0)
 
 
+def test_energy_ledger_with_stored_energy():
+    """Kinetic energy put into a contact and given back: without the stored
+    term a dissipation that rises and drops (energy created on the way back),
+    with it a constant one; an adhesive (negative) store counts the other way."""
+    t = np.linspace(0, 0.1, 11)
+    z, atoms = np.zeros_like(t), np.full_like(t, 10)
+    stored = np.array([0.0, 0.1, 0.3, 0.5, 0.3, 0.1, 0.0, 0.0, -0.2, -0.2, -0.2])
+    diss = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 0.1, 0.2, 0.2])     # the law's
+    ke = 1.0 - stored - diss
+    adhesive = np.minimum(stored, 0.0)
+    old = compare.energy_ledger(t, ke, z, z, z, atoms)
+    assert compare.energy_ledger(t, ke, z, z, z, atoms, stored_J=None) == old
+    e = compare.energy_ledger(t, ke, z, z, z, atoms, stored_J=stored, adhesive_J=adhesive)
+    assert e["dissipated_J"] == pytest.approx(0.2) and e["max_drop_frac"] == pytest.approx(0.0, abs=1e-12)
+    assert e["min_dissipated_frac"] == pytest.approx(0.0, abs=1e-12)
+    assert e["dissipated_without_stored_J"] == old["dissipated_J"] == pytest.approx(0.0)
+    assert e["max_drop_frac_without_stored"] == old["max_drop_frac"] == pytest.approx(0.2)   # 0.5 -> 0.3
+    assert e["min_dissipated_frac_without_stored"] == old["min_dissipated_frac"]
+    assert e["stored_J"] == -0.2 and e["stored_start_J"] == 0.0 and e["max_abs_stored_frac"] == pytest.approx(0.5)
+    assert e["adhesive_J"] == -0.2 and e["min_adhesive_J"] == -0.2
+    # energy stored at the first line counts as an input; a real drop is dated
+    e = compare.energy_ledger(t, ke - 0.5, z, z, z, atoms, stored_J=stored + 0.5)
+    assert e["input_J"] == pytest.approx(1.0) and e["stored_start_J"] == 0.5
+    ke2 = ke.copy()
+    ke2[5:] += 0.05
+    e = compare.energy_ledger(t, ke2, z, z, z, atoms, stored_J=stored)
+    assert e["max_drop_frac"] == pytest.approx(0.05) and e["t_max_drop_s"] == pytest.approx(0.05)
+    assert compare.energy_ledger(t, 1.0 - t, z, z, z, atoms, stored_J=t / 2)["t_max_drop_s"] is None   # no drop
+    with pytest.raises(ValueError, match="stored_J has 3 values for 11 lines"):
+        compare.energy_ledger(t, ke, z, z, z, atoms, stored_J=stored[:3])
+
+
+def test_feed_work_by_the_trapezoid_rule():
+    """The deck integrates the feed constraint's power by the rectangle rule
+    (running average x n dt = sum P_k dt); the trapezoid rule follows from the
+    power at the line alone (the sum telescopes)."""
+    rng = np.random.default_rng(1)
+    P = np.concatenate([[0.0], np.cumsum(rng.normal(size=200))])       # P_0 = 0: no feed force at step 0
+    dt = 3e-5
+    rect = np.cumsum(P[1:]) * dt
+    trap = np.cumsum(0.5 * (P[1:] + P[:-1])) * dt
+    assert np.allclose(reductions.trapezoid_feed_work_J(rect, P[1:], dt), trap, rtol=0, atol=1e-15)
+
+
 def _snap(ids, x, v=0.0):
     n = len(ids)
     return {"id": np.array(ids), "x": np.array(x, float), "y": np.full(n, 0.01), "z": np.full(n, 0.05),
@@ -127,6 +172,13 @@ def test_validation_config_expands():
     assert st["dt_1p05_python"]["expect"] == "python_guard"
     assert st["dt_1p05_liggghts"]["timestep_factor"] == pytest.approx(1.05)
     assert st["impact_7ms"]["overrides"]["cannon"]["V_i"] == 7.0
+    # the contact dumps of the stored-energy ledger: off unless a case asks
+    assert not any("dump_contacts" in v for v in st.values())
+    vc2 = copy.deepcopy(vc)
+    vc2["stability"]["cases"]["alpha1"]["dump_contacts"] = True
+    vc2["stability"]["cases"]["reference"]["dump_contacts"] = False
+    st2 = {v["case"]: v for v in specs.expand(vc2)[1].values() if v["group"] == "stability"}
+    assert st2["alpha1"]["dump_contacts"] is True and "dump_contacts" not in st2["reference"]
     # every stability case keeps the base's channel
     assert all(v["overrides"]["flume"]["width"] == 0.10 for v in st.values())
     # the stiff case is k_n = 2.5e6 N/m at R_m

@@ -6,11 +6,12 @@ import json
 import time
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from conftest import load_script
 from decks import scenes
-from postproc.validation import instrument, segments, table
+from postproc.validation import instrument, segments, stability, table
 
 validate_run = load_script("validate_run")
 
@@ -63,6 +64,42 @@ def test_instrumented_run_energy_overlap_losses(lattice_sample, tmp_path):
     assert res["wall_time_s"] > 0 and res["steps"] > 1000
 
 
+COHESIVE = {"materials": {"E_n_divided_by": 10.0, "pairs": {"grain-grain": {"alpha_c": 1.0}}}}
+
+
+def test_instrumented_run_with_contact_dumps_closes_the_stored_ledger(lattice_sample, tmp_path):
+    """A cohesive case with ``dump_contacts`` (alpha_c 1, E_n/10): the run
+    itself is the one without the dumps (ledger and forces bit for bit), the
+    ledger with the stored energy has no drop (energy created) beyond the
+    feeding zone's half-step effects (1e-5 of the input), the contacts end
+    bound (stored < 0, mostly adhesive), and the deck's own ledger is kept."""
+    over = scenes.merge(BASE, COHESIVE)
+    spec = {"group": "stability", "scene": "cannon", "case": "c", "overrides": over, "expect": "ok"}
+    code, plain = _run(spec, tmp_path / "plain", lattice_sample, "--instrument")
+    assert code == 0 and "energy_stored" not in plain["stability"]
+    code, res = _run(dict(spec, dump_contacts=True), tmp_path / "dumps", lattice_sample, "--instrument")
+    assert code == 0 and res["status"] == "ok", res["message"]
+    led = (tmp_path / "dumps" / "ledger.csv").read_text().splitlines()
+    assert led[0].endswith(",p_feed_W")
+    assert [l.rsplit(",", 1)[0] for l in led[1:]] == (tmp_path / "plain" / "ledger.csv").read_text().splitlines()[1:]
+    assert (tmp_path / "dumps" / "force.csv").read_text() == (tmp_path / "plain" / "force.csv").read_text()
+    s, e = res["stability"], res["stability"]["energy_stored"]
+    assert s["energy"] == plain["stability"]["energy"]
+    assert e["feed_work_rule"] == "trapezoid" and e["n_lines"] == s["energy"]["n_lines"]
+    assert e["max_drop_frac"] < 1e-5 and e["min_dissipated_frac"] > -1e-5
+    assert e["stored_J"] < 0 and e["adhesive_J"] <= e["stored_J"] and e["min_adhesive_J"] <= e["adhesive_J"]
+    parts = e["stored_parts_end_J"]
+    assert parts["pairs_normal_J"] < 0 < parts["pairs_tangential_J"] and parts["planes_J"] > 0
+    assert e["stored_J"] == pytest.approx(sum(v for k, v in parts.items() if k != "adhesive_J"))
+    # the bound contacts' energy: dissipated (with it) above the input, KE + stored < 0
+    assert e["dissipated_frac"] > 1.0 > e["dissipated_frac_without_stored"]
+    assert e["remaining_J"] + e["stored_J"] < 0 and e["n_adhesive_end"] > 100
+    row = stability.stability_row(res, {})
+    assert row["stored_end_J"] == e["stored_J"] and "stored_end_J" not in stability.stability_row(plain, {})
+    md = stability.stability_markdown(pd.DataFrame([stability.stability_row(plain, {}), row]))
+    assert "Ledger with the energy stored in the contacts" in md and "| c | -0." in md
+
+
 def test_guards_stop_the_unsafe_step(lattice_sample, tmp_path):
     spec = {"group": "stability", "scene": "cannon", "case": "p", "expect": "python_guard",
             "overrides": scenes.merge(BASE, {"time_step_fraction": 0.525})}
@@ -91,6 +128,9 @@ def test_instrumented_run_renders_the_scene_options(lattice_sample, tmp_path):
         "energy_ledger_every": 20, "gravity_on_all": True, "timestep_factor": 1.0}}
     assert instrument.instrument_options(None, 1.05)["instrument"] == {
         "energy_ledger_every": None, "gravity_on_all": False, "timestep_factor": 1.05}
+    # the contact dumps: only asked with a ledger, absent otherwise (the other decks unchanged)
+    assert instrument.instrument_options(20, contacts_at_ledger=True)["instrument"]["contacts_at_ledger"] is True
+    assert "contacts_at_ledger" not in instrument.instrument_options(None, contacts_at_ledger=True)["instrument"]
     params = scenes.merge(scenes.merge(scenes.default_params("cannon"), BASE), instrument.instrument_options(20))
     params["sample"] = str(lattice_sample)
     deck = scenes.render_scene("cannon", params, tmp_path).read_text()

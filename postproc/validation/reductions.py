@@ -5,7 +5,11 @@ flume's reservoir discharge, and the loop statistics of its LIGGGHTS log.
 The checks on small data are postproc.compare's; these walk the dumps, each
 in one pass of the shared snapshot loop (postproc.snapshots): the stability
 checks' overlaps, largest speed and kept columns (for the losses and leaks)
-ride the same pass."""
+ride the same pass.  A run with contact dumps at its ledger lines
+(``instrument.contacts_at_ledger``) also gets the ledger with the energy
+stored in its contacts (:func:`stored_energy_at_ledger`,
+postproc.contact_energy): grain pairs, the obstacle's mesh contacts and the
+plane walls."""
 from __future__ import annotations
 
 import math
@@ -14,11 +18,16 @@ from pathlib import Path
 
 import numpy as np
 
+from decks.datafile import read_sample
+from decks.materials import scene_materials
 from postproc import compare
+from postproc.contact_energy import contact_energy_J, pair_stiffnesses, plane_energy_J
+from postproc.dumpio import find_dump_files, iter_dump
 from postproc.snapshots import Analysis, FrameRows, SnapshotSeries, dump_series, run_analyses
 from postproc.forces import first_time_at_or_below
 
-__all__ = ["read_csv_columns", "leaks_from_dumps", "stability_checks", "physical_plateau",
+__all__ = ["read_csv_columns", "leaks_from_dumps", "stability_checks", "stored_energy_at_ledger",
+           "stored_energy_ledger", "trapezoid_feed_work_J", "plane_stored_J", "physical_plateau",
            "reservoir_discharge", "loop_stats", "kept_columns", "MaxWallOverlaps", "MaxSpeed"]
 
 def read_csv_columns(path: Path) -> dict:
@@ -116,7 +125,137 @@ def stability_checks(run_dir: Path, p: dict) -> dict:
     box = p["derived"]["box"]
     out["speed_bound_m_s"] = math.sqrt(float(p["cannon"]["V_i"]) ** 2
                                        + 2 * float(p["gravity"]) * (box[0][1] - box[0][0]))
+    if (p.get("derived") or {}).get("ledger_contacts"):
+        out["energy_stored"] = stored_energy_ledger(led, stored_energy_at_ledger(run_dir, p), p, n0)
     return out
+
+
+#: the parts of the stored energy (J) that stored_energy_at_ledger sums per dumped step
+STORED_PARTS = ("pairs_normal_J", "pairs_tangential_J", "adhesive_J", "obstacle_J", "planes_J")
+
+
+def _one_snapshot(path):
+    snaps = list(iter_dump(path))
+    if len(snaps) != 1:
+        raise ValueError(f"{path}: {len(snaps)} snapshots, expected one")
+    return snaps[0]
+
+
+def _named(snap, columns, prefix):
+    """{name: column} of a dump local snapshot whose columns are ``c_ID[k]``."""
+    return {name: snap[f"{prefix}[{k + 1}]"] for k, name in enumerate(columns)}
+
+
+def stored_energy_at_ledger(run_dir: Path, p: dict) -> dict:
+    """The energy (J) stored in the contacts at each step of the ledger's
+    contact dumps (params ``derived.ledger_contacts``): arrays ``step`` and
+    :data:`STORED_PARTS` (``adhesive_J``: the adhesive part of the pairs'
+    normal energy, included in ``pairs_normal_J``), ``stored_J`` their total
+    (adhesive counted once), ``n_pairs``, ``n_adhesive`` (pair contacts in
+    states 3, 4 with adhesion, or pulling).  Radii by grain id from the run's
+    sample_placed.data; the stiffnesses from the run's materials."""
+    run_dir = Path(run_dir)
+    lc = p["derived"]["ledger_contacts"]
+    m = scene_materials(p)
+    choice = m.choice("adhesive_tangential_stiffness")
+    smp = read_sample(run_dir / "sample_placed.data")
+    radius = np.zeros(int(smp["id"].max()) + 1)
+    radius[smp["id"].astype(int)] = smp["radius"]
+    dump = run_dir / "dump"
+    pairs = {int(f.split(".")[-2]): f for f in find_dump_files(dump, "contacts")}
+    obst = {int(f.split(".")[-2]): f for f in find_dump_files(dump, "obstacle_contacts")}
+    planes = {int(f.split(".")[-2]): f for f in find_dump_files(dump, "plane_forces")}
+    steps = sorted(set(pairs) & set(obst) & set(planes))
+    cols = p["output"]["contact_columns"]
+    rows = {k: [] for k in ("step", *STORED_PARTS, "n_pairs", "n_adhesive")}
+    for step in steps:
+        c = _named(_one_snapshot(pairs[step]), cols, "c_pgl")
+        r1, r2 = radius[c["id1"].astype(int)], radius[c["id2"].astype(int)]
+        k1, k2, k3, ks = pair_stiffnesses(m, "grain", "grain", r1, r2)
+        fs = np.column_stack([c["fsx"], c["fsy"], c["fsz"]])
+        e = contact_energy_J(c["delta"], c["delta_c"], c["state"], fs, k1, k2, k3, ks, choice)
+        o = _named(_one_snapshot(obst[step]), lc["obstacle_columns"], "c_vl_owl")
+        ro = radius[o["id1"].astype(int)]
+        k1o, k2o, k3o, kso = pair_stiffnesses(m, "grain", "obstacle", ro, ro)
+        eo = contact_energy_J(o["delta"], o["delta_c"], o["state"], np.column_stack([o["fsx"], o["fsy"], o["fsz"]]),
+                              k1o, k2o, k3o, kso, choice)
+        rows["step"].append(step)
+        rows["pairs_normal_J"].append(float(e["normal_J"].sum()))
+        rows["pairs_tangential_J"].append(float(e["tangential_J"].sum()))
+        rows["adhesive_J"].append(float(e["adhesive_J"].sum()))
+        rows["obstacle_J"].append(float(eo["stored_J"].sum()))
+        rows["planes_J"].append(plane_stored_J(_one_snapshot(planes[step]), lc["planes"], m))
+        rows["n_pairs"].append(int(len(r1)))
+        rows["n_adhesive"].append(int(((c["state"] >= 3) & (k3 > 0)).sum()))
+    out = {k: np.asarray(v) for k, v in rows.items()}
+    out["stored_J"] = sum(out[k] for k in ("pairs_normal_J", "pairs_tangential_J", "obstacle_J", "planes_J")) \
+        if steps else np.zeros(0)
+    return out
+
+
+def plane_stored_J(snap, planes, m) -> float:
+    """Energy (J) stored in the plane walls' contacts of one plane_forces
+    snapshot (the walls' forces on the grains touching them, store_force)."""
+    total = 0.0
+    axis = {"x": 0, "y": 1, "z": 2}
+    for w in planes:
+        f = np.column_stack([snap[f"f_force_{w['fix']}[{k}]"] for k in (1, 2, 3)])
+        on = (f ** 2).sum(axis=1) > 0
+        if not on.any():
+            continue
+        ax, sg = axis[w["axis"]], float(w["normal_sign"])
+        r = snap["radius"][on]
+        coord = snap[w["axis"]][on]
+        delta = r - sg * (coord - float(w["position_m"]))
+        fn = sg * f[on, ax]
+        ft = np.delete(f[on], ax, axis=1)
+        k1, k2, _, ks = pair_stiffnesses(m, "grain", "wall", r, r)
+        en, et = plane_energy_J(fn, ft, delta, k1, k2, ks)
+        total += float(en.sum() + et.sum())
+    return total
+
+
+def trapezoid_feed_work_J(w_feed_J, p_feed_W, dt_s: float):
+    """The feed constraint's work by the trapezoid rule (velocity Verlet's
+    work, sum of (P_k-1 + P_k) dt / 2) from the deck's rectangle rule
+    ``w_feed_J`` (sum of P_k dt) and the power ``p_feed_W`` at the same lines:
+    the two differ by P_n dt / 2 at line n (the sum telescopes), so the
+    rectangle rule shows half a step of the constraint's power as energy
+    created or lost where that power jumps."""
+    return np.asarray(w_feed_J, float) - 0.5 * float(dt_s) * np.asarray(p_feed_W, float)
+
+
+def stored_energy_ledger(led: dict, se: dict, p: dict, n0: int) -> dict:
+    """compare.energy_ledger with the stored energy ``se``
+    (:func:`stored_energy_at_ledger`), on the ledger lines that have a
+    contact dump, and the stored energy's parts at the window's end.  With
+    the feed's power in the ledger (``p_feed_W``) its work is taken by the
+    trapezoid rule (:func:`trapezoid_feed_work_J`; ``feed_work_rule``), and
+    ``max_drop_frac_rectangle_feed`` is the largest drop with the deck's
+    rectangle rule."""
+    dt = float(p["time_step"])
+    step = np.rint(np.asarray(led["time_s"]) / dt).astype(int)
+    keep = np.isin(step, se["step"])
+    if keep.sum() < 2:
+        return {"error": f"{int(keep.sum())} ledger lines with a contact dump"}
+    idx = np.searchsorted(se["step"], step[keep])
+    sub = {k: np.asarray(v)[keep] for k, v in led.items()}
+    stored = {"stored_J": se["stored_J"][idx], "adhesive_J": se["adhesive_J"][idx]}
+    args = (sub["time_s"], sub["ke_J"], sub["erot_J"], sub["pe_J"])
+    w = sub["w_feed_J"]
+    rect = None
+    if "p_feed_W" in sub:
+        rect = compare.energy_ledger(*args, w, sub["atoms"], n0=n0, **stored)["max_drop_frac"]
+        w = trapezoid_feed_work_J(w, sub["p_feed_W"], dt)
+    e = compare.energy_ledger(*args, w, sub["atoms"], n0=n0, **stored)
+    e["feed_work_rule"] = "rectangle (deck)" if rect is None else "trapezoid"
+    e["max_drop_frac_rectangle_feed"] = rect
+    last = idx[e["n_lines"] - 1]
+    e["stored_parts_end_J"] = {k: float(se[k][last]) for k in STORED_PARTS}
+    e["n_pairs_end"] = int(se["n_pairs"][last])
+    e["n_adhesive_end"] = int(se["n_adhesive"][last])
+    e["ledger_lines_with_contacts"] = int(keep.sum())
+    return e
 
 
 def physical_plateau(p: dict, formation_s: float = 0.04, end_margin_s: float = 0.01) -> list[float]:

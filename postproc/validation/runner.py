@@ -3,8 +3,9 @@ folder, and its result (``result.json``: workflow/scripts/validate_run.py).
 
 - ``expect: ok``: render the scene (decks.scenes), optionally instrumented
   (cannon only: the energy ledger and the largest grain-grain overlap every
-  ``ledger_every`` steps, ledger.csv; the scene's ``instrument`` options,
-  :mod:`.instrument`), run LIGGGHTS
+  ``ledger_every`` steps, ledger.csv; with the spec's ``dump_contacts`` the
+  contacts dumped at the ledger lines too, for the ledger with their stored
+  energy; the scene's ``instrument`` options, :mod:`.instrument`), run LIGGGHTS
   holding the CPU lock (the wall time counts from when it is held), reduce
   with postproc.reduce_run (+ the imposed Fr, Cd of the cannon) and, when
   instrumented, the stability checks (:mod:`.reductions`).
@@ -91,7 +92,8 @@ def run_validation(spec: dict, outdir: Path, sample: Path | None = None, np: int
             res["message"] = f"instrumented or liggghts_guard run of a {scene}: cannon only"
             return 1, res
         params = scenes.merge(params, instrument_options(ledger_every if instrument else None,
-                                                         factor if expect == "liggghts_guard" else 1.0))
+                                                         factor if expect == "liggghts_guard" else 1.0,
+                                                         contacts_at_ledger=bool(spec.get("dump_contacts"))))
     resumable = not instrument and expect == "ok" and scene in scenes.RESTARTABLE
     # a killed run's segment ends at its last write: close it before the deck is rendered again
     was_cut = resumable and close_killed_segment(outdir)

@@ -15,7 +15,9 @@ Every run is ``{"group", "scene", "sample", "overrides", ...}``:
 - group ``stability``: the hard cases, ``expect`` one of ``ok``,
   ``python_guard`` (the Python check must refuse the step), ``liggghts_guard``
   (the deck's step is multiplied by ``timestep_factor`` after the Python
-  check: the plugin must stop LIGGGHTS).
+  check: the plugin must stop LIGGGHTS); ``dump_contacts`` (only when the
+  case asks): the contacts dumped at the ledger lines, for the ledger with
+  the energy stored in them.
 """
 from __future__ import annotations
 
@@ -153,6 +155,9 @@ def expand(vc: dict) -> tuple[dict, dict]:
                                      "case": cname, "overrides": ov,
                                      "expect": case.get("expect", "ok"),
                                      "timestep_factor": float(case.get("timestep_factor", 1.0))}
+            if case.get("dump_contacts"):
+                # the contacts at the ledger lines: the ledger with their stored energy
+                runs[f"stab_{cname}"]["dump_contacts"] = True
     for r in runs.values():
         if r.get("sample") and r["sample"] not in samples:
             raise KeyError(f"run uses sample {r['sample']!r}, not in samples: {sorted(samples)}")

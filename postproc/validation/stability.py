@@ -6,7 +6,9 @@ outcome, the energy balance (input, dissipated fraction, most negative
 dissipation: energy created), the largest overlap / R (grain-grain every
 ledger line; walls and obstacle from the dumps), grains deleted and grains
 lost away from the exits, the largest speed against the free-fall bound,
-F_palier, wall time, and the guard's message.
+F_palier, wall time, and the guard's message.  A case with ``dump_contacts``
+also gets the ledger with the energy stored in its contacts (its own columns
+and table; the verdict stays the deck's ledger's).
 """
 from __future__ import annotations
 
@@ -78,7 +80,21 @@ def stability_row(res: dict, limits: dict) -> dict:
         "max_speed_m_s": s.get("max_speed_m_s"), "speed_bound_m_s": s.get("speed_bound_m_s"),
         "F_palier_N": summ.get("F_palier_N"), "wall_time_s": res.get("wall_time_s"),
         "message": res.get("message", "") if res.get("status") != "ok" else "",
+        **stored_energy_columns(s.get("energy_stored")),
     }
+
+
+def stored_energy_columns(es: dict | None) -> dict:
+    """The row's columns of the ledger with the stored energy (a case with
+    ``dump_contacts``; none otherwise, so other tables keep their columns)."""
+    if not es or "error" in es:
+        return {} if not es else {"stored_ledger_error": es["error"]}
+    return {"stored_end_J": es["stored_J"], "adhesive_end_J": es.get("adhesive_J"),
+            "dissipated_frac_with_stored": es["dissipated_frac"],
+            "dissipated_frac_without_stored": es["dissipated_frac_without_stored"],
+            "max_drop_frac_with_stored": es["max_drop_frac"],
+            "max_drop_frac_without_stored": es["max_drop_frac_without_stored"],
+            "max_abs_stored_frac": es["max_abs_stored_frac"], "feed_work_rule": es.get("feed_work_rule")}
 
 
 def stability_markdown(df: pd.DataFrame) -> str:
@@ -102,6 +118,19 @@ def stability_markdown(df: pd.DataFrame) -> str:
           f"{fmt(r.deleted, '.0f')} / {fmt(r.lost_unexplained, '.0f')} / {fmt(r.leaked_through_walls, '.0f')}",
           f"{fmt(r.max_speed_m_s, '.2f')} / {fmt(r.speed_bound_m_s, '.2f')}", fmt(r.F_palier_N, ".3f"),
           fmt(r.wall_time_s, ".0f"), r.verdict] for _, r in df.iterrows()])
+    if "stored_end_J" in df.columns:
+        L += ["", "Ledger with the energy stored in the contacts (cases with `dump_contacts`; "
+              "postproc.contact_energy): stored = the work the contacts give back if unloaded to separation "
+              "along the law's own path (negative: adhesive bonds, opening them takes work); dissipated = "
+              "input - kinetic - stored, the feed's work by the trapezoid rule; drop = the largest decrease of "
+              "the dissipated energy between two ledger lines (energy created), relative to the input.", ""]
+        L += markdown_rows(
+            ["case", "stored end (J)", "adhesive end (J)", "max abs stored / input",
+             "dissipated / input with stored", "without", "max drop / input with stored", "without"],
+            [[r.case, fmt(r.stored_end_J, "+.4g"), fmt(r.adhesive_end_J, "+.4g"), fmt(r.max_abs_stored_frac, ".3f"),
+              fmt(r.dissipated_frac_with_stored, ".3f"), fmt(r.dissipated_frac_without_stored, ".3f"),
+              fmt(r.max_drop_frac_with_stored, ".1e"), fmt(r.max_drop_frac_without_stored, ".1e")]
+             for _, r in df.iterrows() if isinstance(r.stored_end_J, float) and math.isfinite(r.stored_end_J)])
     msgs = [(r.case, r.message) for _, r in df.iterrows() if r.message]
     if msgs:
         L += ["", "Messages:", ""] + [f"- `{c}`: `{m}`" for c, m in msgs]

@@ -161,6 +161,9 @@ properties:
               exclusiveMinimum: 0
               default: 1.0
               description: "the deck's step multiplied by this after the Python check (liggghts_guard)"
+            dump_contacts:
+              type: boolean
+              description: "true: the contacts dumped at the ledger lines (pairs, obstacle, plane walls), for the ledger with the energy stored in them (stability.md); absent or false: none"
       limits:
         type: object
         additionalProperties: false
