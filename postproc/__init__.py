@@ -18,6 +18,7 @@ dimensionless Fr, reference area S_o (choice recorded), Cd
 fits          power-law fits Cd = a Fr^-b by Fr range (R^2, t-based CIs)
 atlas         the Cd(Fr, alpha_c) atlas: seed means, fits, predictions (a package)
 contacts      contact persistence, contacts per normal state
+contact_energy the energy stored in a walton contact (normal, its adhesive part, tangential)
 run           reduce_run(run_dir, params) -> dict (its per-snapshot analyses: run_frames)
 history       the flow at fixed stations through a whole run (flow_history)
 views         side views and VTK of the snapshot nearest a time (snapshot_near)

@@ -13,6 +13,12 @@
   the atlas' Cd times its measured shape ratio (:func:`postproc.atlas.predict_obstacle`).
   Fr = U / sqrt(9.81 h) when ``--Fr`` is not given. Exit status 2 out of the
   atlas' domain, for a missing atlas file or bad arguments.
+  ``--model-band [--choices data/cohesive_choices.csv]`` includes the
+  model-choice band (:mod:`postproc.atlas.model_band`): a bound, not a standard
+  deviation, so it is added linearly in ln Cd to the interval's half-width,
+  ln half-width = ln half-width (seeds and fit) + ln(1 + band_rel). Without
+  it, at alpha_c > 0 and with the choices table there, the text says how large
+  the band left out is.
 """
 
 from __future__ import annotations
@@ -27,6 +33,8 @@ from pathlib import Path
 DEFAULT_ATLAS = "data/cd_atlas_fits.csv"
 #: The parametric studies' table (other obstacles than the atlas' own).
 DEFAULT_OBSTACLES = "data/cd_obstacles.csv"
+#: The cohesive choices table (the model-choice band), looked up as DEFAULT_ATLAS is.
+DEFAULT_CHOICES = "data/cohesive_choices.csv"
 
 
 def _ranges(text: str):
@@ -105,6 +113,14 @@ def main(argv=None) -> int:
     cd.add_argument("--extra-rel-sd", dest="extra_rel_sd", default=0.0,
                     type=_number("extra-rel-sd", 0, lo_open=False),
                     help="extra model-choice band, relative sd added in quadrature")
+    cd.add_argument("--model-band", dest="model_band", action="store_true",
+                    help="include the model-choice band of the cohesive choices table (--choices): "
+                         "a bound, not an sd, added linearly in ln Cd to the interval's "
+                         "half-width: ln half-width = ln half-width (seeds and fit) + "
+                         "ln(1 + band_rel); the force's interval follows")
+    cd.add_argument("--choices", default=DEFAULT_CHOICES,
+                    help=f"the cohesive choices table (default {DEFAULT_CHOICES}, here or in "
+                         "the repository; made by snakemake cohesive_choices)")
     cd.add_argument("--h", type=_number("h", 0, unit=" m"), help="flow thickness (m)")
     cd.add_argument("--U", type=_number("U", 0, unit=" m/s"), help="mean velocity (m/s)")
     cd.add_argument("--phi", type=_number("Phi", 0, 0.74, hi_open=False),
@@ -200,6 +216,12 @@ def _cmd_cd(args, parser) -> int:
               "directory and in the repository root); build it with the atlas step",
               file=sys.stderr)
         return 2
+    choices_path = find_atlas(args.choices)
+    if args.model_band and choices_path is None:
+        print(f"error: cohesive choices table {args.choices} not found (looked in the current "
+              "directory and in the repository root): --model-band needs it; make it with "
+              "`snakemake cohesive_choices` (`make cohesive-choices`)", file=sys.stderr)
+        return 2
     import pandas as pd
     from .atlas import OutOfDomain, force, predict, predict_obstacle
     fits = pd.read_csv(path)
@@ -224,6 +246,15 @@ def _cmd_cd(args, parser) -> int:
         print(f"error: atlas fits file {args.atlas}: {e}", file=sys.stderr)
         return 2
     p["Fr_source"] = fr_source
+    band_note = None
+    if args.model_band:
+        try:
+            p = _with_model_band(p, pd.read_csv(choices_path))
+        except ValueError as e:
+            print(f"error: cohesive choices table {args.choices}: {e}", file=sys.stderr)
+            return 2
+    elif args.alpha_c > 0 and choices_path is not None:
+        band_note = _band_left_out(p, pd.read_csv(choices_path))
     f = None
     if want_force:
         rows = fits[fits["obstacle"].astype(str) == args.obstacle]
@@ -261,6 +292,16 @@ def _cmd_cd(args, parser) -> int:
     pct = f"{100 * args.level:g} %"
     print(f"Cd = {p['Cd']:.4g}   ({pct} prediction interval {p['lo']:.4g} .. {p['hi']:.4g})")
     print(f"  at {p['obstacle']}, alpha_c = {p['alpha_c']:g}, Fr = {p['Fr']:.4g} ({fr_source})")
+    if args.model_band:
+        where = ("" if p["model_band_Fr_measured_at"] is None else
+                 f", {p['model_band_choice']} measured at Fr {p['model_band_Fr_measured_at']:g}, "
+                 f"alpha_c {p['model_band_alpha_c_measured_at']:g}")
+        print(f"  model-choice band included: ±{100 * p['model_band_rel']:.3g} %{where}; added "
+              f"linearly in ln Cd to the half-width (seeds and fit alone: "
+              f"{p['lo_seed_fit']:.4g} .. {p['hi_seed_fit']:.4g})")
+        print(f"  band rule: {p['model_band_rule']}")
+    elif band_note:
+        print(f"  {band_note}")
     for u in p["fits_used"]:
         print(f"  fit: range {u['range']} ({u['method']}, {u['Fr_lo']:g} <= Fr <= "
               f"{u['Fr_hi']:g}) at alpha_c {u['alpha_c']:g}: Cd = {u['a']:.4g} Fr^-{u['b']:.4g}"
@@ -276,6 +317,23 @@ def _cmd_cd(args, parser) -> int:
               f"{f['S_o_m2']:.4g} m^2 ({f['area_formula']}, l_o = {f['width_m']:g} m, "
               f"h_o = {f['height_m']:g} m)")
     return 0
+
+
+def _with_model_band(p: dict, choices) -> dict:
+    """The prediction with its interval widened by the model-choice band
+    (:func:`postproc.atlas.widen_interval`); ValueError from the table."""
+    from .atlas import band_for_prediction, band_table, widen_interval
+    return widen_interval(p, band_for_prediction(band_table(choices), p))
+
+
+def _band_left_out(p: dict, choices) -> str:
+    """The one line saying the model-choice band is not included, and its size."""
+    from .atlas import band_for_prediction, band_table
+    try:
+        band = band_for_prediction(band_table(choices), p)
+    except ValueError as e:
+        return f"model-choice band not included (--model-band): none here ({e})"
+    return f"model-choice band not included (--model-band): ±{100 * band['band_rel']:.3g} %"
 
 
 if __name__ == "__main__":

@@ -213,7 +213,9 @@ def _committed():
 
 def test_committed_atlas_has_its_columns_and_no_nan():
     atlas, fits = _committed()
-    assert list(atlas.columns) == list(A.ATLAS_COLUMNS)
+    # the model-choice band's columns when built with the cohesive choices table
+    assert list(atlas.columns) in (list(A.ATLAS_COLUMNS),
+                                   list(A.ATLAS_COLUMNS) + list(A.ATLAS_BAND_COLUMNS))
     assert list(fits.columns) == list(A.FIT_COLUMNS)
     for c in ("Cd", "Cd_sd", "Cd_sem", "Fr", "alpha_c", "n_seeds", "F_palier_N", "S_o_m2", "h_m", "U_m_s", "Phi"):
         assert atlas[c].notna().all(), c
@@ -239,7 +241,7 @@ def test_committed_records_rebuild_the_committed_atlas():
     cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
     kept, _ = R.withhold(R.atlas_frame(recs), cfg["atlas"].get("withhold", []))
     again = A.aggregate(kept)
-    pd.testing.assert_frame_equal(again.reset_index(drop=True), atlas, check_dtype=False, rtol=1e-9)
+    pd.testing.assert_frame_equal(again.reset_index(drop=True), atlas[list(A.ATLAS_COLUMNS)], check_dtype=False, rtol=1e-9)
 
 
 def test_committed_atlas_dry_cannon_near_the_validation_fr():

@@ -537,6 +537,98 @@ def test_cli_atlas_file_lookup(capsys, tmp_path, monkeypatch, noisy_fits):
     assert find_atlas("data/cd_atlas_fits.csv", root=elsewhere) is None
 
 
+@pytest.fixture
+def choices_csv(tmp_path):
+    """A cohesive choices table at the synthetic atlas' Fr: cannon 2.5 and 4.8 at
+    alpha_c 0.2 and 0.4 (band 0.1 at Fr 2.5, alpha 0.2 and 0.4), slow drag 1.0."""
+    rows = []
+    for method, fr, alpha, rel in (("cannon", 2.5, 0.2, -0.10), ("cannon", 2.5, 0.4, 0.07),
+                                   ("cannon", 4.8, 0.2, 0.03), ("cannon", 4.8, 0.4, 0.05),
+                                   ("slow_drag", 1.0, 0.2, 0.04), ("slow_drag", 1.0, 0.4, 0.06)):
+        for choice, is_open, r in (("tangential_k1", True, rel), ("rolling", True, rel / 2),
+                                   ("timestep", False, 0.5)):
+            rows.append({"choice": choice, "open": is_open, "method": method, "Fr": fr,
+                         "alpha_c": alpha, "n_seeds": 3, "Cd_default": 2.0, "Cd_default_sd": 0.1,
+                         "Cd_choice": 2.0 * (1 + r), "Cd_choice_sd": 0.1, "rel_change": r,
+                         "rel_change_sem": 0.01, "wall_time_default_s": 10.0,
+                         "wall_time_choice_s": 11.0, "cost_ratio": 1.1})
+    p = tmp_path / "cohesive_choices.csv"
+    pd.DataFrame(rows).to_csv(p, index=False)
+    return p
+
+
+def test_cli_model_band_widens_by_the_formula(capsys, fits_csv, choices_csv, noisy_fits):
+    p = predict(noisy_fits, 3.2, 0.3)
+    base = ["--Fr", 3.2, "--alpha-c", 0.3, "--atlas", fits_csv, "--choices", choices_csv]
+    rc, out, _ = _run(capsys, *base, "--model-band", "--json")
+    d = json.loads(out)
+    # Fr 3.2 nearest 2.5 in ln Fr; alpha 0.3 between 0.2 and 0.4: the larger band, 0.10
+    assert rc == 0 and d["model_band_rel"] == pytest.approx(0.10)
+    assert d["model_band_choice"] == "tangential_k1"
+    assert d["model_band_Fr_measured_at"] == 2.5 and d["model_band_alpha_c_measured_at"] == 0.2
+    assert d["Cd"] == pytest.approx(p["Cd"], rel=1e-12)
+    assert math.log(d["hi"] / d["Cd"]) == pytest.approx(math.log(p["hi"] / p["Cd"]) + math.log(1.1),
+                                                        rel=1e-12)
+    assert math.log(d["Cd"] / d["lo"]) == pytest.approx(math.log(p["Cd"] / p["lo"]) + math.log(1.1),
+                                                        rel=1e-12)
+    assert (d["lo_seed_fit"], d["hi_seed_fit"]) == pytest.approx((p["lo"], p["hi"]), rel=1e-12)
+    # the text
+    rc, out, _ = _run(capsys, *base, "--model-band")
+    assert rc == 0 and f"{d['lo']:.4g} .. {d['hi']:.4g}" in out
+    assert "model-choice band included: ±10 %" in out and "tangential_k1" in out
+    # the force's interval follows
+    rc, out, _ = _run(capsys, *base, "--model-band", "--json", "--h", 0.03, "--U", 1.7,
+                      "--phi", 0.55, "--Fr", 1.7 / math.sqrt(9.81 * 0.03))
+    d = json.loads(out)
+    assert d["F_hi_N"] / d["F_N"] == pytest.approx(d["hi"] / d["Cd"], rel=1e-12)
+
+
+def test_cli_model_band_left_out_says_so(capsys, fits_csv, choices_csv, noisy_fits):
+    p = predict(noisy_fits, 3.2, 0.3)
+    base = ["--Fr", 3.2, "--alpha-c", 0.3, "--atlas", fits_csv, "--choices", choices_csv]
+    rc, out, _ = _run(capsys, *base)
+    assert rc == 0 and f"{p['lo']:.4g} .. {p['hi']:.4g}" in out
+    assert "model-choice band not included (--model-band): ±10 %" in out
+    rc, out, _ = _run(capsys, *base, "--json")
+    d = json.loads(out)
+    assert not any(k.startswith("model_band") for k in d) and d["hi"] == pytest.approx(p["hi"])
+    # dry: no line
+    rc, out, _ = _run(capsys, "--Fr", 3.2, "--alpha-c", 0, "--atlas", fits_csv,
+                      "--choices", choices_csv)
+    assert rc == 0 and "model-choice band" not in out
+
+
+def test_cli_model_band_dry_unchanged(capsys, fits_csv, choices_csv, noisy_fits):
+    p = predict(noisy_fits, 3.2, 0.0)
+    rc, out, _ = _run(capsys, "--Fr", 3.2, "--alpha-c", 0, "--atlas", fits_csv,
+                      "--choices", choices_csv, "--model-band", "--json")
+    d = json.loads(out)
+    assert rc == 0 and d["model_band_rel"] == 0.0 and d["model_band_choice"] == ""
+    assert (d["lo"], d["hi"]) == pytest.approx((p["lo"], p["hi"]), rel=1e-12)
+    assert "cohesive runs only" in d["model_band_rule"]
+
+
+def test_cli_model_band_missing_table(capsys, fits_csv, tmp_path):
+    missing = tmp_path / "no_choices.csv"
+    rc, out, err = _run(capsys, "--Fr", 3.2, "--alpha-c", 0.3, "--atlas", fits_csv,
+                        "--choices", missing, "--model-band")
+    assert rc == 2 and out == ""
+    assert str(missing) in err and "snakemake cohesive_choices" in err
+    assert "make cohesive-choices" in err
+    # without the flag a missing table is no error, and no line
+    rc, out, _ = _run(capsys, "--Fr", 3.2, "--alpha-c", 0.3, "--atlas", fits_csv,
+                      "--choices", missing)
+    assert rc == 0 and "model-choice band" not in out
+
+
+def test_cli_model_band_method_not_in_table(capsys, fits_csv, choices_csv):
+    t = pd.read_csv(choices_csv)
+    t[t["method"] == "cannon"].to_csv(choices_csv, index=False)
+    rc, _, err = _run(capsys, "--Fr", 0.64, "--alpha-c", 0.2, "--atlas", fits_csv,
+                      "--choices", choices_csv, "--model-band")
+    assert rc == 2 and "'slow_drag'" in err and "no band rows" in err
+
+
 def test_fits_csv_round_trip(fits_csv, noisy_fits):
     back = pd.read_csv(fits_csv)
     for fr, alpha in ((0.5, 0.0), (1.6, 0.1), (4.6, 0.3), (10.0, 0.4)):

@@ -19,6 +19,9 @@ Modules
 ``plot``     the atlas figure
 ``obstacles`` another obstacle's Cd: the atlas' times its shape ratio from the
              parametric studies (data/cd_obstacles.csv)
+``model_band`` the model-choice band: Cd's change under the modelling choices the
+             reference leaves open (data/cohesive_choices.csv), its look-up
+             and the interval it widens
 
 Every name is importable from ``postproc.atlas`` itself.
 """
@@ -30,10 +33,14 @@ from .predict import force, lagrange_weights, parse_area_rule, predict
 from .check import interpolation_check, with_alpha_interpolation_error
 from .plot import plot_atlas
 from .obstacles import predict_obstacle, shape_ratio
+from .model_band import (ATLAS_BAND_COLUMNS, BAND_COLUMNS, CHOICES_COLUMNS, band_at,
+                         band_for_prediction, band_table, widen_interval, with_model_band)
 
 __all__ = [
     "OutOfDomain", "RUN_COLUMNS", "REQUIRED_RUN_COLUMNS", "ATLAS_COLUMNS", "FIT_COLUMNS",
     "STUDY_ATLAS_RANGES", "PUBLISHED_REFERENCES", "runs_frame", "aggregate", "fit_atlas",
     "predict", "lagrange_weights", "force", "parse_area_rule", "interpolation_check",
     "with_alpha_interpolation_error", "plot_atlas", "predict_obstacle", "shape_ratio",
+    "CHOICES_COLUMNS", "BAND_COLUMNS", "ATLAS_BAND_COLUMNS", "band_table", "band_at", "with_model_band",
+    "band_for_prediction", "widen_interval",
 ]

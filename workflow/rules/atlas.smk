@@ -8,7 +8,6 @@
 # A run whose committed record has the current key (postproc.atlas_runs.record_key:
 # scene, overrides, deposit, reduction) is not run again: no rule can make its
 # record (atlas_record's wildcard is limited to the runs still to do).
-import re as _are
 import yaml as _ayaml
 from snakemake.utils import validate as _avalidate
 from postproc import atlas_runs as _arec  # noqa: E402
@@ -61,14 +60,8 @@ ATRIM_PAIRS = [["atlas_" + rid, "atlasref_" + rid] for rid in sorted(_AREF_RUNS)
 AKEYS = {rid: _arec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"])
          for rid in ATLAS_IDS + AREF_IDS}
 _aforce = str(config.get("atlas_force", False)).lower() in ("1", "true", "yes")
-ATODO = sorted(r for r, k in AKEYS.items() if _aforce or _arec.committed_key(f"{AREC}/{r}.json") != k)
-ATODO_RE = "|".join(_are.escape(r) for r in ATODO) or "(?!)"
+ATODO, ATODO_RE = runs_to_record(AKEYS, AREC, _aforce)
 
-
-def _arecord_spec(w):
-    r = RUNS[w.run]
-    return as_json({"run": w.run, **{k: r[k] for k in ("scene", "obstacle", "alpha_c", "seed", "Fr", "sample",
-                                                       "overrides")}})
 
 
 # cheap bookkeeping: on a cluster (the SLURM profile) these run where Snakemake does
@@ -83,7 +76,7 @@ rule atlas_record:
     wildcard_constraints:
         run=ATODO_RE,
     params:
-        spec=_arecord_spec,
+        spec=record_spec,
         key=lambda w: AKEYS[w.run],
         sample_prov=lambda w: f"{RESULTS}/samples/{RUNS[w.run]['sample']}/provenance.json",
     # a finished run's reduction and record first: a session that stops loses no finished run
@@ -95,9 +88,17 @@ rule atlas_record:
         "--key {params.key} --sample-provenance {params.sample_prov} > {log} 2>&1"
 
 
+def _achoices(w=None):
+    """The cohesive choices' table (the model-choice band's source) when it has been built:
+    the atlas is complete without it (its band columns then absent)."""
+    path = f"{CCONF['publish']}/cohesive_choices.csv"
+    return [path] if os.path.isfile(path) else []
+
+
 rule atlas_build:
     input:
-        [f"{AREC}/{r}.json" for r in ATLAS_IDS],
+        records=[f"{AREC}/{r}.json" for r in ATLAS_IDS],
+        choices=_achoices,
     output:
         table=f"{APUB}/cd_atlas.csv",
         fits=f"{APUB}/cd_atlas_fits.csv",
@@ -108,11 +109,12 @@ rule atlas_build:
     params:
         ranges=as_json(ACONF["atlas"]["fit_ranges"]),
         withhold=as_json(ACONF["atlas"].get("withhold", [])),
+        choices=lambda w: " ".join(f"--choices {p}" for p in _achoices()),
     log:
         f"{RESULTS}/logs/atlas_build.log",
     shell:
-        "{PY} workflow/scripts/atlas.py build {APUB} {input} --ranges {params.ranges} "
-        "--withhold {params.withhold} > {log} 2>&1"
+        "{PY} workflow/scripts/atlas.py build {APUB} {input.records} --ranges {params.ranges} "
+        "--withhold {params.withhold} {params.choices} > {log} 2>&1"
 
 
 rule atlas_trims:

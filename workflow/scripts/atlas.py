@@ -3,7 +3,7 @@
 and postproc.atlas_runs.
 
     atlas.py record SUMMARY.json OUT.json --spec JSON --key KEY [--sample-provenance P]
-    atlas.py build OUT_DIR RECORD.json ... --ranges JSON
+    atlas.py build OUT_DIR RECORD.json ... --ranges JSON [--choices data/cohesive_choices.csv]
     atlas.py trims OUT.csv RECORD.json ... --pairs JSON --tolerance 0.05
     atlas.py summary OUT.md --atlas-dir DIR --records RECORD.json ... --trims CSV --config FILE
 """
@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import subprocess
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -47,6 +48,19 @@ def cmd_record(a) -> int:
     return 0
 
 
+def with_choices_band(atlas: pd.DataFrame, choices: Path | None) -> pd.DataFrame:
+    """The atlas with its model-choice band columns (model_band_rel,
+    model_band_choice, model_band_rule) from the cohesive choices table when it
+    exists; else the atlas as it is (a note on stderr when it was named)."""
+    if choices is None:
+        return atlas
+    if not choices.is_file():
+        print(f"note: {choices} not found: cd_atlas.csv has no model-choice band columns "
+              "(snakemake cohesive_choices makes it)", file=sys.stderr)
+        return atlas
+    return A.with_model_band(atlas, A.band_table(pd.read_csv(choices)))
+
+
 def cmd_build(a) -> int:
     runs = R.atlas_frame(R.load_records(a.records))
     ranges = json.loads(a.ranges)
@@ -57,7 +71,7 @@ def cmd_build(a) -> int:
     atlas = A.aggregate(runs)
     check = A.interpolation_check(runs, ranges)
     fits = A.with_alpha_interpolation_error(A.fit_atlas(runs, ranges), check)
-    atlas.to_csv(out / "cd_atlas.csv", index=False)
+    with_choices_band(atlas, a.choices).to_csv(out / "cd_atlas.csv", index=False)
     fits.to_csv(out / "cd_atlas_fits.csv", index=False)
     check.to_csv(out / "atlas" / "interpolation_check.csv", index=False)
     A.plot_atlas(atlas, fits, out / "cd_atlas.png", out / "cd_atlas.svg")
@@ -138,6 +152,9 @@ def main(argv=None) -> int:
     b.add_argument("records", nargs="+", type=Path)
     b.add_argument("--ranges", required=True)
     b.add_argument("--withhold", default="[]", help="JSON: atlas.withhold rules")
+    b.add_argument("--choices", type=Path, default=None,
+                   help="the cohesive choices table (data/cohesive_choices.csv): when it exists, "
+                        "cd_atlas.csv gets the model-choice band columns")
     t = sub.add_parser("trims")
     t.add_argument("out", type=Path)
     t.add_argument("records", nargs="+", type=Path)
