@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run report test verify bench atlas parametric progress clean
+.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices progress clean
 
 setup: apt venv plugin
 
@@ -58,6 +58,15 @@ atlas: setup
 	$(PY) -m snakemake atlas --cores $(NP) --rerun-incomplete --keep-going \
 	  --config ranks=$(NP) $(if $(FORCE),atlas_force=true --forcerun sample scene_run)
 	@echo; echo "atlas: $$(pwd)/data/cd_atlas.csv (fits, plots: data/; records: data/atlas/runs/)"
+
+# the cohesive runs' open choices against the atlas' runs (config/cohesive_choices.yaml ->
+# data/cohesive_choices.csv; records: data/cohesive_choices/runs/, commit them);
+# a batch: make cohesive-choices SELECT='{"choices": ["tangential_k1"], "methods": ["cannon"]}'
+cohesive-choices: setup
+	$(PY) -m snakemake $(if $(SELECT),cohesive_choices_batch,cohesive_choices) --cores $(NP) --rerun-incomplete --keep-going \
+	  $(if $(SELECT)$(FORCE),--config $(if $(SELECT),'cohesive_choices_select=$(SELECT)') $(if $(FORCE),cohesive_choices_force=true)) \
+	  $(if $(FORCE),--forcerun sample scene_run)
+	@echo; echo "cohesive-choices: $$(pwd)/data/cohesive_choices.csv (summary: data/cohesive_choices/summary.md; records: data/cohesive_choices/runs/)"
 
 # each run's state, and for a running one its simulated time against its end
 # and the wall time left (a running sweep's results folder: RESULTS=...; the

@@ -7,6 +7,7 @@
 # snakemake --cores 2 validation | speed_vs_error | stability | bench  (config/validation.yaml)
 # snakemake --cores 2 atlas                 (config/atlas.yaml: the Cd(Fr, alpha_c) atlas, data/)
 # snakemake --cores 2 parametric            (config/parametric.yaml: the obstacle studies, data/cd_obstacles.csv)
+# snakemake --cores 2 cohesive_choices      (config/cohesive_choices.yaml: the cohesive runs' open choices, data/cohesive_choices.csv)
 import os
 from snakemake.utils import min_version, validate
 from decks import param_check
@@ -38,6 +39,7 @@ include: "workflow/rules/bench.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/atlas.smk"
 include: "workflow/rules/parametric.smk"
+include: "workflow/rules/cohesive_choices.smk"
 
 
 rule all:

@@ -121,6 +121,8 @@ cannon:
     energy_ledger_every: null      # steps between ledger.csv rows (energy ledger, largest overlap); null: none
     gravity_on_all: false          # gravity on the idle feed grains too (cannon.feed_exclusion leaves it off there)
     timestep_factor: 1.0           # the deck's timestep line x this, after the Python check (the plugin's guard)
+    # contacts_at_ledger: true (absent: false; needs energy_ledger_every) dumps the contacts at the
+    # ledger lines (pairs, obstacle, plane walls' forces) and the feed's power in ledger.csv
 
 slow_drag:
   scene: slow_drag

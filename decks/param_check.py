@@ -39,7 +39,7 @@ from . import scenes
 # importable from here as before (the Snakefile calls param_check.check_keys)
 from .config_errors import ConfigError, _hint, _raise, _short, _unique
 from .datafile import write_atoms_data
-from .params import DEFAULTS_FILE, ParameterError, default_params, merge
+from .params import DEFAULTS_FILE, ParameterError, default_params, lookup, merge
 from .schema_keys import check_keys
 from .scenes.common import common_deck_vars
 from .sweep import SETTLED_BED_KEYS
@@ -114,14 +114,6 @@ def _has(d, parts) -> bool:
             return False
         d = d[p]
     return True
-
-
-def _get(d, parts, default=None):
-    for p in parts:
-        if not isinstance(d, dict) or p not in d:
-            return default
-        d = d[p]
-    return d
 
 
 # ---------------------------------------------------------------------------
@@ -200,7 +192,7 @@ def config_problems(config: dict) -> list[str]:
         for key, by in set_by.items():
             parts = key.split(".")
             if _has(e.get("scene_defaults") or {}, parts):
-                out.append(f"{at}scene_defaults.{key} = {_short(_get(e['scene_defaults'], parts))}: "
+                out.append(f"{at}scene_defaults.{key} = {_short(lookup(e['scene_defaults'], parts))}: "
                            f"set by {by}, not here")
         computed = {float(a) for a in sw.get("alpha_c") or []}
         for j, a in enumerate(e.get("alpha_c") or []):
@@ -214,7 +206,7 @@ def config_problems(config: dict) -> list[str]:
             for key, by in set_by.items():
                 parts = key.split(".")
                 if _has(d, parts) and _has(known_params(name), parts):
-                    out.append(f"scene_defaults.{name}.{key} = {_short(_get(d, parts))}: set by {by}, not here")
+                    out.append(f"scene_defaults.{name}.{key} = {_short(lookup(d, parts))}: set by {by}, not here")
     for prefix, d in [("scene_defaults.deposit.", sd.get("deposit"))] + \
                      [(f"samples.{m}.", smp.get(m)) for m in METHODS]:
         if isinstance(d, dict):
@@ -238,7 +230,7 @@ def config_problems(config: dict) -> list[str]:
             for key in SETTLED_BED_KEYS:
                 parts = key.split(".")
                 if isinstance(d, dict) and _has(d, parts):
-                    out.append(f"{prefix}{key} = {_short(_get(d, parts))}: set from each run's own value "
+                    out.append(f"{prefix}{key} = {_short(lookup(d, parts))}: set from each run's own value "
                                f"in a settled bed ({settled[0]}bed_adhesion = 'settled'), not here")
     # the sweep's obstacles: the scenes' obstacle keys, unique names
     obstacle_keys = {}

@@ -54,6 +54,16 @@ def cohesive_variant(params: dict, alpha_c: float) -> dict:
                                         "pairs": {"grain-grain": {"alpha_c": float(alpha_c)}}}})
 
 
+def lookup(d, parts, default=None):
+    """The value at the key path ``parts`` of nested dicts, ``default`` where a
+    part is missing (or a level is not a dict)."""
+    for part in parts:
+        if not isinstance(d, dict) or part not in d:
+            return default
+        d = d[part]
+    return d
+
+
 def value(p: dict, key: str):
     """The value at dotted ``key``; ParameterError if missing or null."""
     cur = p

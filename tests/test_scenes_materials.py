@@ -66,7 +66,8 @@ def test_other_reading_writes_its_line_before_pair_style(tmp_path, key):
     if key == "state_classification":
         # one more contact history value: the previous overlap, after state
         assert cols[cols.index("state") + 1] == "delta_prev" and len(cols) == 13
-        assert "c_pgl[13]" in deck and '%d %.10g %.10g %.10g %.10g %.10g"' in deck
+        # state written "%.0f" (a double: "%d" printed garbage), then delta_prev, fs, delta
+        assert "c_pgl[13]" in deck and '%.0f %.10g %.10g %.10g %.10g %.10g"' in deck
     else:
         assert cols == CONTACT_COLUMNS and "c_pgl[13]" not in deck
 

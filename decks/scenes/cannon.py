@@ -190,6 +190,10 @@ def feed_type_plan(p: dict, time_step_s: float, chunk_steps: int) -> dict:
 
 #: columns of ``ledger.csv`` (``instrument.energy_ledger_every``)
 LEDGER_COLUMNS = "time_s,atoms,ke_J,erot_J,pe_J,w_feed_J,max_overlap_m"
+#: and with ``instrument.contacts_at_ledger``: the feed constraint's power at the line
+#: (w_feed_J is its rectangle-rule integral, sum of P_k dt; the trapezoid rule, the
+#: one of velocity Verlet's work, is w_feed_J - P_n dt / 2 up to a constant)
+LEDGER_CONTACT_COLUMNS = LEDGER_COLUMNS + ",p_feed_W"
 
 
 def instrument_plan(p: dict) -> dict:
@@ -205,7 +209,44 @@ def instrument_plan(p: dict) -> dict:
         raise ParameterError(f"instrument.gravity_on_all = {on_all!r}: must be true or false")
     factor = positive({"instrument": {"timestep_factor": ins.get("timestep_factor", 1.0)}},
                       "instrument.timestep_factor")
-    return {"energy_ledger_every": every, "gravity_on_all": on_all, "timestep_factor": factor}
+    contacts = ins.get("contacts_at_ledger", False)
+    if not isinstance(contacts, bool):
+        raise ParameterError(f"instrument.contacts_at_ledger = {contacts!r}: must be true or false")
+    if contacts and every is None:
+        raise ParameterError("instrument.contacts_at_ledger = true: needs instrument.energy_ledger_every "
+                             "(the contacts are dumped at the ledger's lines)")
+    return {"energy_ledger_every": every, "gravity_on_all": on_all, "timestep_factor": factor,
+            "contacts_at_ledger": contacts}
+
+
+#: the plane walls of the cannon (fix, the axis of their normal, the sign of the normal, the
+#: plane's position key: 0 or the flume width) whose forces the ledger's contact dumps keep
+LEDGER_PLANES = (("w_base", "y", 1.0, "0"), ("w_zlo", "z", 1.0, "0"), ("w_zhi", "z", -1.0, "width"))
+
+
+def ledger_contacts_plan(m, every: int, width_m: float) -> dict:
+    """The contact dumps at the ledger lines (``instrument.contacts_at_ledger``),
+    every ``every`` steps: grain pairs (the scene's contact dump,
+    ``dump/contacts.<step>.txt``), the obstacle's mesh contacts (compute
+    wall/gran/local, which lists mesh contacts only: ``dump/obstacle_contacts.<step>.txt``)
+    and, for the plane walls (base, side walls), the force of each wall on the
+    grains touching it (``store_force``: ``dump/plane_forces.<step>.txt``; the
+    stored energy of a non-adhesive contact follows from its force and overlap,
+    postproc.contact_energy.plane_energy_J)."""
+    hist = ["delta_c", "state", "n0x", "n0y", "n0z"] + (["delta_prev"] if m.history_values == 6 else []) \
+        + ["fsx", "fsy", "fsz"]
+    obstacle = ["mesh_id", "tri_id", "id1", "fx", "fy", "fz"] + hist + ["delta"]
+    # store_force keeps each wall's force in a per-atom property named force_<fix>
+    planes = ["id", "radius", "y", "z"] + [f"f_force_{w}[{k}]" for w, *_ in LEDGER_PLANES for k in (1, 2, 3)]
+    return {"every": int(every), "obstacle_columns": obstacle,
+            "obstacle_format": " ".join("%.0f" if c in ("mesh_id", "tri_id", "id1", "state") else "%.10g"
+                                        for c in obstacle),
+            "plane_columns": planes,
+            "plane_format": " ".join(["%.0f", "%.10g", "%.10g", "%.10g"] + ["%.10g"] * (len(planes) - 4)),
+            "planes": [{"fix": w, "axis": ax, "normal_sign": sg, "position_m": width_m if pos == "width" else 0.0}
+                       for w, ax, sg, pos in LEDGER_PLANES],
+            "files": {"pairs": "dump/contacts.<step>.txt", "obstacle": "dump/obstacle_contacts.<step>.txt",
+                      "planes": "dump/plane_forces.<step>.txt"}}
 
 
 def check_cannon(params: dict, run_dir=None) -> dict:
@@ -302,7 +343,19 @@ def render_cannon(params: dict, outdir) -> Path:
         if d["feed_type"] else None)
     ins = instrument_plan(p)
     d["ledger"] = {"every": ins["energy_ledger_every"], "sin_a": math.sin(a), "cos_a": math.cos(a),
-                   "columns": LEDGER_COLUMNS} if ins["energy_ledger_every"] else None
+                   "columns": LEDGER_CONTACT_COLUMNS if ins["contacts_at_ledger"] else LEDGER_COLUMNS,
+                   "contacts": None} if ins["energy_ledger_every"] else None
+    if ins["contacts_at_ledger"]:
+        if not fa:
+            raise ParameterError("instrument.contacts_at_ledger = true: needs cannon.feed_adhesion true "
+                                 "(feed grains change type in the run; the contact dumps do not say it)")
+        every = ins["energy_ledger_every"]
+        if d["out"]["contacts_every"] not in (0, every):
+            raise ParameterError(f"instrument.contacts_at_ledger = true: the contacts are dumped every "
+                                 f"{every} steps (the ledger's); output.contacts_every_s asks for "
+                                 f"{d['out']['contacts_every']}")
+        d["out"]["contacts_every"] = every
+        d["ledger"]["contacts"] = ledger_contacts_plan(scene_materials(p), every, W)
     d["gravity_on_all"] = ins["gravity_on_all"]
     if ins["timestep_factor"] != 1.0:
         # the step as the deck writes it (10 digits), times the factor: after the Python check
@@ -328,5 +381,9 @@ def render_cannon(params: dict, outdir) -> Path:
                                      "dt_crit", "limiting_pair")}
     if "time_step_in_deck" in d:
         d["record"]["time_step_in_deck"] = d["time_step_in_deck"]
+    if d["ledger"] and d["ledger"].get("contacts"):
+        lc = d["ledger"]["contacts"]
+        d["record"]["ledger_contacts"] = {k: lc[k] for k in ("every", "files", "obstacle_columns",
+                                                             "plane_columns", "planes")}
     return write_deck("cannon", "cannon.j2", p, d, outdir)
 

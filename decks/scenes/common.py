@@ -28,7 +28,8 @@ from ..timestep import scene_time_step
 #: has ``delta_prev`` after ``state`` (:func:`contact_columns`).
 CONTACT_COLUMNS = ["id1", "id2", "periodic", "fx", "fy", "fz", "delta_c", "state",
                    "fsx", "fsy", "fsz", "delta"]
-#: the integer columns of the contact dump (the others: %.10g)
+#: the integer-valued columns of the contact dump, written "%.0f": dump local's
+#: values are doubles, which "%d" prints as garbage (the others: %.10g)
 _INT_CONTACT_COLUMNS = ("id1", "id2", "periodic", "state")
 
 
@@ -81,7 +82,7 @@ def common_deck_vars(p: dict) -> dict:
     d["gravity"] = positive(p, "gravity")
     d["particle_columns"] = " ".join(PARTICLE_COLUMNS[:-1]) + " c_ncontact"
     d["contact_columns"] = contact_columns(m)
-    d["contact_format"] = " ".join("%d" if c in _INT_CONTACT_COLUMNS else "%.10g"
+    d["contact_format"] = " ".join("%.0f" if c in _INT_CONTACT_COLUMNS else "%.10g"
                                    for c in d["contact_columns"])
     d["resume_from"] = p.get("resume_from")      # restart file: continue the flow phase
     return d

@@ -28,24 +28,16 @@ import yaml
 
 from ..datafile import read_sample, write_atoms_data
 from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacle_meshes
-from ..params import ParameterError, number, positive, with_defaults
+from ..params import ParameterError, lookup, number, positive, with_defaults
 from ..samples import remove_overlaps, sample_file, sample_seen_from_run
+from ..sweep import SETTLED_BED_KEYS
 from ..timestep import scene_time_step
 from .common import common_deck_vars, step_count, write_deck
 
 #: values of ``bed_adhesion``
 BED_ADHESIONS = ("dry", "settled")
-#: what a settled bed's deposit must share with the run (decks.sweep.SETTLED_BED_KEYS)
-SETTLED_KEYS = (("materials", "pairs", "grain-grain", "alpha_c"), ("materials", "E_n_divided_by"),
-                ("materials", "wall_E_n_divided_by"))
-
-
-def _dig(d, parts, default=None):
-    for k in parts:
-        if not isinstance(d, dict) or k not in d:
-            return default
-        d = d[k]
-    return d
+#: what a settled bed's deposit must share with the run, as key paths
+SETTLED_KEYS = tuple(tuple(k.split(".")) for k in SETTLED_BED_KEYS)
 
 
 def check_settled_bed(p: dict, sample: Path) -> dict:
@@ -63,8 +55,8 @@ def check_settled_bed(p: dict, sample: Path) -> dict:
     out = {}
     for parts in SETTLED_KEYS:
         key = ".".join(parts)
-        want = _dig(p, parts, 0.0 if parts[-1] == "alpha_c" else None)
-        got = _dig(rec, parts, 0.0 if parts[-1] == "alpha_c" else None)
+        want = lookup(p, parts, 0.0 if parts[-1] == "alpha_c" else None)
+        got = lookup(rec, parts, 0.0 if parts[-1] == "alpha_c" else None)
         same = (want is None and got is None) or (
             want is not None and got is not None and math.isclose(float(want), float(got), rel_tol=1e-12, abs_tol=0.0))
         if not same:

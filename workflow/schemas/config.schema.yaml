@@ -55,6 +55,23 @@ properties:
     properties:
       studies: {type: array, items: {type: string}, description: 'study names of config/parametric.yaml; absent or empty: all'}
       alpha_c: {type: array, items: {type: [number, string]}, description: 'alpha_c values of the sweep (numbers; --config gives them as strings); absent or empty: all'}
+  cohesive_choices_config:
+    type: string
+    default: config/cohesive_choices.yaml
+    description: the cohesive choices' own config file (workflow/rules/cohesive_choices.smk; workflow/schemas/cohesive_choices.schema.yaml)
+  cohesive_choices_force:
+    type: [boolean, integer, string]
+    default: false
+    description: 'true: rerun every cohesive-choice run, committed record or not (make cohesive-choices FORCE=1)'
+  cohesive_choices_select:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: 'a batch of the cohesive-choice runs (target cohesive_choices_batch): only these choices, methods and alpha_c (each list empty or absent: all)'
+    properties:
+      choices: {type: array, items: {type: string}, description: 'choice names of config/cohesive_choices.yaml; absent or empty: all'}
+      methods: {type: array, items: {type: string, enum: [slow_drag, cannon]}, description: 'slow_drag, cannon; absent or empty: both'}
+      alpha_c: {type: array, items: {type: [number, string]}, description: 'alpha_c values (numbers; --config gives them as strings); absent or empty: all'}
   validation_config:
     type: string
     default: config/validation.yaml

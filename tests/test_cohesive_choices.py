@@ -1,0 +1,188 @@
+"""The cohesive choices (config/cohesive_choices.yaml): each choice one setting
+changed against the atlas' run of the same point, on the same deposit unless
+the choice changes it; the batches and the skip of committed runs; the table's
+paired changes."""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import job_counts, load_script, snakemake_dry
+from decks import choice_sweep as C
+from decks import sweep
+from decks.params import ParameterError
+from postproc import atlas_runs as R
+from postproc import choice_effects as E
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _configs():
+    base = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    cc = yaml.safe_load((ROOT / "config" / "cohesive_choices.yaml").read_text())
+    return base, cc
+
+
+def test_each_choice_changes_its_setting_only_and_keeps_the_default_s_deposit():
+    base, cc = _configs()
+    samples, runs, _ = C.expand_choices(base, cc)
+    _, base_runs = sweep.expand(base)
+    counts = {}
+    for rid, r in runs.items():
+        counts[r["choice"]] = counts.get(r["choice"], 0) + 1
+        point = rid.removeprefix(f"choice_{r['choice']}_")
+        d = base_runs[point]
+        assert (r["scene"], r["Fr"], r["alpha_c"], r["seed"]) == (d["scene"], d["Fr"], d["alpha_c"], d["seed"])
+        if r["choice"] == "default":
+            # the defaults rerun by this checkout, paired with the atlas' record
+            assert r["default_run"] == f"atlas_{point}" and r["overrides"] == d["overrides"]
+        else:
+            assert r["default_run"] == f"choice_default_{point}"
+        if r["choice"] != "settled_bed":
+            assert r["sample"] == "atlas_" + d["sample"]            # the default's own deposit
+    # 3 Fr points x 2 alpha_c x 3 seeds; cannon only: 2 Fr; slow drag only: 1; alpha_c 1 only: half
+    assert counts == {"default": 18, "tangential_k1": 18, "overlap_rate": 18, "state4_bonded": 18,
+                      "relaxed_start": 12, "no_feed_exclusion": 12, "feed_no_adhesion": 12, "settled_bed": 6,
+                      "e_over_1": 9, "e_over_3": 9, "step_0p25": 18}
+    r = runs["choice_tangential_k1_cannon_r44_a1_Fr4p8_s2"]
+    d = base_runs["cannon_r44_a1_Fr4p8_s2"]
+    assert r["overrides"] == sweep.deep_merge(d["overrides"], {"materials": {"choices": {
+        "adhesive_tangential_stiffness": "k1"}}})
+    r = runs["choice_e_over_1_slow_drag_r44_a1_Fr1_s3"]
+    assert r["overrides"]["materials"]["E_n_divided_by"] == 1.0
+    assert base_runs["slow_drag_r44_a1_Fr1_s3"]["overrides"]["materials"]["E_n_divided_by"] == 10.0
+    # the cohesive slow drag keeps the atlas' longer bed and later window (by_alpha_c)
+    assert r["reduction"]["slow_drag_plateau"]["start_travel_m"] == 0.20
+    # a settled bed: its own deposit, with the run's adhesion
+    s = runs["choice_settled_bed_slow_drag_r44_a0p5_Fr1_s1"]
+    assert s["sample"].startswith("choice_")
+    assert samples[s["sample"]]["overrides"]["materials"]["pairs"]["grain-grain"]["alpha_c"] == 0.5
+
+
+def test_a_point_outside_the_atlas_and_a_bad_alpha_subset_are_refused():
+    base, cc = _configs()
+    bad = dict(cc, points=dict(cc["points"], Fr_by_method={"cannon": [3.0]}))
+    with pytest.raises(ParameterError, match="not a run of the base config"):
+        C.expand_choices(base, bad)
+    bad = dict(cc, choices=[dict(cc["choices"][0], alpha_c=[0.2])])
+    with pytest.raises(ParameterError, match=r"alpha_c: \[0.2\] not in points.alpha_c"):
+        C.expand_choices(base, bad)
+    bad = dict(cc, choices=[cc["choices"][0], cc["choices"][0]])
+    with pytest.raises(ParameterError, match="given twice"):
+        C.expand_choices(base, bad)
+    bad = dict(cc, choices=[dict(cc["choices"][0], name="default")])
+    with pytest.raises(ParameterError, match="the defaults' own"):
+        C.expand_choices(base, bad)
+
+
+def test_the_target_shares_the_atlas_deposits_and_skips_committed_records(tmp_path):
+    base, cc = _configs()
+    cc["publish"] = str(tmp_path / "pub")
+    cc["choices"] = [c for c in cc["choices"] if c["name"] in ("tangential_k1", "settled_bed")]
+    path = tmp_path / "cc.yaml"
+    path.write_text(yaml.safe_dump(cc))
+    samples, runs, _ = C.expand_choices(base, cc)
+    rid = "choice_tangential_k1_cannon_r44_a0p5_Fr2p5_s3"
+    r = dict(runs[rid])
+    red = r.get("reduction", base["reduction"]["postproc"])
+    key = R.record_key(r, sweep.expand(base)[0][r["sample"].removeprefix("atlas_")], red)
+    rec = tmp_path / "pub" / "cohesive_choices" / "runs"
+    rec.mkdir(parents=True)
+    (rec / f"{rid}.json").write_text(json.dumps({"run": rid, "key": key}))
+    args = ("cohesive_choices", "--config", f"cohesive_choices_config={path}", f"results={tmp_path / 'res'}")
+    rc, out = snakemake_dry(*args)
+    assert rc == 0, out
+    c = job_counts(out)
+    assert c["scene_run"] == 18 + 6 + 18 - 1                # + the 18 defaults rerun
+    # a fresh results folder: the atlas' 6 deposits (shared with the defaults) and the 6 settled beds
+    assert c["sample"] == 6 + 6
+    assert sum(f"samples/choice_slow_drag_s{s}_" in out for s in (1, 2, 3))
+    assert f"runs/{rid}/provenance.json" not in out
+    rc, out = snakemake_dry("cohesive_choices_batch", "--config", f"cohesive_choices_config={path}",
+                            f"results={tmp_path / 'res'}",
+                            'cohesive_choices_select={"choices": ["settled_bed"], "alpha_c": [1.0]}')
+    assert rc == 0, out
+    assert job_counts(out)["scene_run"] == 3
+    assert "choice_default_" not in out                      # a batch of one choice: its runs only
+    rc, out = snakemake_dry("cohesive_choices_batch", "--config", f"cohesive_choices_config={path}",
+                            f"results={tmp_path / 'res'}", 'cohesive_choices_select={"choices": ["tangentail_k1"]}')
+    assert rc != 0 and "cohesive_choices_select.choices: ['tangentail_k1'] not in" in out
+
+
+def _rec(run, method, fr, alpha, seed, cd, wall):
+    return {"run": run, "method": method, "Fr": fr, "alpha_c": alpha, "seed": seed, "Cd": cd, "wall_time_s": wall}
+
+
+def test_the_table_pairs_by_seed_and_the_largest_open_change_is_the_band():
+    recs, pairs = [], []
+    cds = {1: 4.0, 2: 4.4, 3: 4.2}                  # the seeds' own scatter (5 %)
+    for s, cd in cds.items():
+        d = f"atlas_cannon_a1_s{s}"
+        recs.append(_rec(d, "cannon", 2.5, 1.0, s, cd, 10.0))
+        for name, factor in (("a", 1.10), ("b", 0.97), ("c", 0.50)):
+            c = f"choice_{name}_cannon_a1_s{s}"
+            recs.append(_rec(c, "cannon", 2.5, 1.0, s, cd * factor * (1 + 0.001 * s), 20.0))
+            pairs.append((name, d, c))
+    choices = [{"name": "a", "open": True, "what": "A"}, {"name": "b", "open": True, "what": "B"},
+               {"name": "c", "open": False, "what": "C"}]
+    t = E.choice_table(recs, pairs, choices)
+    assert list(t.columns) == E.COLUMNS
+    a = t[t["choice"] == "a"].iloc[0]
+    rel = np.array([1.10 * (1 + 0.001 * s) - 1 for s in (1, 2, 3)])
+    assert a["rel_change"] == pytest.approx(rel.mean(), rel=1e-12)
+    assert a["rel_change_sem"] == pytest.approx(np.std(rel, ddof=1) / math.sqrt(3), rel=1e-9)
+    assert a["rel_change_sem"] < 0.001                 # paired: the seeds' 5 % scatter cancels
+    assert a["Cd_default_sd"] == pytest.approx(0.2)
+    assert a["cost_ratio"] == pytest.approx(2.0)
+    assert a["plugin_default"] == a["plugin_choice"] == "unknown"          # the records name none
+    big = E.largest_changes(t)
+    assert len(big) == 1 and big.iloc[0]["choice"] == "a"          # c is larger but not open
+    assert E.largest_changes(t, open_only=False).iloc[0]["choice"] == "c"
+    with pytest.raises(ValueError, match="no record for choice_a_cannon_a1_s9"):
+        E.choice_table(recs, pairs + [("a", "atlas_cannon_a1_s1", "choice_a_cannon_a1_s9")], choices)
+    recs.append(_rec("choice_a_cannon_a1_s7", "cannon", 4.8, 1.0, 1, 3.0, 1.0))
+    with pytest.raises(ValueError, match="their Fr differ"):
+        E.choice_table(recs, pairs + [("a", "atlas_cannon_a1_s1", "choice_a_cannon_a1_s7")], choices)
+
+
+def test_build_writes_the_table_and_summary(tmp_path):
+    recs = []
+    pairs = []
+    for s in (1, 2, 3):
+        recs.append(_rec(f"atlas_sd_s{s}", "slow_drag", 1.0, 0.5, s, 19.0 + s * 0.1, 50.0))
+        recs.append(_rec(f"choice_x_sd_s{s}", "slow_drag", 1.0, 0.5, s, 20.0 + s * 0.1, 55.0))
+        pairs.append(["x", f"atlas_sd_s{s}", f"choice_x_sd_s{s}"])
+    paths = []
+    for r in recs:
+        p = tmp_path / f"{r['run']}.json"
+        p.write_text(json.dumps(r))
+        paths.append(str(p))
+    cfg = tmp_path / "cc.yaml"
+    cfg.write_text(yaml.safe_dump({"choices": [{"name": "x", "open": True, "what": "the x reading",
+                                                "methods": ["slow_drag"]}]}))
+    mod = load_script("cohesive_choices")
+    out, md = tmp_path / "t.csv", tmp_path / "sub" / "summary.md"
+    assert mod.main(["build", str(out), str(md), *paths, "--pairs", json.dumps(pairs), "--config", str(cfg)]) == 0
+    import pandas as pd
+    t = pd.read_csv(out)
+    assert len(t) == 1 and t.iloc[0]["n_seeds"] == 3
+    assert t.iloc[0]["rel_change"] == pytest.approx(np.mean([(20 + s * 0.1) / (19 + s * 0.1) - 1 for s in (1, 2, 3)]))
+    text = md.read_text()
+    assert "the x reading" in text and "model-choice band" in text
+
+
+def test_another_atlas_config_stops_the_choices_only(tmp_path):
+    base, _ = _configs()
+    base["sweep"]["Fr_by_method"] = {"cannon": [7.2]}
+    base["atlas"]["reference_size"]["check"]["Fr_by_method"] = {"cannon": [7.2]}
+    base["atlas"]["publish"] = str(tmp_path / "pub")
+    path = tmp_path / "atlas.yaml"
+    path.write_text(yaml.safe_dump(base))
+    args = ("--config", f"atlas_config={path}", f"results={tmp_path / 'res'}")
+    rc, out = snakemake_dry("atlas", *args)
+    assert rc == 0, out
+    rc, out = snakemake_dry("cohesive_choices", *args)
+    assert rc != 0 and "is not the atlas' config" in out
