@@ -28,14 +28,18 @@ def _config():
     return yaml.safe_load((ROOT / "config" / "parametric.yaml").read_text())
 
 
-def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies():
+def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies(tmp_path):
     cfg = _config()
     members = S.study_members(cfg["parametric"]["studies"])
     assert members["r44"] == ["screens", "width", "height", "arc"]
     n_obst = len(members)
     assert n_obst == 30
     n = n_obst * 3 * 3           # x alpha_c 0, 0.5, 1 x 3 seeds
-    rc, out = snakemake_dry("parametric", "--config", "results=/tmp/_param_dag_unused", "parametric_force=true")
+    # published elsewhere (no committed record there): every run of the studies
+    cfg["parametric"]["publish"] = str(tmp_path / "pub")
+    path = tmp_path / "parametric.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    rc, out = snakemake_dry("parametric", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}")
     assert rc == 0, out
     c = job_counts(out)
     assert c["scene_run"] == n and c.get("parametric_build") == 1
