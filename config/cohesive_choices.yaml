@@ -70,9 +70,11 @@ choices:
     methods: [slow_drag, cannon]
     alpha_c: [1.0]
     sweep: {cohesive_E_divisor: 3.0}
-  # the time step: numerics, not physics (the guard's factor only refuses a step, decision 0010)
+  # the time step: numerics, not physics (the guard's factor only refuses a step,
+  # decision 0010); at alpha_c 1, where the adhesive branch is stiffest (k3 = k1)
   - name: step_0p25
     open: false
     what: "time step 0.25 dt_crit, the study's own 1e-5 s (default: the atlas' 0.45 dt_crit)"
     methods: [slow_drag, cannon]
+    alpha_c: [1.0]
     settings: {time_step_fraction: 0.25}
