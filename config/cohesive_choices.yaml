@@ -40,6 +40,7 @@ choices:
     open: true
     what: "the cannon's sample rested 0.25 s with adhesion on before the launch (default: contacts start fresh at the launch); needs feed_exclusion false"
     methods: [cannon]
+    control: no_feed_exclusion          # its own effect: against the same feed without the rest
     settings: {cannon: {cohesive_start: relaxed, feed_exclusion: false}}
   - name: no_feed_exclusion
     open: false

@@ -57,6 +57,22 @@ DEFAULT_CHOICE = {"name": "default", "open": False, "methods": ["slow_drag", "ca
                   "what": "the default rerun with this checkout's plugin, against the base's committed record"}
 
 
+def _check_control(choice: dict, by_name: dict) -> None:
+    """A choice's ``control`` names another choice measured at the same points
+    (its methods and alpha_c), so that every run has its control's twin."""
+    ctl = choice.get("control")
+    if not ctl:
+        return
+    if ctl == choice["name"] or ctl not in by_name:
+        raise ParameterError(f"choices[{choice['name']}].control: {ctl!r} is not another choice "
+                             f"(choices: {', '.join(sorted(by_name))})")
+    other = by_name[ctl]
+    for key in ("methods", "alpha_c"):
+        if sorted(choice.get(key) or []) != sorted(other.get(key) or []):
+            raise ParameterError(f"choices[{choice['name']}].control: {ctl!r} has {key} {other.get(key)}, "
+                                 f"the choice {choice.get(key)} (a control is measured at the choice's points)")
+
+
 def expand_choices(base: dict, cc: dict, base_prefix: str = "atlas_") -> tuple[dict, dict, dict]:
     """(samples, runs, configs) of every choice, and of the defaults.
 
@@ -80,6 +96,9 @@ def expand_choices(base: dict, cc: dict, base_prefix: str = "atlas_") -> tuple[d
         raise ParameterError(f"choices: names {dup} given twice (each choice one name)")
     if DEFAULT_CHOICE["name"] in names:
         raise ParameterError(f"choices: the name {DEFAULT_CHOICE['name']!r} is the defaults' own (rerun for every point)")
+    by_name = {c["name"]: c for c in cc["choices"]}
+    for choice in cc["choices"]:
+        _check_control(choice, by_name)
     for choice in cc["choices"]:
         cfg = choice_config(base, cc.get("points") or {}, choice)
         configs[choice["name"]] = cfg

@@ -23,6 +23,7 @@ __all__ = ["COLUMNS", "choice_table", "largest_changes"]
 #: the columns of data/cohesive_choices.csv, in order
 COLUMNS = ["choice", "open", "method", "Fr", "alpha_c", "n_seeds", "Cd_default", "Cd_default_sd",
            "Cd_choice", "Cd_choice_sd", "rel_change", "rel_change_sem", "rel_change_min", "rel_change_max",
+           "control", "own_change", "own_change_sem",
            "wall_time_default_s", "wall_time_choice_s", "cost_ratio", "work_ratio", "plugin_default", "plugin_choice", "what"]
 
 
@@ -50,6 +51,7 @@ def choice_table(records: list[dict], pairs: list[tuple[str, str, str]], choices
     """
     by_id = {r["run"]: r for r in records}
     meta = {c["name"]: c for c in choices}
+    run_of = {(name, d_id): c_id for name, d_id, c_id in pairs}       # (choice, its default) -> its run
     groups: dict[tuple, list] = {}
     for name, d_id, c_id in pairs:
         if name not in meta:
@@ -70,6 +72,17 @@ def choice_table(records: list[dict], pairs: list[tuple[str, str, str]], choices
         t_d = float(np.mean([d["wall_time_s"] for d, _ in prs]))
         t_c = float(np.mean([c["wall_time_s"] for _, c in prs]))
         n = len(prs)
+        control = meta[name].get("control") or ""
+        own = rel
+        if control:          # its own effect: against the control that changes only what it needs
+            ctl = []
+            for d, c in prs:
+                ctl_id = run_of.get((control, d["run"]))
+                if ctl_id is None or ctl_id not in by_id:
+                    raise ValueError(f"choice {name!r}: no run of its control {control!r} paired with {d['run']} "
+                                     f"(the control must be measured at every point and seed of the choice)")
+                ctl.append(by_id[ctl_id]["Cd"])
+            own = cd_c / np.array(ctl, dtype=float) - 1.0
         rows.append({"choice": name, "open": bool(meta[name]["open"]), "method": method, "Fr": float(fr),
                      "alpha_c": float(alpha), "n_seeds": n,
                      "Cd_default": float(cd_d.mean()), "Cd_default_sd": _sd(cd_d),
@@ -77,6 +90,8 @@ def choice_table(records: list[dict], pairs: list[tuple[str, str, str]], choices
                      "rel_change": float(rel.mean()),
                      "rel_change_sem": _sd(rel) / math.sqrt(n) if n > 1 else math.nan,
                      "rel_change_min": float(rel.min()), "rel_change_max": float(rel.max()),
+                     "control": control, "own_change": float(own.mean()),
+                     "own_change_sem": _sd(own) / math.sqrt(n) if n > 1 else math.nan,
                      "wall_time_default_s": t_d, "wall_time_choice_s": t_c, "cost_ratio": t_c / t_d,
                      "work_ratio": (float(np.mean([_particle_steps(c) for _, c in prs]))
                                     / float(np.mean([_particle_steps(d) for d, _ in prs]))),
@@ -86,15 +101,16 @@ def choice_table(records: list[dict], pairs: list[tuple[str, str, str]], choices
 
 
 def largest_changes(table: pd.DataFrame, open_only: bool = True) -> pd.DataFrame:
-    """Per (method, Fr, alpha_c): the choice with the largest |rel_change|
-    (the open choices only, by default), its change and noise, and the seed
+    """Per (method, Fr, alpha_c): the choice with the largest |own_change| (its
+    change against the default, or against its control when it has one; the
+    open choices only, by default), that change and its noise, and the seed
     scatter of the default (its between-seed sd over its mean)."""
     t = table[table["open"]] if open_only else table
     rows = []
     for (method, fr, alpha), g in t.groupby(["method", "Fr", "alpha_c"], sort=True):
-        i = g["rel_change"].abs().idxmax()
+        i = g["own_change"].abs().idxmax()
         r = g.loc[i]
         rows.append({"method": method, "Fr": fr, "alpha_c": alpha, "choice": r["choice"],
-                     "rel_change": r["rel_change"], "rel_change_sem": r["rel_change_sem"],
+                     "rel_change": r["own_change"], "rel_change_sem": r["own_change_sem"],
                      "seed_scatter_rel": r["Cd_default_sd"] / r["Cd_default"], "n_choices": len(g)})
     return pd.DataFrame(rows)

@@ -188,3 +188,45 @@ def test_another_atlas_config_stops_the_choices_only(tmp_path):
     assert rc == 0, out
     rc, out = snakemake_dry("cohesive_choices", *args)
     assert rc != 0 and "is not the atlas' config" in out
+
+
+def test_a_choice_with_a_control_counts_by_its_own_effect():
+    """relaxed_start needs feed_exclusion false: its own effect is against the control
+    that sets only that (paired by seed), and that is what the band takes."""
+    from postproc.atlas import band_table
+    recs, pairs = [], []
+    for s, cd in {1: 4.0, 2: 4.4, 3: 4.2}.items():
+        d = f"choice_default_cannon_a1_s{s}"
+        recs.append(_rec(d, "cannon", 4.8, 1.0, s, cd, 10.0))
+        for name, factor in (("ctl", 1.05), ("x", 1.05 * 0.90), ("y", 1.02)):
+            c = f"choice_{name}_cannon_a1_s{s}"
+            recs.append(_rec(c, "cannon", 4.8, 1.0, s, cd * factor, 10.0))
+            pairs.append((name, d, c))
+    choices = [{"name": "ctl", "open": False, "what": "control"},
+               {"name": "x", "open": True, "what": "X", "control": "ctl"},
+               {"name": "y", "open": True, "what": "Y"}]
+    t = E.choice_table(recs, pairs, choices).set_index("choice")
+    assert t.loc["x", "rel_change"] == pytest.approx(1.05 * 0.90 - 1)       # against the default
+    assert t.loc["x", "own_change"] == pytest.approx(-0.10)                 # against its control
+    assert t.loc["x", "control"] == "ctl"
+    assert t.loc["y", "own_change"] == pytest.approx(t.loc["y", "rel_change"]) and t.loc["y", "control"] == ""
+    b = band_table(t.reset_index())
+    assert b.iloc[0]["band_choice"] == "x" and b.iloc[0]["band_rel"] == pytest.approx(0.10)
+    big = E.largest_changes(t.reset_index())
+    assert big.iloc[0]["choice"] == "x" and big.iloc[0]["rel_change"] == pytest.approx(-0.10)
+    # a control not measured at one of the choice's seeds is refused
+    with pytest.raises(ValueError, match="no run of its control 'ctl' paired with choice_default_cannon_a1_s3"):
+        E.choice_table(recs, [p for p in pairs if p != ("ctl", "choice_default_cannon_a1_s3",
+                                                        "choice_ctl_cannon_a1_s3")], choices)
+
+
+def test_a_control_must_be_another_choice_at_the_same_points():
+    base, cc = _configs()
+    relaxed = next(c for c in cc["choices"] if c["name"] == "relaxed_start")
+    assert relaxed["control"] == "no_feed_exclusion"
+    for bad, msg in (("nope", "is not another choice"), ("relaxed_start", "is not another choice"),
+                     ("tangential_k1", "has methods")):
+        cc2 = dict(cc, choices=[dict(c, control=bad) if c["name"] == "relaxed_start" else c
+                                for c in cc["choices"]])
+        with pytest.raises(ParameterError, match=r"choices\[relaxed_start\]\.control: .*" + msg):
+            C.expand_choices(base, cc2)

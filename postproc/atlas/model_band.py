@@ -69,7 +69,9 @@ def _open_flags(col: pd.Series) -> pd.Series:
 
 def band_table(choices: pd.DataFrame) -> pd.DataFrame:
     """Per measured (method, Fr, alpha_c), over the rows with ``open`` true and a
-    finite ``rel_change``: ``band_rel`` = max |rel_change|, ``band_choice`` the
+    finite ``rel_change`` (``own_change`` where the table has it: a choice with a
+    control counts by its change against the control): ``band_rel`` = max
+    |rel_change|, ``band_choice`` the
     choice giving it (ties: the first choice by name), ``band_sign`` (-1, 0, +1:
     the sign of that change), ``band_rel_noise`` (that row's rel_change_sem) and
     ``n_choices`` (the open choices measured there). Columns :data:`BAND_COLUMNS`,
@@ -81,6 +83,9 @@ def band_table(choices: pd.DataFrame) -> pd.DataFrame:
         raise ValueError(f"cohesive choices table: column(s) {', '.join(missing)} missing "
                          f"(expected columns: {', '.join(CHOICES_COLUMNS)})")
     df = choices.loc[:, list(_BAND_INPUT_COLUMNS)].copy()
+    if "own_change" in choices.columns:     # a choice with a control: its own effect, against the control
+        df["rel_change"] = choices["own_change"]
+        df["rel_change_sem"] = choices["own_change_sem"]
     df["open"] = _open_flags(df["open"])
     df["Fr"] = df["Fr"].astype(float)
     df["alpha_c"] = df["alpha_c"].astype(float)

@@ -52,6 +52,10 @@ properties:
           type: boolean
           description: 'true: a choice the reference leaves open (it counts in the atlas'' model-choice band); false: a control or a numerical setting, reported only'
         what: {type: string, description: the alternative against the default, in words (the table's and the docs' text)}
+        control:
+          type: string
+          pattern: "^[a-z0-9_]+$"
+          description: "another choice (same methods and alpha_c) that changes only what this one also needs changed: the table gives this choice's change against it too (own_change, paired by seed), and that own effect is what counts in the model-choice band (absent: own_change is the change against the default)"
         methods:
           type: array
           minItems: 1
