@@ -6,9 +6,9 @@ a choice that keeps the deposit) the deposit sample, so the seed-to-seed
 scatter of the sample largely cancels in the paired ratio Cd_choice /
 Cd_default. One row per (choice, method, Fr, alpha_c): both means with their
 between-seed sd, the mean paired relative change with its standard error,
-the cost (mean wall time of each, their ratio; and the ratio of their work in
-particle-steps, which does not depend on the machine or its load, where the
-wall times may come from different machines) and the plugin versions of
+the cost (mean wall time of each and their ratio; and the ratio of their time
+steps, which does not depend on the machine or its load, where the wall
+times may come from different machines) and the plugin versions of
 both (a pair is only a choice's effect when both ran the same plugin).
 """
 from __future__ import annotations
@@ -24,17 +24,11 @@ __all__ = ["COLUMNS", "choice_table", "largest_changes"]
 COLUMNS = ["choice", "open", "method", "Fr", "alpha_c", "n_seeds", "Cd_default", "Cd_default_sd",
            "Cd_choice", "Cd_choice_sd", "rel_change", "rel_change_sem", "rel_change_min", "rel_change_max",
            "control", "own_change", "own_change_sem",
-           "wall_time_default_s", "wall_time_choice_s", "cost_ratio", "work_ratio", "plugin_default", "plugin_choice", "what"]
+           "wall_time_default_s", "wall_time_choice_s", "cost_ratio", "steps_ratio", "plugin_default", "plugin_choice", "what"]
 
 
 def _sd(x: np.ndarray) -> float:
     return float(np.std(x, ddof=1)) if len(x) > 1 else math.nan
-
-
-def _particle_steps(rec: dict) -> float:
-    """A run's work in particle-steps (its rate times its wall time; NaN when not recorded)."""
-    rate = rec.get("particle_steps_per_s")
-    return float(rate) * float(rec["wall_time_s"]) if rate else math.nan
 
 
 def _versions(records) -> str:
@@ -93,8 +87,8 @@ def choice_table(records: list[dict], pairs: list[tuple[str, str, str]], choices
                      "control": control, "own_change": float(own.mean()),
                      "own_change_sem": _sd(own) / math.sqrt(n) if n > 1 else math.nan,
                      "wall_time_default_s": t_d, "wall_time_choice_s": t_c, "cost_ratio": t_c / t_d,
-                     "work_ratio": (float(np.mean([_particle_steps(c) for _, c in prs]))
-                                    / float(np.mean([_particle_steps(d) for d, _ in prs]))),
+                     "steps_ratio": (float(np.mean([c.get("steps") or math.nan for _, c in prs]))
+                                     / float(np.mean([d.get("steps") or math.nan for d, _ in prs]))),
                      "plugin_default": _versions(d for d, _ in prs), "plugin_choice": _versions(c for _, c in prs),
                      "what": meta[name]["what"]})
     return pd.DataFrame(rows, columns=COLUMNS)

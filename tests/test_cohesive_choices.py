@@ -112,9 +112,9 @@ def test_the_target_shares_the_atlas_deposits_and_skips_committed_records(tmp_pa
     assert rc != 0 and "cohesive_choices_select.choices: ['tangentail_k1'] not in" in out
 
 
-def _rec(run, method, fr, alpha, seed, cd, wall, rate=None):
+def _rec(run, method, fr, alpha, seed, cd, wall, steps=None):
     r = {"run": run, "method": method, "Fr": fr, "alpha_c": alpha, "seed": seed, "Cd": cd, "wall_time_s": wall}
-    return r if rate is None else {**r, "particle_steps_per_s": rate}
+    return r if steps is None else {**r, "steps": steps}
 
 
 def test_the_table_pairs_by_seed_and_the_largest_open_change_is_the_band():
@@ -122,11 +122,11 @@ def test_the_table_pairs_by_seed_and_the_largest_open_change_is_the_band():
     cds = {1: 4.0, 2: 4.4, 3: 4.2}                  # the seeds' own scatter (5 %)
     for s, cd in cds.items():
         d = f"atlas_cannon_a1_s{s}"
-        recs.append(_rec(d, "cannon", 2.5, 1.0, s, cd, 10.0, rate=1.0e6))
+        recs.append(_rec(d, "cannon", 2.5, 1.0, s, cd, 10.0, steps=1000))
         for name, factor in (("a", 1.10), ("b", 0.97), ("c", 0.50)):
             c = f"choice_{name}_cannon_a1_s{s}"
-            # twice the wall time on a machine 0.75 times as fast: 1.5 times the work
-            recs.append(_rec(c, "cannon", 2.5, 1.0, s, cd * factor * (1 + 0.001 * s), 20.0, rate=0.75e6))
+            # twice the wall time, on a slower machine: 1.5 times the steps
+            recs.append(_rec(c, "cannon", 2.5, 1.0, s, cd * factor * (1 + 0.001 * s), 20.0, steps=1500))
             pairs.append((name, d, c))
     choices = [{"name": "a", "open": True, "what": "A"}, {"name": "b", "open": True, "what": "B"},
                {"name": "c", "open": False, "what": "C"}]
@@ -138,7 +138,7 @@ def test_the_table_pairs_by_seed_and_the_largest_open_change_is_the_band():
     assert a["rel_change_sem"] == pytest.approx(np.std(rel, ddof=1) / math.sqrt(3), rel=1e-9)
     assert a["rel_change_sem"] < 0.001                 # paired: the seeds' 5 % scatter cancels
     assert a["Cd_default_sd"] == pytest.approx(0.2)
-    assert a["cost_ratio"] == pytest.approx(2.0) and a["work_ratio"] == pytest.approx(1.5)
+    assert a["cost_ratio"] == pytest.approx(2.0) and a["steps_ratio"] == pytest.approx(1.5)
     assert a["plugin_default"] == a["plugin_choice"] == "unknown"          # the records name none
     big = E.largest_changes(t)
     assert len(big) == 1 and big.iloc[0]["choice"] == "a"          # c is larger but not open

@@ -44,15 +44,15 @@ def cmd_build(a) -> int:
              "the atlas reproduces). Change = mean over the seeds of Cd_choice / Cd_default - 1; noise = its "
              "standard error; own change = against the choice's control where it has one (the control changes "
              "only what the choice also needs changed), else the change; default sd = the default's "
-             "between-seed sd over its mean; work ratio = the "
-             "choice's particle-steps over the default's (the cost, whatever the machine); cost ratio = their "
-             "wall times' (the defaults may have run on another machine or under another load). `open`: a choice the "
+             "between-seed sd over its mean; steps ratio = the "
+             "choice's time steps over the default's (the cost whatever the machine, at one grain count); cost "
+             "ratio = their wall times' (the defaults may have run on another machine or under another load). `open`: a choice the "
              "reference leaves open (counted in the atlas' model-choice band); the others are the defaults' "
              "rerun, a control, the study's own stiffness divisor and the time step.", "",
              "## Each choice", "",
              markdown_table(shown, ["choice", "open", "method", "Fr", "alpha_c", "n_seeds", "Cd_default",
                                     "Cd_choice", "rel_change_pct", "noise_pct", "control", "own_change_pct",
-                                    "own_noise_pct", "default_sd_pct", "work_ratio", "cost_ratio"],
+                                    "own_noise_pct", "default_sd_pct", "steps_ratio", "cost_ratio"],
                             floatfmt=".3g"), "",
              "## The largest open choice per point (the model-choice band)", "",
              markdown_table(largest, ["method", "Fr", "alpha_c", "choice", "change_pct", "noise_pct",
