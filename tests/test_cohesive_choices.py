@@ -230,3 +230,32 @@ def test_a_control_must_be_another_choice_at_the_same_points():
                                 for c in cc["choices"]])
         with pytest.raises(ParameterError, match=r"choices\[relaxed_start\]\.control: .*" + msg):
             C.expand_choices(base, cc2)
+
+
+def test_the_committed_table_measures_every_choice_and_the_atlas_carries_its_band():
+    """data/cohesive_choices.csv (make cohesive-choices): every choice at every one
+    of its points, 3 seeds paired on one plugin; cd_atlas.csv's band columns are
+    band_at over that table's open choices."""
+    import pandas as pd
+    from postproc.atlas import band_table, with_model_band
+    base, cc = _configs()
+    t = pd.read_csv(ROOT / "data" / "cohesive_choices.csv")
+    expected = set()
+    for c in [C.DEFAULT_CHOICE] + cc["choices"]:
+        for m in c["methods"]:
+            for fr in cc["points"]["Fr_by_method"][m]:
+                for a in c.get("alpha_c") or cc["points"]["alpha_c"]:
+                    expected.add((c["name"], m, float(fr), float(a)))
+    got = {(r.choice, r.method, float(r.Fr), float(r.alpha_c)) for r in t.itertuples()}
+    assert got == expected
+    assert (t["n_seeds"] == len(cc["points"]["seeds"])).all()
+    mine = t[t["choice"] != "default"]                 # the defaults' rerun is against the atlas' (older) record
+    assert (mine["plugin_default"] == mine["plugin_choice"]).all()
+    assert np.isfinite(t["rel_change"]).all() and (t["rel_change_sem"] >= 0).all()
+    atlas = pd.read_csv(ROOT / "data" / "cd_atlas.csv")
+    want = with_model_band(atlas.drop(columns=["model_band_rel", "model_band_choice", "model_band_rule"]),
+                           band_table(t))
+    assert np.allclose(atlas["model_band_rel"], want["model_band_rel"], rtol=1e-9, atol=1e-12)
+    assert (atlas["model_band_choice"].fillna("") == want["model_band_choice"].fillna("")).all()
+    assert (atlas.loc[atlas["alpha_c"] == 0, "model_band_rel"] == 0).all()
+    assert (atlas.loc[atlas["alpha_c"] > 0, "model_band_rel"] > 0).all()

@@ -8,7 +8,8 @@ mean over seeds of Cd_choice / Cd_default - 1 (paired by seed), and its
 others are numerical controls).
 
 * :func:`band_table`: per measured (method, Fr, alpha_c), the band
-  ``band_rel`` = max |rel_change| over the open choices, the choice that gives
+  ``band_rel`` = max |own_change| over the open choices (the change against
+  the default, or against the choice's control when it has one), the choice that gives
   it, its sign and its noise (that row's sem).
 * :func:`band_at`: the band at any (method, Fr, alpha_c), by the rule of its
   docstring (nearest measured Fr in ln Fr, the larger band of the bracketing
@@ -181,7 +182,7 @@ def band_at(bands: pd.DataFrame, method: str, Fr: float, alpha_c: float) -> dict
     best = max(picks, key=lambda r: float(r["band_rel"]))      # first (lower alpha) on a tie
     frs = rows["Fr"].to_numpy(float)
     out_Fr = bool(Fr < frs.min() * (1 - 1e-9) or Fr > frs.max() * (1 + 1e-9))
-    rule = (f"{method}: the open choices' max |rel_change| at the measured Fr nearest "
+    rule = (f"{method}: the open choices' max |change| at the measured Fr nearest "
             f"{_fmt(Fr)} in ln Fr ({_fmt(best['Fr'])}{', extrapolated' if out_Fr else ''}); {how}")
     return {"band_rel": float(best["band_rel"]), "band_choice": str(best["band_choice"]),
             "Fr_measured_at": float(best["Fr"]), "alpha_c_measured_at": float(best["alpha_c"]),

@@ -89,10 +89,11 @@ rule atlas_record:
 
 
 def _achoices(w=None):
-    """The cohesive choices' table (the model-choice band's source) when it has been built:
-    the atlas is complete without it (its band columns then absent)."""
+    """The cohesive choices' table (the model-choice band's source) when it has been built
+    and its choices were measured against this atlas (CERROR: cohesive_choices.smk): the
+    atlas is complete without it (its band columns then absent)."""
     path = f"{CCONF['publish']}/cohesive_choices.csv"
-    return [path] if os.path.isfile(path) else []
+    return [path] if os.path.isfile(path) and not CERROR else []
 
 
 rule atlas_build:
