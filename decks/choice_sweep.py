@@ -85,7 +85,8 @@ def expand_choices(base: dict, cc: dict, base_prefix: str = "atlas_") -> tuple[d
     plugin: that pair says how well the base reproduces). ``samples`` holds
     only the samples the base does not (a choice that keeps the deposit names
     the base's ``base_prefix + sid``); ``configs[name]`` is the choice's config
-    (for the sweep's own checks). A point the base sweep does not run is an
+    with its own expansion, ``(config, samples, runs)`` of :func:`decks.sweep.expand`
+    (for the sweep's own checks, which need not expand it again). A point the base sweep does not run is an
     error naming the choice.
     """
     base_samples, base_runs = sweep.expand(base)
@@ -101,8 +102,8 @@ def expand_choices(base: dict, cc: dict, base_prefix: str = "atlas_") -> tuple[d
         _check_control(choice, by_name)
     for choice in cc["choices"]:
         cfg = choice_config(base, cc.get("points") or {}, choice)
-        configs[choice["name"]] = cfg
         c_samples, c_runs = sweep.expand(cfg)
+        configs[choice["name"]] = (cfg, c_samples, c_runs)
         if not c_runs:
             raise ParameterError(f"choices[{choice['name']}]: no runs (methods {choice['methods']} have no points.Fr_by_method)")
         for rid, r in sorted(c_runs.items()):

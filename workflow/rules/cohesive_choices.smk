@@ -27,9 +27,9 @@ def _cexpand():
         raise ValueError(f"{CCONFIG_FILE}: base_config {CCONF['base_config']} is not the atlas' config "
                          f"{ACONFIG_FILE}: the defaults are the atlas' runs (give both configs the same file)")
     samples, runs, configs = _csweep.expand_choices(ACONF, CCONF, base_prefix="atlas_")
-    for name, cfg in configs.items():      # each choice's runs through the scenes' own checks
-        param_check.check_config(cfg, f"{CCONFIG_FILE} choice {name}")
-        param_check.check_sweep(cfg, *sweep.expand(cfg), f"{CCONFIG_FILE} choice {name}")
+    # each choice's runs through the scenes' own checks (check_sweep checks the config's keys first)
+    for name, (cfg, c_samples, c_runs) in configs.items():
+        param_check.check_sweep(cfg, c_samples, c_runs, f"{CCONFIG_FILE} choice {name}")
     pairs = [[runs[r]["choice"], runs[r]["default_run"], r] for r in sorted(runs)]
     missing = sorted({d for _, d, _ in pairs if d.startswith("atlas_")} - set(ATLAS_IDS))
     if missing:
