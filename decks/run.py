@@ -63,8 +63,7 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
     workdir.mkdir(parents=True, exist_ok=True)
     deck = workdir / deck_name
     deck.write_text(deck_text)
-    proc = subprocess.run(command(deck, np, mpirun), cwd=workdir, env=mpi_env(), capture_output=True,
-                          text=True, errors="replace", timeout=timeout_s)
+    proc = _run_tree(command(deck, np, mpirun), workdir, timeout_s)
     out = proc.stdout + proc.stderr
     (workdir / "stdout.txt").write_text(out)
     log_file = workdir / "log.liggghts"
@@ -80,6 +79,25 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
     loops = _loop_re.findall(out)
     loop = sum(float(t) for t, _ in loops) if loops else None
     return RunResult(workdir, out, loop, np)
+
+
+def _run_tree(argv: list, cwd: Path, timeout_s: float | None) -> subprocess.CompletedProcess:
+    """subprocess.run whose whole tree is killed, and waited for, when the
+    time is up or the caller is interrupted: mpirun's ranks sit in process
+    groups of their own and would outlive a kill of mpirun alone, writing
+    into the run folder while the next try resumes there (decks.procs).
+    mpirun stays in the caller's process group, so a signal to that group
+    (Snakemake stopping a job) reaches it, and it passes it to the ranks."""
+    from .procs import kill_tree, wait_gone
+    with subprocess.Popen(argv, cwd=cwd, env=mpi_env(), stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True, errors="replace") as proc:
+        try:
+            stdout, stderr = proc.communicate(timeout=timeout_s)
+        except BaseException:               # the time is up, Ctrl-C, a signal turned exception
+            wait_gone(kill_tree(proc.pid))
+            proc.communicate()
+            raise
+    return subprocess.CompletedProcess(argv, proc.returncode, stdout, stderr)
 
 
 #: the Python packages whose versions a run's provenance records

@@ -19,15 +19,15 @@ from __future__ import annotations
 import csv
 import hashlib
 import math
-import os
 import re
-import signal
 import subprocess
 import time
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Optional
+
+from decks.procs import descendants, kill_tree  # noqa: F401  (re-exported)
 
 __all__ = ["COST_COLUMNS", "Job", "parse_jobs", "running_jobs", "finished_outputs", "lock_refused",
            "thermo_rows", "file_state", "states", "changed", "compare_tables", "table_verdict",
@@ -210,71 +210,6 @@ def markdown_report(meta: dict, cases: list) -> str:
 # --------------------------------------------------------------------------- #
 # processes
 # --------------------------------------------------------------------------- #
-
-def _ppids() -> dict:
-    out = {}
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                stat = Path(f"/proc/{d}/stat").read_text()
-            except OSError:
-                continue
-            # the command name is in parentheses and may hold spaces: split after it
-            fields = stat[stat.rindex(")") + 2:].split()
-            out[int(d)] = int(fields[1])
-    return out
-
-
-def descendants(pid: int) -> list:
-    """Every process below ``pid`` (children, their children, ...), from /proc."""
-    children = {}
-    for p, pp in _ppids().items():
-        children.setdefault(pp, []).append(p)
-    out, todo = [], [pid]
-    while todo:
-        for c in children.get(todo.pop(), []):
-            out.append(c)
-            todo.append(c)
-    return out
-
-
-def kill_tree(pid: int) -> list:
-    """SIGKILL ``pid`` and everything below it, as a power loss would: the tree
-    is stopped first (a stopped process starts no new child), collected again
-    until it no longer grows, then killed, each process and each process group
-    it leads (mpirun's ranks may sit in groups of their own). Only this tree's
-    processes are touched. Returns the pids killed."""
-    seen: set = set()
-    for _ in range(5):
-        tree = [pid] + descendants(pid)
-        new = [p for p in tree if p not in seen]
-        if not new:
-            break
-        for p in new:
-            try:
-                os.kill(p, signal.SIGSTOP)
-            except ProcessLookupError:
-                pass
-        seen.update(new)
-    groups = set()
-    for p in seen:
-        try:
-            if os.getpgid(p) == p:
-                groups.add(p)
-        except ProcessLookupError:
-            pass
-    for p in seen:
-        try:
-            os.kill(p, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    for g in groups:
-        try:
-            os.killpg(g, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    return sorted(seen)
-
 
 class Sweep:
     """One Snakemake command, run in its own session with its output in a file."""

@@ -2,9 +2,6 @@
 jobs, two Cd tables compared, a process tree killed (issue 20)."""
 from __future__ import annotations
 
-import subprocess
-import sys
-import time
 
 from postproc import faults as F
 
@@ -81,30 +78,6 @@ def test_states_and_changed(tmp_path):
     assert F.changed(before, F.states([f, tmp_path / "missing"])) == []
     f.write_text("{} ")
     assert F.changed(before, F.states([f])) == [str(f)]
-
-
-def test_kill_tree_kills_children_in_their_own_groups():
-    """A shell whose child starts a session of its own (as mpirun's ranks may):
-    all of them die, and nothing outside the tree is touched."""
-    code = ("import subprocess, sys, time; "
-            "subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(60)'], start_new_session=True); "
-            "time.sleep(60)")
-    proc = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
-    t0 = time.time()
-    while not F.descendants(proc.pid) and time.time() - t0 < 10:
-        time.sleep(0.05)
-    tree = [proc.pid] + F.descendants(proc.pid)
-    assert len(tree) == 2
-    killed = F.kill_tree(proc.pid)
-    proc.wait(timeout=10)
-    assert sorted(killed) == sorted(tree)
-    time.sleep(0.2)
-    for p in tree[1:]:
-        try:
-            state = open(f"/proc/{p}/stat").read().rsplit(")", 1)[1].split()[0]
-        except FileNotFoundError:
-            continue
-        assert state == "Z"                              # dead, waiting for its reaper
 
 
 def test_the_report_names_no_path_of_this_machine():

@@ -315,8 +315,10 @@ def test_full_flume_deposit_friction_packs_the_fill_denser(tmp_path):
 
 
 def test_interrupted_cannon_resumes_from_restart(deposit, tmp_path):
-    """A cannon run killed mid-flow continues from its restart files: the
-    force series is complete (times increasing, same rows as an uninterrupted
+    """A cannon run killed mid-flow (mpirun alone: its ranks, in process
+    groups of their own, outlive it about a second, writing on; the resumed
+    run waits for them, decks.scenes.runner.check_folder_free) continues
+    from its restart files: the force series is complete (times increasing, same rows as an uninterrupted
     run) and its plateau agrees with the uninterrupted one (granular restarts
     are not bit-exact: velocities enter the forces at half steps)."""
     import os

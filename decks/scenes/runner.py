@@ -32,6 +32,7 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     first (the reductions read every snapshot there).
     """
     outdir = Path(outdir)
+    check_folder_free(outdir)
     old_hash = None
     if (outdir / "params.yaml").exists():
         old_hash = (yaml.safe_load((outdir / "params.yaml").read_text()) or {}).get("deck_sha256")
@@ -83,6 +84,24 @@ def run_scene(scene: str, params: dict, outdir, np: int = 1, timeout_s: float | 
     if after is not None:
         after(check_params(scene, params, outdir), outdir)
     return res
+
+
+class RunFolderBusyError(RuntimeError):
+    """Processes of an earlier run still work in the run folder."""
+
+
+def check_folder_free(outdir: Path, wait_s: float = 60.0) -> None:
+    """Wait (up to ``wait_s``) until no process works in ``outdir`` any more,
+    else refuse: ranks that outlived a killed mpirun go on writing force.csv
+    and the restart files, over what this run would read and append. They
+    stop by themselves within seconds, once they miss mpirun."""
+    from ..procs import running_in, wait_gone
+    left = wait_gone(running_in(outdir), wait_s) if outdir.is_dir() else []
+    if left:
+        raise RunFolderBusyError(
+            f"{outdir}: processes {', '.join(map(str, left))} still run there after {wait_s:.0f} s "
+            "(an earlier run of this folder, e.g. MPI ranks that outlived a killed mpirun); stop "
+            "them (kill PID) and run the same command again: finished rows and restart files are kept")
 
 
 class DiskSpaceError(RuntimeError):
