@@ -63,7 +63,7 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
     workdir.mkdir(parents=True, exist_ok=True)
     deck = workdir / deck_name
     deck.write_text(deck_text)
-    proc = _run_tree(command(deck, np, mpirun), workdir, timeout_s)
+    proc = run_tree(command(deck, np, mpirun), workdir, timeout_s)
     out = proc.stdout + proc.stderr
     (workdir / "stdout.txt").write_text(out)
     log_file = workdir / "log.liggghts"
@@ -81,7 +81,7 @@ def run_deck(deck_text: str, workdir: str | Path, np: int = 1, timeout_s: float 
     return RunResult(workdir, out, loop, np)
 
 
-def _run_tree(argv: list, cwd: Path, timeout_s: float | None) -> subprocess.CompletedProcess:
+def run_tree(argv: list, cwd: Path, timeout_s: float | None) -> subprocess.CompletedProcess:
     """subprocess.run whose whole tree is killed, and waited for, when the
     time is up or the caller is interrupted: mpirun's ranks sit in process
     groups of their own and would outlive a kill of mpirun alone, writing

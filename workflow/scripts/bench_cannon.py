@@ -204,14 +204,13 @@ def builtin_deck(deck: str, model: str, record: dict) -> str:
 
 
 def run_liggghts(deck: str, workdir: Path, ranks: int, timeout_s: float = 1800) -> dict:
-    from decks.run import command, mpi_env
+    from decks.run import command, run_tree
     workdir.mkdir(parents=True, exist_ok=True)
     (workdir / "dump").mkdir(exist_ok=True)
     (workdir / "in.deck").write_text(deck)
     cmd = ["/usr/bin/time", "-f", "%M", "-o", "maxrss.txt"] + command(workdir / "in.deck", ranks)
     with cpu_lock(LOCK):
-        proc = subprocess.run(cmd, cwd=workdir, env=mpi_env(), capture_output=True, text=True,
-                              timeout=timeout_s)
+        proc = run_tree(cmd, workdir, timeout_s)     # a timeout kills the ranks too
     out = proc.stdout + proc.stderr
     (workdir / "stdout.txt").write_text(out)
     if proc.returncode != 0 or re.search(r"^ERROR", out, re.M):
