@@ -59,3 +59,15 @@ def job_counts(text):
     block = text.split("Job stats:")[1] if "Job stats:" in text else ""
     return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
 
+
+def choice_row(choice, method, Fr, alpha, rel, is_open=True, sem=0.01, control="", own=None):
+    """A row of the cohesive-choices table (postproc.choice_effects.COLUMNS,
+    data/cohesive_choices.csv) with made-up values; ``own``: the change against ``control`` (a
+    choice without a control: its change against the default, ``rel``)."""
+    return {"choice": choice, "open": is_open, "method": method, "Fr": Fr, "alpha_c": alpha,
+            "n_seeds": 3, "Cd_default": 2.0, "Cd_default_sd": 0.1, "Cd_choice": 2.0 * (1 + rel),
+            "Cd_choice_sd": 0.1, "rel_change": rel, "rel_change_sem": sem,
+            "rel_change_min": rel - sem, "rel_change_max": rel + sem, "control": control,
+            "own_change": rel if own is None else own, "own_change_sem": sem,
+            "wall_time_default_s": 10.0, "wall_time_choice_s": 12.0, "cost_ratio": 1.2,
+            "steps_ratio": 1.0, "plugin_default": "0.2.0", "plugin_choice": "0.2.0", "what": choice}

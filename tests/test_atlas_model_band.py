@@ -6,15 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from conftest import choice_row as row
 from postproc.atlas import (ATLAS_BAND_COLUMNS, BAND_COLUMNS, CHOICES_COLUMNS, band_at,
                             band_for_prediction, band_table, widen_interval, with_model_band)
-
-
-def row(choice, method, Fr, alpha, rel, is_open=True, sem=0.01):
-    return {"choice": choice, "open": is_open, "method": method, "Fr": Fr, "alpha_c": alpha,
-            "n_seeds": 3, "Cd_default": 2.0, "Cd_default_sd": 0.1, "Cd_choice": 2.0 * (1 + rel),
-            "Cd_choice_sd": 0.1, "rel_change": rel, "rel_change_sem": sem,
-            "wall_time_default_s": 10.0, "wall_time_choice_s": 12.0, "cost_ratio": 1.2}
 
 
 def choices():
@@ -36,6 +30,8 @@ def choices():
         row("rolling", "slow_drag", 1.0, 0.5, -0.09),
         row("tangential_k1", "slow_drag", 1.0, 1.0, 0.15),
         row("rolling", "slow_drag", 1.0, 1.0, np.nan),
+        # a choice with a control: +0.30 against the default, +0.02 of its own
+        row("bed_settled", "slow_drag", 1.0, 1.0, 0.30, control="bed_control", own=0.02),
     ]
     return pd.DataFrame(rows, columns=list(CHOICES_COLUMNS))
 
@@ -66,9 +62,11 @@ def test_band_table_max_abs_change_and_its_choice(bands):
     assert b["band_rel_noise"] == pytest.approx(0.02)
     b = pick(bands, "slow_drag", 1.0, 0.5)
     assert (b["band_rel"], b["band_choice"], b["band_sign"]) == (pytest.approx(0.09), "rolling", -1)
-    # a missing (NaN) row is not measured: one choice there
+    # a missing (NaN) row is not measured; a choice with a control counts by its
+    # own change (0.02 against its control, not 0.30 against the default)
     b = pick(bands, "slow_drag", 1.0, 1.0)
-    assert b["n_choices"] == 1 and b["band_choice"] == "tangential_k1"
+    assert b["n_choices"] == 2 and b["band_choice"] == "tangential_k1"
+    assert b["band_rel"] == pytest.approx(0.15)
 
 
 def test_band_table_excludes_closed_choices():
@@ -85,11 +83,11 @@ def test_band_table_excludes_closed_choices():
 
 
 def test_band_table_missing_column():
-    t = choices().drop(columns=["rel_change"])
+    t = choices().drop(columns=["own_change"])
     with pytest.raises(ValueError) as e:
         band_table(t)
     msg = str(e.value)
-    assert "rel_change missing" in msg and "expected columns" in msg
+    assert "own_change missing" in msg and "expected columns" in msg
     assert ", ".join(CHOICES_COLUMNS) in msg
 
 

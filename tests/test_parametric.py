@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import job_counts, load_script, snakemake_dry
+from conftest import choice_row, job_counts, load_script, snakemake_dry
 from decks import param_check, sweep
 from decks.config_errors import ConfigError
 from postproc import atlas_runs as R
@@ -249,8 +249,7 @@ def test_cd_command_model_band_for_a_studies_obstacle(tmp_path, capsys):
     from postproc.cli import main
     table, path = _studies_table(tmp_path)
     choices = tmp_path / "cohesive_choices.csv"
-    pd.DataFrame([{"choice": c, "open": True, "method": "cannon", "Fr": 4.8, "alpha_c": a,
-                   "rel_change": r, "rel_change_sem": 0.01}
+    pd.DataFrame([choice_row(c, "cannon", 4.8, a, r)
                   for c, a, r in (("tangential_k1", 0.5, 0.06), ("rolling", 0.5, -0.09),
                                   ("tangential_k1", 1.0, 0.04))]).to_csv(choices, index=False)
     assert main(["cd", "--Fr", "4.8", "--alpha-c", "0.5", "--obstacle", "wedge60_mu0",

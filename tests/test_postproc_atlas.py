@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
+from conftest import choice_row
 from postproc.atlas import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES, RUN_COLUMNS,
                             STUDY_ATLAS_RANGES, OutOfDomain, aggregate, fit_atlas, force,
                             interpolation_check, lagrange_weights, plot_atlas, predict,
@@ -547,11 +548,7 @@ def choices_csv(tmp_path):
                                    ("slow_drag", 1.0, 0.2, 0.04), ("slow_drag", 1.0, 0.4, 0.06)):
         for choice, is_open, r in (("tangential_k1", True, rel), ("rolling", True, rel / 2),
                                    ("timestep", False, 0.5)):
-            rows.append({"choice": choice, "open": is_open, "method": method, "Fr": fr,
-                         "alpha_c": alpha, "n_seeds": 3, "Cd_default": 2.0, "Cd_default_sd": 0.1,
-                         "Cd_choice": 2.0 * (1 + r), "Cd_choice_sd": 0.1, "rel_change": r,
-                         "rel_change_sem": 0.01, "wall_time_default_s": 10.0,
-                         "wall_time_choice_s": 11.0, "cost_ratio": 1.1})
+            rows.append(choice_row(choice, method, fr, alpha, r, is_open=is_open))
     p = tmp_path / "cohesive_choices.csv"
     pd.DataFrame(rows).to_csv(p, index=False)
     return p

@@ -3,9 +3,11 @@ the reference leaves open, from the cohesive-choices table
 (data/cohesive_choices.csv, ``snakemake cohesive_choices``).
 
 The table has one row per (choice, method, Fr, alpha_c): ``rel_change``, the
-mean over seeds of Cd_choice / Cd_default - 1 (paired by seed), and its
-``rel_change_sem``. Only the choices with ``open`` true count in the band (the
-others are numerical controls).
+mean over seeds of Cd_choice / Cd_default - 1 (paired by seed), and
+``own_change``, the same against the choice's control where it has one (else
+equal to ``rel_change``), each with its sem. Only the choices with ``open``
+true count in the band (the others are numerical controls), each by its
+``own_change``.
 
 * :func:`band_table`: per measured (method, Fr, alpha_c), the band
   ``band_rel`` = max |own_change| over the open choices (the change against
@@ -30,17 +32,16 @@ import math
 import numpy as np
 import pandas as pd
 
+from ..choice_effects import COLUMNS as CHOICE_TABLE_COLUMNS
+
 __all__ = ["CHOICES_COLUMNS", "BAND_COLUMNS", "ATLAS_BAND_COLUMNS", "band_table", "band_at",
            "with_model_band", "band_for_prediction", "widen_interval"]
 
-#: The columns of data/cohesive_choices.csv, in order.
-CHOICES_COLUMNS = (
-    "choice", "open", "method", "Fr", "alpha_c", "n_seeds", "Cd_default", "Cd_default_sd",
-    "Cd_choice", "Cd_choice_sd", "rel_change", "rel_change_sem", "wall_time_default_s",
-    "wall_time_choice_s", "cost_ratio",
-)
-#: The ones :func:`band_table` reads.
-_BAND_INPUT_COLUMNS = ("choice", "open", "method", "Fr", "alpha_c", "rel_change", "rel_change_sem")
+#: The columns of data/cohesive_choices.csv, in order (postproc.choice_effects writes it).
+CHOICES_COLUMNS = tuple(CHOICE_TABLE_COLUMNS)
+#: The ones :func:`band_table` reads: a choice counts by its own change (against
+#: its control where it has one, else against the default).
+_BAND_INPUT_COLUMNS = ("choice", "open", "method", "Fr", "alpha_c", "own_change", "own_change_sem")
 #: :func:`band_table`'s columns.
 BAND_COLUMNS = ("method", "Fr", "alpha_c", "band_rel", "band_choice", "band_sign",
                 "band_rel_noise", "n_choices")
@@ -70,11 +71,10 @@ def _open_flags(col: pd.Series) -> pd.Series:
 
 def band_table(choices: pd.DataFrame) -> pd.DataFrame:
     """Per measured (method, Fr, alpha_c), over the rows with ``open`` true and a
-    finite ``rel_change`` (``own_change`` where the table has it: a choice with a
-    control counts by its change against the control): ``band_rel`` = max
-    |rel_change|, ``band_choice`` the
+    finite ``own_change`` (a choice with a control counts by its change against
+    the control): ``band_rel`` = max |own_change|, ``band_choice`` the
     choice giving it (ties: the first choice by name), ``band_sign`` (-1, 0, +1:
-    the sign of that change), ``band_rel_noise`` (that row's rel_change_sem) and
+    the sign of that change), ``band_rel_noise`` (that row's own_change_sem) and
     ``n_choices`` (the open choices measured there). Columns :data:`BAND_COLUMNS`,
     sorted by method, alpha_c, Fr; empty when no open choice is measured.
 
@@ -83,10 +83,8 @@ def band_table(choices: pd.DataFrame) -> pd.DataFrame:
     if missing:
         raise ValueError(f"cohesive choices table: column(s) {', '.join(missing)} missing "
                          f"(expected columns: {', '.join(CHOICES_COLUMNS)})")
-    df = choices.loc[:, list(_BAND_INPUT_COLUMNS)].copy()
-    if "own_change" in choices.columns:     # a choice with a control: its own effect, against the control
-        df["rel_change"] = choices["own_change"]
-        df["rel_change_sem"] = choices["own_change_sem"]
+    df = choices.loc[:, list(_BAND_INPUT_COLUMNS)].rename(
+        columns={"own_change": "rel_change", "own_change_sem": "rel_change_sem"})
     df["open"] = _open_flags(df["open"])
     df["Fr"] = df["Fr"].astype(float)
     df["alpha_c"] = df["alpha_c"].astype(float)
