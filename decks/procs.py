@@ -13,17 +13,25 @@ import time
 from pathlib import Path
 
 
+def _pids() -> list:
+    """The pids listed in /proc (none where there is no /proc: no process
+    tree to walk, only the launched process itself is then killed)."""
+    try:
+        return [d for d in os.listdir("/proc") if d.isdigit()]
+    except OSError:
+        return []
+
+
 def _ppids() -> dict:
     out = {}
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                stat = Path(f"/proc/{d}/stat").read_text()
-            except OSError:
-                continue
-            # the command name is in parentheses and may hold spaces: split after it
-            fields = stat[stat.rindex(")") + 2:].split()
-            out[int(d)] = int(fields[1])
+    for d in _pids():
+        try:
+            stat = Path(f"/proc/{d}/stat").read_text()
+        except OSError:
+            continue
+        # the command name is in parentheses and may hold spaces: split after it
+        fields = stat[stat.rindex(")") + 2:].split()
+        out[int(d)] = int(fields[1])
     return out
 
 
@@ -105,8 +113,8 @@ def running_in(folder) -> list:
     there, e.g. ranks that outlived a killed mpirun."""
     target = os.path.realpath(folder)
     out = []
-    for d in os.listdir("/proc"):
-        if d.isdigit() and int(d) != os.getpid():
+    for d in _pids():
+        if int(d) != os.getpid():
             try:
                 cwd = os.readlink(f"/proc/{d}/cwd")
             except OSError:
