@@ -51,7 +51,7 @@ from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacl
 from ..params import ParameterError, number, positive, with_defaults
 from ..samples import describe_sample, remove_overlaps, sample_file, sample_seen_from_run
 from ..timestep import critical_time_step, scene_time_step
-from .common import common_deck_vars, gravity_vector, step_count, write_deck
+from .common import common_deck_vars, gravity_vector, local_dump_format, step_count, write_deck
 
 
 def place_cannon_sample(sample: dict, h_i: float, phi_i: float, feed_length: float,
@@ -239,10 +239,9 @@ def ledger_contacts_plan(m, every: int, width_m: float) -> dict:
     # store_force keeps each wall's force in a per-atom property named force_<fix>
     planes = ["id", "radius", "y", "z"] + [f"f_force_{w}[{k}]" for w, *_ in LEDGER_PLANES for k in (1, 2, 3)]
     return {"every": int(every), "obstacle_columns": obstacle,
-            "obstacle_format": " ".join("%.0f" if c in ("mesh_id", "tri_id", "id1", "state") else "%.10g"
-                                        for c in obstacle),
+            "obstacle_format": local_dump_format(obstacle, ("mesh_id", "tri_id", "id1", "state")),
             "plane_columns": planes,
-            "plane_format": " ".join(["%.0f", "%.10g", "%.10g", "%.10g"] + ["%.10g"] * (len(planes) - 4)),
+            "plane_format": local_dump_format(planes, ("id",)),
             "planes": [{"fix": w, "axis": ax, "normal_sign": sg, "position_m": width_m if pos == "width" else 0.0}
                        for w, ax, sg, pos in LEDGER_PLANES],
             "files": {"pairs": "dump/contacts.<step>.txt", "obstacle": "dump/obstacle_contacts.<step>.txt",

@@ -33,6 +33,12 @@ CONTACT_COLUMNS = ["id1", "id2", "periodic", "fx", "fy", "fz", "delta_c", "state
 _INT_CONTACT_COLUMNS = ("id1", "id2", "periodic", "state")
 
 
+def local_dump_format(columns, int_columns) -> str:
+    """A dump's ``dump_modify format`` for ``columns``: "%.0f" for those in
+    ``int_columns`` (integer-valued doubles, see above), "%.10g" for the others."""
+    return " ".join("%.0f" if c in int_columns else "%.10g" for c in columns)
+
+
 def contact_columns(m) -> list[str]:
     """The contact dump's columns for materials ``m``."""
     if m.history_values == 5:
@@ -82,8 +88,7 @@ def common_deck_vars(p: dict) -> dict:
     d["gravity"] = positive(p, "gravity")
     d["particle_columns"] = " ".join(PARTICLE_COLUMNS[:-1]) + " c_ncontact"
     d["contact_columns"] = contact_columns(m)
-    d["contact_format"] = " ".join("%.0f" if c in _INT_CONTACT_COLUMNS else "%.10g"
-                                   for c in d["contact_columns"])
+    d["contact_format"] = local_dump_format(d["contact_columns"], _INT_CONTACT_COLUMNS)
     d["resume_from"] = p.get("resume_from")      # restart file: continue the flow phase
     return d
 
