@@ -16,17 +16,25 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .materials import Materials, grain_radii, scene_materials
 from .params import ParameterError, number, positive
 
 
-def harmonic(a: float, b: float) -> float:
-    """2ab/(a+b): two springs in series written as a harmonic mean."""
-    return 2.0 * a * b / (a + b) if a + b > 0 else 0.0
+def harmonic(a, b):
+    """2ab/(a+b): two springs in series written as a harmonic mean; 0 where
+    a + b = 0. Numbers, or numpy arrays (element by element)."""
+    if np.ndim(a) == 0 and np.ndim(b) == 0:
+        return 2.0 * a * b / (a + b) if a + b > 0 else 0.0
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    s = a + b
+    return np.where(s > 0, 2.0 * a * b / np.where(s > 0, s, 1.0), 0.0)
 
 
-def contact_stiffnesses(m: Materials, a: str, b: str, r_a_m: float, r_b_m: float):
-    """(k1, k2, k3, k_s) in N/m for a contact of types a, b with radii in m."""
+def contact_stiffnesses(m: Materials, a: str, b: str, r_a_m, r_b_m):
+    """(k1, k2, k3, k_s) in N/m for a contact of types a, b with radii in m
+    (numbers, or numpy arrays of radii: arrays of stiffnesses)."""
     pa, pb = m.per_type[a], m.per_type[b]
     kna, knb = pa["E_n"] * r_a_m, pb["E_n"] * r_b_m
     k1 = harmonic(kna, knb)

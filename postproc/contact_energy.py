@@ -64,28 +64,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from decks.timestep import contact_stiffnesses
+
 __all__ = ["pair_stiffnesses", "normal_energy_J", "tangential_stiffness", "tangential_energy_J",
            "contact_energy_J", "plane_energy_J"]
-
-
-def _harmonic(a, b):
-    """2ab/(a+b), 0 where a + b = 0 (decks.timestep.harmonic, for arrays)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    s = a + b
-    return np.where(s > 0, 2.0 * a * b / np.where(s > 0, s, 1.0), 0.0)
 
 
 def pair_stiffnesses(m, a: str, b: str, r_a_m, r_b_m):
     """(k1, k2, k3, k_s) in N/m of contacts of types ``a``, ``b`` (names of
     :class:`decks.materials.Materials` ``m``) with radii ``r_a_m``, ``r_b_m``
-    (arrays; a wall or obstacle is a mirror grain: pass the grain's radius)."""
-    pa, pb = m.per_type[a], m.per_type[b]
-    kna = pa["E_n"] * np.asarray(r_a_m, float)
-    knb = pb["E_n"] * np.asarray(r_b_m, float)
-    k1 = _harmonic(kna, knb)
-    ks = _harmonic(pa["nu"] * kna, pb["nu"] * knb)
-    p = m.pair(a, b)
-    return k1, k1 / p["e_n"] ** 2, k1 * p.get("alpha_c", 0.0), ks
+    (arrays; a wall or obstacle is a mirror grain: pass the grain's radius):
+    :func:`decks.timestep.contact_stiffnesses` on arrays."""
+    return contact_stiffnesses(m, a, b, np.asarray(r_a_m, float), np.asarray(r_b_m, float))
 
 
 def normal_energy_J(delta_m, delta_c_m, state, k1, k2, k3):
