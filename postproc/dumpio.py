@@ -83,6 +83,7 @@ __all__ = [
     "iter_dump",
     "iter_dump_series",
     "find_dump_files",
+    "dump_files_by_step",
     "read_force_series",
     "gran_local_column_names",
     "rename_columns",
@@ -506,6 +507,11 @@ def find_dump_files(directory, stem: str) -> list:
     for p in pats:
         found.update(glob.glob(os.path.join(glob.escape(d), p)))
     return sorted(found, key=_series_key)
+
+
+def dump_files_by_step(directory, stem: str) -> dict:
+    """:func:`find_dump_files` as {timestep: path} (the integer the ``*`` stands for)."""
+    return {_series_key(f)[0]: f for f in find_dump_files(directory, stem)}
 
 
 def iter_dump_series(paths: Iterable, required: Sequence[str] = (),

@@ -22,7 +22,7 @@ from decks.datafile import read_sample
 from decks.materials import scene_materials
 from postproc import compare
 from postproc.contact_energy import contact_energy_J, pair_stiffnesses, plane_energy_J
-from postproc.dumpio import find_dump_files, iter_dump
+from postproc.dumpio import dump_files_by_step, iter_dump
 from postproc.snapshots import Analysis, FrameRows, SnapshotSeries, dump_series, run_analyses
 from postproc.forces import first_time_at_or_below
 
@@ -162,9 +162,8 @@ def stored_energy_at_ledger(run_dir: Path, p: dict) -> dict:
     radius = np.zeros(int(smp["id"].max()) + 1)
     radius[smp["id"].astype(int)] = smp["radius"]
     dump = run_dir / "dump"
-    pairs = {int(f.split(".")[-2]): f for f in find_dump_files(dump, "contacts")}
-    obst = {int(f.split(".")[-2]): f for f in find_dump_files(dump, "obstacle_contacts")}
-    planes = {int(f.split(".")[-2]): f for f in find_dump_files(dump, "plane_forces")}
+    pairs, obst, planes = (dump_files_by_step(dump, stem)
+                           for stem in ("contacts", "obstacle_contacts", "plane_forces"))
     steps = sorted(set(pairs) & set(obst) & set(planes))
     cols = p["output"]["contact_columns"]
     rows = {k: [] for k in ("step", *STORED_PARTS, "n_pairs", "n_adhesive")}
