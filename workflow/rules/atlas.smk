@@ -10,7 +10,6 @@
 # record (atlas_record's wildcard is limited to the runs still to do).
 import yaml as _ayaml
 from snakemake.utils import validate as _avalidate
-from postproc import atlas_runs as _arec  # noqa: E402
 
 ACONFIG_FILE = config["atlas_config"]
 with open(ACONFIG_FILE) as _f:
@@ -57,10 +56,7 @@ param_check.check_sweep(ACONF, *sweep.expand(ACONF), ACONFIG_FILE)
 param_check.check_sweep(_aref_cfg, *sweep.expand(_aref_cfg), f"{ACONFIG_FILE} with atlas.reference_size.overrides")
 ATRIM_PAIRS = [["atlas_" + rid, "atlasref_" + rid] for rid in sorted(_AREF_RUNS)]
 
-AKEYS = {rid: _arec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"])
-         for rid in ATLAS_IDS + AREF_IDS}
-_aforce = str(config.get("atlas_force", False)).lower() in ("1", "true", "yes")
-ATODO, ATODO_RE = runs_to_record(AKEYS, AREC, _aforce)
+AKEYS, ATODO, ATODO_RE = runs_to_record(ATLAS_IDS + AREF_IDS, AREC, "atlas_force")
 
 
 

@@ -57,10 +57,7 @@ def _cchecked(paths):
         raise ValueError(CERROR)
     return paths
 
-CKEYS = {rid: _arec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"])
-         for rid in CHOICE_IDS}
-_cforce = str(config.get("cohesive_choices_force", False)).lower() in ("1", "true", "yes")
-CTODO, CTODO_RE = runs_to_record(CKEYS, CREC, _cforce)
+CKEYS, CTODO, CTODO_RE = runs_to_record(CHOICE_IDS, CREC, "cohesive_choices_force")
 
 
 def _cselected():

@@ -76,10 +76,15 @@ def record_spec(w):
                                                        "overrides")}})
 
 
-def runs_to_record(keys, rec_dir, force):
-    """(run ids, their wildcard regex) of the runs whose committed record under
-    ``rec_dir`` is missing or has another key than ``keys[run]`` (all, forced);
-    the regex matches none when there are none."""
-    from postproc.atlas_runs import committed_key
+def runs_to_record(ids, rec_dir, force_flag):
+    """(keys, run ids to do, their wildcard regex) of the committed run records
+    under ``rec_dir``: ``keys[run]`` is each run's record key
+    (postproc.atlas_runs.record_key: scene, overrides, deposit, reduction); a
+    run is to do when its record is missing or has another key, or when the
+    config flag ``force_flag`` is set (all). The regex matches none when there
+    are none."""
+    from postproc.atlas_runs import committed_key, record_key
+    keys = {rid: record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"]) for rid in ids}
+    force = str(config.get(force_flag, False)).lower() in ("1", "true", "yes")
     todo = sorted(r for r, k in keys.items() if force or committed_key(f"{rec_dir}/{r}.json") != k)
-    return todo, "|".join(re.escape(r) for r in todo) or "(?!)"
+    return keys, todo, "|".join(re.escape(r) for r in todo) or "(?!)"

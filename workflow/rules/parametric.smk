@@ -10,7 +10,6 @@
 # A run whose committed record has the current key is not run again.
 import yaml as _pyaml
 from snakemake.utils import validate as _pvalidate
-from postproc import atlas_runs as _prec  # noqa: E402
 from postproc import obstacle_study as _pstudy  # noqa: E402
 
 PCONFIG_FILE = config["parametric_config"]
@@ -43,10 +42,7 @@ for _rid, _r in _pruns.items():
     PARAM_IDS.append("param_" + _rid)
 PARAM_IDS.sort()
 
-PKEYS = {rid: _prec.record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"])
-         for rid in PARAM_IDS}
-_pforce = str(config.get("parametric_force", False)).lower() in ("1", "true", "yes")
-PTODO, PTODO_RE = runs_to_record(PKEYS, PREC, _pforce)
+PKEYS, PTODO, PTODO_RE = runs_to_record(PARAM_IDS, PREC, "parametric_force")
 
 
 def _pselected():
