@@ -76,6 +76,14 @@ def read_sample(path) -> dict:
 
 
 
+def radius_by_id(sample: dict) -> np.ndarray:
+    """The radii of a :func:`read_sample` result indexed by atom id (0 where
+    no atom has the id): what a dump's contact, listed by ids, looks up."""
+    radius = np.zeros(int(sample["id"].max()) + 1)
+    radius[sample["id"].astype(int)] = sample["radius"]
+    return radius
+
+
 def _section_rows(path: Path, text: list, start: int, n: int, section: str, fields: str) -> list:
     """The split rows of a data file's section from line ``start``: ``n`` rows
     of at least 7 fields, or a ParameterError naming the file (a file cut

@@ -145,6 +145,20 @@ def lattice(lo, hi, a, rng, jitter) -> np.ndarray:
     return pts + rng.uniform(-jitter, jitter, pts.shape)
 
 
+def bcc_lattice(L_m: float, H_m: float, W_m: float, r_m: float) -> np.ndarray:
+    """Centres of a body-centred cubic lattice of grains of radius up to
+    ``r_m`` (no overlap: spacing 1.01 x 4 r / sqrt(3), solid fraction about
+    0.66) filling [0, L] x [0, H] x [0, W] (x along the flow, y up, z
+    across): a deposit's stand-in, without LIGGGHTS."""
+    a = 1.01 * 4 * r_m / math.sqrt(3)
+    pts = []
+    for off in (0.0, a / 2):
+        axes = (np.arange(r_m + off, s - r_m + 1e-12, a) for s in (L_m, H_m, W_m))
+        X, Y, Z = np.meshgrid(*axes, indexing="ij")
+        pts.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
+    return np.concatenate(pts)
+
+
 def draw_radii(p: dict, n: int, rng) -> np.ndarray:
     """``n`` grain radii (m) uniform in R_mean (1 +- spread), from ``rng``."""
     r, rmin, rmax, _ = grain_radii(p)

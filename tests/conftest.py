@@ -29,17 +29,10 @@ def write_bcc_sample(path, L, W, H, r, density, title):
     """A deposit-like sample file without LIGGGHTS: a body-centred cubic
     lattice of radius ``r`` (solid fraction about 0.66) filling [0, L] x [0, H]
     x [0, W] (x along the flow, y up, z across)."""
-    import math
-
     import numpy as np
     from decks.datafile import write_atoms_data
-    a = 1.01 * 4 * r / math.sqrt(3)
-    pts = []
-    for off in (0.0, a / 2):
-        xs, ys, zs = (np.arange(r + off, s - r + 1e-12, a) for s in (L, H, W))
-        X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
-        pts.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
-    pos = np.concatenate(pts)
+    from decks.samples import bcc_lattice
+    pos = bcc_lattice(L, H, W, r)
     return write_atoms_data(path, np.full(len(pos), r), density, pos,
                             [[0.0, L], [0.0, H], [0.0, W]], title=title)
 

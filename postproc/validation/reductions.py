@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from decks.datafile import read_sample
+from decks.datafile import radius_by_id, read_sample
 from decks.materials import scene_materials
 from postproc import compare
 from postproc.contact_energy import contact_energy_J, pair_stiffnesses, plane_energy_J
@@ -158,9 +158,7 @@ def stored_energy_at_ledger(run_dir: Path, p: dict) -> dict:
     lc = p["derived"]["ledger_contacts"]
     m = scene_materials(p)
     choice = m.choice("adhesive_tangential_stiffness")
-    smp = read_sample(run_dir / "sample_placed.data")
-    radius = np.zeros(int(smp["id"].max()) + 1)
-    radius[smp["id"].astype(int)] = smp["radius"]
+    radius = radius_by_id(read_sample(run_dir / "sample_placed.data"))
     dump = run_dir / "dump"
     pairs, obst, planes = (dump_files_by_step(dump, stem)
                            for stem in ("contacts", "obstacle_contacts", "plane_forces"))

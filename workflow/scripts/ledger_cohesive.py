@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +34,8 @@ import pandas as pd
 import yaml
 
 from decks import scenes
-from decks.datafile import read_sample
+from decks.datafile import radius_by_id, read_sample
+from decks.samples import bcc_lattice
 from decks.materials import scene_materials
 from postproc.contact_energy import pair_stiffnesses, tangential_stiffness
 from postproc.dumpio import find_dump_files, iter_dump
@@ -49,14 +49,7 @@ def bcc_sample(path: Path, width_m: float, length_m: float = 0.12, height_m: flo
                seed: int = 3) -> int:
     """A deposit stand-in: body-centred cubic lattice (solid fraction about 0.66,
     no overlap), radii uniform in 0.98-1.02 R_m; returns the grain count."""
-    rmax = 1.02 * R_M
-    a = 1.01 * 4 * rmax / math.sqrt(3)
-    pts = []
-    for off in (0.0, a / 2):
-        axes = (np.arange(rmax + off, s - rmax + 1e-12, a) for s in (length_m, height_m, width_m))
-        X, Y, Z = np.meshgrid(*axes, indexing="ij")
-        pts.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
-    pos = np.concatenate(pts)
+    pos = bcc_lattice(length_m, height_m, width_m, 1.02 * R_M)
     r = np.random.default_rng(seed).uniform(0.98 * R_M, 1.02 * R_M, len(pos))
     scenes.write_atoms_data(path, r, 2500.0, pos, [[0, length_m], [0, height_m], [0, width_m]])
     return len(pos)
@@ -90,9 +83,7 @@ def tangential_switch_energy_J(run_dir: Path) -> dict:
     ``lost`` (1 -> 2), ``switches``."""
     p = yaml.safe_load((run_dir / "params.yaml").read_text())
     m = scene_materials(p)
-    smp = read_sample(run_dir / "sample_placed.data")
-    radius = np.zeros(int(smp["id"].max()) + 1)
-    radius[smp["id"].astype(int)] = smp["radius"]
+    radius = radius_by_id(read_sample(run_dir / "sample_placed.data"))
     cols = p["output"]["contact_columns"]
     prev, gained, lost, n = None, 0.0, 0.0, 0
     for f in find_dump_files(run_dir / "dump", "contacts"):
