@@ -59,7 +59,18 @@ def _deposit_grains(deposit_overrides: dict | None) -> tuple[dict, float]:
     d = merge(default_params("deposit"), deposit_overrides or {})
     s = d["sample"]
     phi = float(d["fill"]["solid_fraction_expected"])
+    if s.get("n_grains") is not None:
+        return d, float(s["n_grains"])
     return d, phi * float(s["length"]) * float(s["width"]) * float(s["thickness"]) / _grain_volume_m3(d)
+
+
+def _bed_thickness_m(deposit_overrides: dict | None) -> float:
+    """The bed's thickness as its deposit sizes it (at the expected solid fraction): what a
+    slow drag given by ``drag.Fr`` is sized with before its bed is measured."""
+    d, grains = _deposit_grains(deposit_overrides)
+    s = d["sample"]
+    return grains * _grain_volume_m3(d) / (float(d["fill"]["solid_fraction_expected"])
+                                          * float(s["length"]) * float(s["width"]))
 
 
 def run_size(scene: str, overrides: dict | None, deposit_overrides: dict | None = None) -> dict:
@@ -83,7 +94,10 @@ def run_size(scene: str, overrides: dict | None, deposit_overrides: dict | None 
         dr = p["drag"]
         depth = float(p["obstacle"].get("depth") or 0.0)
         travel = float(p["mould"]["length"]) - float(dr["start_gap"]) - float(dr["end_gap"]) - depth
-        t_s = max(travel, 0.0) / float(dr["speed"])
+        speed = dr.get("speed")
+        if speed is None:       # set from the bed at render (decks.scenes.slow_drag): estimated here
+            speed = float(dr["Fr"]) * math.sqrt(float(p.get("gravity", 9.81)) * _bed_thickness_m(deposit_overrides))
+        t_s = max(travel, 0.0) / float(speed)
     elif scene == "full_flume":
         p = merge(default_params("full_flume"), overrides or {})
         r, f = p["reservoir"], p["fill"]

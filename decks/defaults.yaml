@@ -51,7 +51,9 @@ deposit:
   scene: deposit
   # the sample wanted after the wall layer is removed; the mould is derived:
   # mould = sample + 2 (trim - R_max) on every trimmed wall
-  sample: {length: 0.50, width: 0.20, thickness: 0.045}
+  # thickness sizes the grain count, N = Phi_expected L W h / V_grain; or n_grains
+  # gives N itself (thickness null), the thickness then what the deposit gives
+  sample: {length: 0.50, width: 0.20, thickness: 0.045, n_grains: null}
   trim: 0.0074                     # grains whose centre is closer than this to a mould side wall are removed (1.5 d)
   trim_walls: [x_lo, x_hi, z_lo, z_hi]   # [] keeps the wall layer (slow-drag bed)
   fill:
@@ -144,6 +146,7 @@ slow_drag:
     z_centre: null
   drag:
     speed: 0.5                     # m/s, constant, toward -X (grains flow toward +X in the obstacle frame)
+    Fr: null                       # or (speed null) the Froude number of the bed on the path: U = Fr sqrt(g h_e)
     start_gap: 0.05                # m between the far wall (x = L) and the obstacle's rear at t = 0
     end_gap: 0.05                  # m between the obstacle face and the wall x = 0 at the end
   output:

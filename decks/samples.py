@@ -89,6 +89,40 @@ def describe_sample(sample: dict, cell: float | None = None) -> dict:
             "y_max": float((y + r).max()), "r_min": float(r.min()), "r_max": rmax}
 
 
+def bed_in_box(pos, radius, x_range, z_range, cell: float | None = None) -> dict:
+    """Thickness h_e and solid fraction Phi of a bed at rest on a floor y = 0,
+    within the footprint ``x_range`` x ``z_range`` (m): the slow drag's bed on
+    the obstacle's path before it arrives (scenes.md section 4: Fr and Cd from
+    the bed as it is).
+
+    h_e: mean over square columns (side ``cell``, default one mean diameter)
+    of the highest grain top (y + r) among the grains whose centre is in the
+    footprint (the rule of :func:`describe_sample`, on a part of the bed).
+    Phi: the volume of those grains over footprint area x h_e (whole grains by
+    centre: the bulk solid fraction of the layer the obstacle meets).
+    Returns {h_e_m, Phi, n_grains, n_columns, x_range_m, z_range_m}."""
+    pos = np.asarray(pos, dtype=float)
+    r = np.asarray(radius, dtype=float)
+    (x0, x1), (z0, z1) = sorted(map(float, x_range)), sorted(map(float, z_range))
+    cell = cell or 2 * float(r.mean())
+    if x1 - x0 < cell or z1 - z0 < cell:
+        raise ValueError(f"bed_in_box: footprint {x1 - x0:.4g} x {z1 - z0:.4g} m is smaller than one column ({cell:.4g} m)")
+    m = (pos[:, 0] >= x0) & (pos[:, 0] < x1) & (pos[:, 2] >= z0) & (pos[:, 2] < z1)
+    if not m.any():
+        raise ValueError(f"bed_in_box: no grain in x {x0:.4g}..{x1:.4g}, z {z0:.4g}..{z1:.4g} m")
+    x, y, z = pos[m].T
+    rr = r[m]
+    nz = int(math.floor((z1 - z0) / cell)) + 1
+    key = np.floor((x - x0) / cell).astype(int) * nz + np.floor((z - z0) / cell).astype(int)
+    top = np.full(int(key.max()) + 1, -np.inf)
+    np.maximum.at(top, key, y + rr)
+    top = top[np.isfinite(top)]
+    h = float(top.mean())
+    vol = float((4.0 / 3.0 * np.pi * rr ** 3).sum())
+    return {"h_e_m": h, "Phi": vol / ((x1 - x0) * (z1 - z0) * h), "n_grains": int(m.sum()),
+            "n_columns": int(len(top)), "x_range_m": [x0, x1], "z_range_m": [z0, z1]}
+
+
 def remove_overlaps(pos, radius, lo, hi, iterations: int = 5000, tol: float = 1e-9) -> np.ndarray:
     """Positions moved apart so that no two grains overlap and every grain is
     inside the box lo..hi (surfaces).  A data file does not carry the walton

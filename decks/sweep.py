@@ -2,8 +2,9 @@
 
 A run is one LIGGGHTS scene run: the granular cannon for Fr >= fr_cannon_min
 (about 1.6 in the study), slow drag below.  Fr sets the speed through
-V = Fr sqrt(g h), h the injected thickness h_i (cannon) or the bed thickness
-(slow drag).  Runs that can share a deposit sample (same deposit parameters
+V = Fr sqrt(g h), h the injected thickness h_i (cannon); a slow drag is given
+its Fr (``drag.Fr``), and its scene sets the speed from the bed's thickness
+measured on the obstacle's path, once the deposit has made the bed.  Runs that can share a deposit sample (same deposit parameters
 and seed) share it.  SI units.
 """
 from __future__ import annotations
@@ -105,8 +106,9 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
     "speed_m_s", "overrides"}`` and, for a run that a ``sweep.by_alpha_c``
     entry gives a ``reduction``, ``"reduction"`` (the config's
     ``reduction.postproc`` with it merged over).  ``thickness_of(scene,
-    overrides)`` gives the thickness h (m) that sets the speed (the deck
-    defaults otherwise).  A ``by_alpha_c`` entry's ``samples`` and
+    overrides)`` gives the cannon's thickness h (m) that sets V_i (the deck
+    defaults otherwise); a slow drag's ``speed_m_s`` and ``thickness_m`` are
+    None (set from its bed when the deck is rendered).  A ``by_alpha_c`` entry's ``samples`` and
     ``scene_defaults`` are merged over the config's for its method and alpha_c.
     A slow drag with ``bed_adhesion: settled`` has its bed deposited with its own
     adhesion and stiffness (:func:`settled_bed_overrides`): a sample per alpha_c.
@@ -135,13 +137,16 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
                         # the obstacle's surface: its grain-obstacle friction angle
                         ov = deep_merge(ov, {"materials": {"pairs": {"grain-obstacle": {
                             "friction_deg": float(obstacle["friction_deg"])}}}})
-                    h = thickness_of(method, ov) if thickness_of else (
-                        ov.get("cannon", {}).get("h_i", 0.04) if method == "cannon"
-                        else dep.get("sample", {}).get("thickness", 0.05))
-                    speed = speed_for_froude(fr, h, g)
-                    key = "cannon" if method == "cannon" else "drag"
-                    field = "V_i" if method == "cannon" else "speed"
-                    ov = deep_merge(ov, {key: {field: speed}, "seed": int(seed)})
+                    if method == "cannon":
+                        # the study sets the cannon's Fr through V_i = Fr sqrt(g h_i)
+                        h = thickness_of(method, ov) if thickness_of else ov.get("cannon", {}).get("h_i", 0.04)
+                        speed = speed_for_froude(fr, h, g)
+                        ov = deep_merge(ov, {"cannon": {"V_i": speed}, "seed": int(seed)})
+                    else:
+                        # the slow drag's speed is set from its bed as the deposit made it
+                        # (decks.scenes.slow_drag: U = Fr sqrt(g h_e), h_e measured on the path)
+                        h = speed = None
+                        ov = deep_merge(ov, {"drag": {"Fr": float(fr), "speed": None}, "seed": int(seed)})
                     if cohesive:
                         ov = deep_merge(ov, {"materials": {
                             "E_n_divided_by": float(sw.get("cohesive_E_divisor", 10.0)),

@@ -71,6 +71,13 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
         "seed": int(spec["seed"]), "Fr": float(spec["Fr"]), "Fr_measured": _f(meas.get("Fr")),
         "Cd": cd, "Cd_block_sem": cd * rel if cd is not None and rel is not None else None,
         "Cd_measured": _f(meas.get("Cd")),
+        # Cd under each reference-area convention (S_o = l_o min / max(h_o, h_e)); the
+        # default is ``Cd`` with its ``area_rule``
+        "Cd_S_min": _f((summary.get("imposed") or {}).get("Cd_S_min")),
+        "Cd_S_max": _f((summary.get("imposed") or {}).get("Cd_S_max")),
+        # a slow drag's bed: its grains, and h_e and Phi on the obstacle's path
+        "bed": summary.get("bed"),
+        "n_grains_bed": (summary.get("bed") or {}).get("n_grains_bed"),
         "F_palier_N": _f(summary.get("F_palier_N")), "F_palier_sem_N": _f(summary.get("F_palier_sem_N")),
         "h_m": _f(summary.get("h_m")), "U_m_s": _f(summary.get("U_m_s")), "Phi": _f(summary.get("Phi")),
         "S_o_m2": _f(area.get("S_o_m2")), "area_rule": area.get("formula"),

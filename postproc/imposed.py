@@ -25,29 +25,45 @@ def imposed_flow(params: dict, run_dir: Path | None = None) -> dict | None:
         return {"U_m_s": float(c["V_i"]), "h_m": float(c["h_i"]), "Phi": float(c["Phi_i"]),
                 "source": "cannon injection (V_i, h_i, Phi_i)"}
     if scene == "slow_drag":
-        # the bed is the deposit sample: its description sits next to it
-        # (params.yaml names the sample from the run folder)
+        bed = params.get("bed")
+        if bed is not None:
+            # the bed on the obstacle's path before it arrives, as the deck measured it
+            # (decks.samples.bed_in_box; issue 30)
+            return {"U_m_s": float(params["drag"]["speed"]), "h_m": float(bed["h_e_m"]),
+                    "Phi": float(bed["Phi"]), "n_grains_path": int(bed["n_grains"]),
+                    "source": "slow drag (obstacle speed; h_e and Phi of the bed on the obstacle's path)"}
+        # a run rendered before the bed was measured on the path: the whole sample's
+        # description (params.yaml names the sample from the run folder)
         desc = sample_path(params, run_dir).with_name("sample.yaml")
         if not desc.exists():
             return None
-        bed = yaml.safe_load(desc.read_text())
-        return {"U_m_s": float(params["drag"]["speed"]), "h_m": float(bed["thickness"]),
-                "Phi": float(bed["solid_fraction"]),
+        whole = yaml.safe_load(desc.read_text())
+        return {"U_m_s": float(params["drag"]["speed"]), "h_m": float(whole["thickness"]),
+                "Phi": float(whole["solid_fraction"]),
                 "source": f"slow drag (obstacle speed, bed {Path(params['sample']).with_name('sample.yaml')})"}
     return None
 
 
 def imposed_values(summary: dict, params: dict, flow: dict) -> dict:
-    """Fr and Cd from the imposed flow, with the same reference-area rule."""
+    """Fr and Cd from the imposed flow, with the same reference-area rule; and Cd
+    under each of the two conventions the reference names (``Cd_S_min``: S_o =
+    l_o min(h_o, h_e), the experiments'; ``Cd_S_max``: l_o max(h_o, h_e), the
+    cannon chapter's), which differ where the obstacle stands out of the flow."""
     pp = params.get("postproc", {})
     o = params["obstacle"]
-    area = reference_area(float(o["width"]), float(o["height"]), flow["h_m"],
-                          pp.get("reference_area", "min"), bool(pp.get("width_correction", False)),
-                          float(params["grain"]["mean_radius"]), o.get("shape") or "flat")
     g = float(params.get("gravity", 9.81))
     F = summary.get("F_palier_N")
-    return {**flow, "Fr": froude(flow["U_m_s"], flow["h_m"], g),
-            "Cd": drag_coefficient(F, float(params["grain"]["density"]), flow["Phi"], flow["U_m_s"],
-                                   area["S_o_m2"]) if F else None,
+
+    def area_and_cd(choice):
+        a = reference_area(float(o["width"]), float(o["height"]), flow["h_m"], choice,
+                           bool(pp.get("width_correction", False)),
+                           float(params["grain"]["mean_radius"]), o.get("shape") or "flat")
+        cd = drag_coefficient(F, float(params["grain"]["density"]), flow["Phi"], flow["U_m_s"],
+                              a["S_o_m2"]) if F else None
+        return a, cd
+
+    area, cd = area_and_cd(pp.get("reference_area", "min"))
+    by_rule = {f"Cd_S_{c}": area_and_cd(c)[1] for c in ("min", "max")}
+    return {**flow, "Fr": froude(flow["U_m_s"], flow["h_m"], g), "Cd": cd, **by_rule,
             "reference_area": area}
 

@@ -33,7 +33,19 @@ def check_deposit(params: dict) -> dict:
     r, rmin, rmax, rho = grain_radii(p)
     L = positive(p, "sample.length")
     W = positive(p, "sample.width")
-    h = positive(p, "sample.thickness")
+    n_given = p["sample"].get("n_grains")
+    if n_given is None:
+        h = positive(p, "sample.thickness")
+    else:
+        # the grain count given (the slow drag's bed: scenes.md section 4, about
+        # 25 000 grains in the 45 x 20 cm mould): the thickness is what the
+        # deposit gives, measured after the rest (sample.yaml)
+        if p["sample"].get("thickness") is not None:
+            raise ParameterError("sample.n_grains and sample.thickness: give one of them (the other null)")
+        if isinstance(n_given, bool) or not isinstance(n_given, int) or n_given < 1:
+            raise ParameterError(f"sample.n_grains = {n_given!r}: must be an integer >= 1")
+        h = float(n_given) * mean_grain_volume_m3(r, float(p["grain"]["radius_spread"])) / (
+            number(p, "fill.solid_fraction_expected", 0.0, 0.74, lo_open=True) * L * W)
     trim = number(p, "trim", 0.0)
     walls = list(p.get("trim_walls") or [])
     for w in walls:
@@ -45,7 +57,8 @@ def check_deposit(params: dict) -> dict:
     ext = trim - rmax if walls else 0.0
     Lm = L + ext * (("x_lo" in walls) + ("x_hi" in walls))
     Wm = W + ext * (("z_lo" in walls) + ("z_hi" in walls))
-    for key, size in (("sample.length", L), ("sample.width", W), ("sample.thickness", h)):
+    for key, size in (("sample.length", L), ("sample.width", W),
+                      ("sample.thickness" if n_given is None else "sample.n_grains (its thickness)", h)):
         if size < 4 * rmax:
             raise ParameterError(f"{key} = {size:g} m: smaller than two grain diameters")
     phi = number(p, "fill.solid_fraction_expected", 0.0, 0.74, lo_open=True)
@@ -58,7 +71,8 @@ def check_deposit(params: dict) -> dict:
     if tmax <= float(p["rest"]["min_time"]):
         raise ParameterError(f"rest.max_time = {tmax:g} s: must exceed rest.min_time")
     p["mould"] = {"length": Lm, "width": Wm}
-    n = int(round(phi * Lm * Wm * h / mean_grain_volume_m3(r, float(p["grain"]["radius_spread"]))))
+    n = int(n_given) if n_given is not None else int(round(
+        phi * Lm * Wm * h / mean_grain_volume_m3(r, float(p["grain"]["radius_spread"]))))
     if n < 1:
         raise ParameterError("sample: holds no grain (sample.length/width/thickness too small)")
     a = 2 * rmax * (1 + gap)

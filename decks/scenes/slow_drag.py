@@ -7,6 +7,13 @@ in its frame, grains come from -X as in the cannon, and the drag force is
 overlaps with the mould walls are removed before it is read. Gravity
 (0, -g, 0). force.csv adds ``x_face_m``.
 
+The bed the obstacle meets (issue 30): its thickness h_e and solid fraction
+Phi are measured on the obstacle's path (its footprint over the travel) on the
+bed at rest before the drag (decks.samples.bed_in_box), recorded in
+params.yaml (``bed``, ``derived.bed_on_path``). ``drag.Fr`` (with
+``drag.speed`` null) sets the speed U = Fr sqrt(g h_e) from that bed, so that
+the labelled Fr is the bed's; ``drag.speed`` sets it in m/s.
+
 ``bed_adhesion`` (decision 0030, issue 22): ``dry`` (the default) reads any
 bed, as made by the deposit (dry: its own materials; the run's adhesion acts
 from the drag on); ``settled`` says that the bed settled with the run's own
@@ -29,7 +36,7 @@ import yaml
 from ..datafile import read_sample, write_atoms_data
 from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacle_meshes
 from ..params import ParameterError, lookup, number, positive, with_defaults
-from ..samples import remove_overlaps, sample_file, sample_seen_from_run
+from ..samples import bed_in_box, remove_overlaps, sample_file, sample_seen_from_run
 from ..sweep import SETTLED_BED_KEYS
 from ..timestep import scene_time_step
 from .common import common_deck_vars, step_count, write_deck
@@ -81,7 +88,13 @@ def check_slow_drag(params: dict, run_dir=None) -> dict:
     bed = p.get("bed_adhesion", "dry")
     if bed not in BED_ADHESIONS:
         raise ParameterError(f"bed_adhesion = {bed!r}: allowed {', '.join(map(repr, BED_ADHESIONS))}")
-    V = positive(p, "drag.speed")
+    fr = p["drag"].get("Fr")
+    if (p["drag"].get("speed") is None) == (fr is None):
+        raise ParameterError("drag.speed and drag.Fr: give one of them (the other null): the speed in m/s, "
+                             "or the Froude number of the bed the obstacle meets")
+    V = positive(p, "drag.speed") if fr is None else None
+    if fr is not None:
+        positive(p, "drag.Fr")
     g0 = number(p, "drag.start_gap", 0.0)
     g1 = number(p, "drag.end_gap", 0.0)
     travel = L - g0 - g1 - o["depth"]
@@ -89,7 +102,8 @@ def check_slow_drag(params: dict, run_dir=None) -> dict:
         raise ParameterError(f"drag.start_gap + drag.end_gap + obstacle.depth = {L - travel:g} m: "
                              f"no travel left in the mould (length {L:g} m)")
     p["drag"]["travel"] = travel
-    p["drag"]["duration"] = travel / V
+    if V is not None:
+        p["drag"]["duration"] = travel / V
     s = read_sample(sample_file(p, run_dir))
     r, x = s["radius"], s["pos"]
     tol = 0.5 * float(r.min())     # resting overlaps with the mould walls are allowed
@@ -106,6 +120,30 @@ def check_slow_drag(params: dict, run_dir=None) -> dict:
     return p
 
 
+def bed_on_path(p: dict, sample: dict) -> dict:
+    """h_e and Phi of the bed on the obstacle's path (its footprint over the
+    travel) before it arrives, from the bed at rest (``sample``: read_sample);
+    and, when the run is given by ``drag.Fr``, the speed U = Fr sqrt(g h_e) and
+    the duration, written into ``p`` (``p["bed"]``, ``p["drag"]``). A checked
+    set (:func:`check_slow_drag`) only."""
+    o, dr = p["obstacle"], p["drag"]
+    x_face0 = float(p["mould"]["length"]) - float(dr["start_gap"]) - o["depth"]
+    try:
+        bed = bed_in_box(sample["pos"], sample["radius"], (x_face0 - float(dr["travel"]), x_face0),
+                         (o["z_centre"] - o["width"] / 2, o["z_centre"] + o["width"] / 2))
+    except ValueError as exc:
+        raise ParameterError(f"sample: {exc} (the obstacle's path)") from None
+    if bed["h_e_m"] < 4 * float(sample["radius"].max()):
+        raise ParameterError(f"sample: the bed on the obstacle's path is {bed['h_e_m']:.4g} m deep, "
+                             "less than two grain diameters")
+    p["bed"] = bed
+    if dr.get("Fr") is not None:
+        # the speed that makes the labelled Fr the bed's
+        dr["speed"] = float(dr["Fr"]) * math.sqrt(positive(p, "gravity") * bed["h_e_m"])
+        dr["duration"] = float(dr["travel"]) / dr["speed"]
+    return bed
+
+
 def render_slow_drag(params: dict, outdir) -> Path:
     """Write in.deck, params.yaml, bed.data (the bed, overlaps removed) and the obstacle's meshes in outdir."""
     outdir = Path(outdir)
@@ -114,6 +152,7 @@ def render_slow_drag(params: dict, outdir) -> Path:
     sample = sample_seen_from_run(p, outdir)
     settled = check_settled_bed(p, sample) if p.get("bed_adhesion", "dry") == "settled" else None
     s = read_sample(sample)
+    bed_on_path(p, s)
     d = common_deck_vars(p)
     L, W = float(p["mould"]["length"]), float(p["mould"]["width"])
     o = p["obstacle"]
@@ -135,7 +174,10 @@ def render_slow_drag(params: dict, outdir) -> Path:
                         o["z_centre"] - o["width"] / 2 - rm, o["z_centre"] + o["width"] / 2 + rm],
               "ref_point": [x_front0, o["elevation"] + o["height"] / 2, o["z_centre"]]})
     d["record"] = {"n_grains_bed": int(len(s["radius"])), "box": box, "n_steps": d["n_steps"],
-                   "obstacle_projected_area": ob["projected_area"]}
+                   "obstacle_projected_area": ob["projected_area"], "bed_on_path": p["bed"],
+                   "drag_speed_m_s": float(p["drag"]["speed"]),
+                   "drag_speed_from": "drag.Fr and the bed on the path" if p["drag"].get("Fr") is not None
+                   else "drag.speed"}
     if settled is not None:
         d["record"]["bed_settled_with"] = settled
     return write_deck("slow_drag", "slow_drag.j2", p, d, outdir)

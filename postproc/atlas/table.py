@@ -40,6 +40,7 @@ RUN_COLUMNS = (
     "Cd_block_sem", "F_palier_N", "h_m", "U_m_s", "Phi", "S_o_m2", "area_rule",
     "width_correction", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3",
     "deck_sha256", "liggghts_version", "plugin_version", "commit",
+    "Cd_S_min", "Cd_S_max", "n_grains_bed",
 )
 #: Those without which a row cannot be placed in the atlas.
 REQUIRED_RUN_COLUMNS = ("run", "method", "obstacle", "alpha_c", "seed", "Fr", "Cd")
@@ -50,7 +51,7 @@ ATLAS_COLUMNS = (
     "obstacle", "method", "alpha_c", "Fr", "Fr_measured", "n_seeds", "Cd", "Cd_sd",
     "Cd_sem", "Cd_block_sem", "F_palier_N", "F_palier_sd_N", "h_m", "U_m_s", "Phi",
     "S_o_m2", "area_rule", "width_correction", "commit", "liggghts_version",
-    "plugin_version", "deck_sha256", "runs",
+    "plugin_version", "deck_sha256", "runs", "Cd_S_min", "Cd_S_max", "n_grains_bed",
 )
 #: Columns of :func:`fit_atlas`, in order.
 FIT_COLUMNS = (
@@ -115,7 +116,8 @@ def _checked(runs) -> pd.DataFrame:
     if len(dup):
         raise ValueError(f"per-run table: run id {dup.iloc[0]!r} appears more than once")
     for c in ("alpha_c", "Fr", "Cd", "Cd_block_sem", "Fr_measured", "F_palier_N", "h_m",
-              "U_m_s", "Phi", "S_o_m2", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3"):
+              "U_m_s", "Phi", "S_o_m2", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3",
+              "Cd_S_min", "Cd_S_max", "n_grains_bed"):
         df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
     for _, r in df.iterrows():
         if r["method"] not in METHODS:
@@ -191,6 +193,9 @@ def aggregate(runs) -> pd.DataFrame:
             "plugin_version": _joined(g["plugin_version"]),
             "deck_sha256": _joined(g["deck_sha256"], prefix=12),
             "runs": ";".join(map(str, g["run"])),
+            # Cd under each S_o convention (NaN where a record predates them)
+            "Cd_S_min": g["Cd_S_min"].mean(skipna=False), "Cd_S_max": g["Cd_S_max"].mean(skipna=False),
+            "n_grains_bed": g["n_grains_bed"].mean(skipna=False),
         })
     out = pd.DataFrame(rows, columns=list(ATLAS_COLUMNS))
     return out.sort_values(["obstacle", "alpha_c", "Fr", "method"]).reset_index(drop=True)

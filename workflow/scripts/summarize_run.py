@@ -69,7 +69,17 @@ def summarize(argv=None) -> int:
     if flow is not None:
         summary["imposed"] = imposed_values(summary, params, flow)
     basis = params["postproc"].get("flow_values", "imposed")
-    summary["measured"] = {k: summary.get(k) for k in ("Fr", "Cd", "U_m_s", "h_m", "Phi", "reference_area")}
+    if params.get("scene") == "slow_drag":
+        # no upstream flow: the obstacle moves through a bed at rest, so a Fr or Cd
+        # "measured at D_c" (the bed's creep ahead of it) means nothing: null
+        summary["measured"] = {k: None for k in ("Fr", "Cd", "U_m_s", "h_m", "Phi", "reference_area")}
+        summary["D_c_m"] = None
+        basis = "imposed"
+        if params.get("bed") is not None:
+            summary["bed"] = {**params["bed"],
+                              "n_grains_bed": (params.get("derived") or {}).get("n_grains_bed")}
+    else:
+        summary["measured"] = {k: summary.get(k) for k in ("Fr", "Cd", "U_m_s", "h_m", "Phi", "reference_area")}
     if basis == "imposed" and flow is not None:
         for k in ("Fr", "Cd", "U_m_s", "h_m", "Phi", "reference_area"):
             summary[k] = summary["imposed"][k]
