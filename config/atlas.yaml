@@ -5,7 +5,8 @@
 # its own deposit sample). Every finished run is recorded under
 # data/atlas/runs/ (commit them); a run whose record has the current key is
 # not run again. The trims (shorter slow-drag mould and cannon feed, the time
-# step, fewer dumps) are checked against the reference size (atlas.reference_size).
+# step, fewer dumps, the slow drag's run ending at the window's end) are checked
+# against the reference size (atlas.reference_size).
 # Checked as any sweep config, and its atlas section by workflow/schemas/atlas.schema.yaml
 # (config/README.md).
 ranks: 2
@@ -20,24 +21,17 @@ sweep:
     - {name: r44, screen: r44}
   seeds: [1, 2, 3]
   cohesive_parameters: true
-  by_alpha_c:
-    # a cohesive bed's slow rise is longer: at alpha_c 1 (Fr 0.6) the force
-    # rises over the first 20 cm of travel, then stays within 3 % of its
-    # plateau up to 74 cm (a 90 cm mould, results/diag); the dry one after 6 cm.
-    # So the study's own 45 cm mould, the window from 20 cm of travel.
-    - alpha_c: [0.5, 1.0]
-      method: slow_drag
-      note: the cohesive slow drag reaches its plateau after 20 cm of travel
-      samples: {sample: {length: 0.45}}
-      scene_defaults: {mould: {length: 0.45}}
-      reduction: {slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.09}}
 
 # deposit samples, per method (over decks/defaults.yaml deposit)
 samples:
   cannon:
     sample: {length: 0.30, width: 0.20, thickness: 0.045}
   slow_drag:
-    sample: {length: 0.30, width: 0.20, thickness: 0.05}   # the bed fills the mould
+    # the reference's bed (scenes.md section 4, parameters.yaml slow_drag): about
+    # 25 000 grains in the 45 x 20 cm mould, walls kept; its depth is what the
+    # deposit gives (about 3.1 cm: the 4 cm obstacle stands out of it), measured
+    # on the obstacle's path and recorded with every run (decision 0032)
+    sample: {length: 0.45, width: 0.20, thickness: null, n_grains: 25000}
     trim_walls: []
 
 # the atlas setting of each scene (trims; reference values in atlas.reference_size)
@@ -47,7 +41,7 @@ scene_defaults:
     time_step_fraction: 0.45
     output: {dump_every_s: 0.02}
   slow_drag:
-    mould: {length: 0.30, width: 0.20}
+    mould: {length: 0.45, width: 0.20}
     drag: {end_gap: 0.09}          # the run ends where the plateau does (below)
     time_step_fraction: 0.45
     output: {dump_every_s: 0.05}
@@ -56,10 +50,10 @@ reduction:
   postproc:
     dt_s: 0.025
     reference_area: min
-    # a slow drag's plateau by travel: past the start-up peak and slow rise
-    # (6 cm), until the face is 9 cm from the far wall (the steep rise starts
-    # there in the 45 cm mould); the same window at every mould length
-    slow_drag_plateau: {start_travel_m: 0.06, end_wall_gap_m: 0.09}
+    # a slow drag's plateau by travel, one rule for every alpha_c (decision 0032,
+    # from the 90 cm beds of config/slow_drag_plateau.yaml): past the start-up
+    # peak and the slow rise, until the face is 9 cm from the far wall
+    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.09}
 
 atlas:
   publish: data                    # committed products: data/cd_atlas*.{csv,png,svg}, data/atlas/
@@ -76,7 +70,6 @@ atlas:
     overrides:
       samples:
         cannon: {sample: {length: 0.50}}
-        slow_drag: {sample: {length: 0.45}}
       scene_defaults:
         cannon:
           cannon: {feed_length: 1.0}

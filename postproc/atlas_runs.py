@@ -31,11 +31,19 @@ __all__ = ["record_key", "run_record", "domain_measures", "atlas_frame", "withho
 RECORD_VERSION = 1
 
 
+#: reduction options that only one scene reads: left out of the other scenes' keys
+#: (a cannon's result does not depend on the slow drag's window)
+SCENE_ONLY_REDUCTION = {"slow_drag_plateau": "slow_drag"}
+
+
 def record_key(run: dict, sample: dict, reduction: dict) -> str:
     """Hash of what a run's result depends on: scene, overrides, the deposit
-    sample's overrides and the reduction's options (16 hex digits)."""
+    sample's overrides and the reduction's options that apply to its scene
+    (:data:`SCENE_ONLY_REDUCTION`) (16 hex digits)."""
+    red = {k: v for k, v in (reduction or {}).items()
+           if SCENE_ONLY_REDUCTION.get(k, run["scene"]) == run["scene"]}
     blob = {"version": RECORD_VERSION, "scene": run["scene"], "overrides": run["overrides"],
-            "sample": sample["overrides"], "reduction": reduction}
+            "sample": sample["overrides"], "reduction": red}
     return hashlib.sha256(json.dumps(blob, sort_keys=True, default=float).encode()).hexdigest()[:16]
 
 

@@ -135,9 +135,9 @@ def test_atlas_dag_runs_every_point_and_the_reference_check(tmp_path):
     n_atlas = 4 * 2 * 2              # (2 slow drag + 2 cannon) x 2 alpha_c x 2 seeds
     n_ref = 4 * 2 * 2                # every point is a check point here
     assert c["scene_run"] == c["atlas_record"] == n_atlas + n_ref
-    # 2 seeds of: the atlas' cannon, dry slow drag (30 cm) and cohesive slow drag (45 cm,
-    # sweep.by_alpha_c) deposits; the reference's cannon and slow drag (45 cm: one for both)
-    assert c["sample"] == 2 * 3 + 2 * 2
+    # 2 seeds of: the atlas' cannon and slow drag (the reference's 45 cm bed, one for every
+    # alpha_c) deposits; the reference size's cannon and slow drag
+    assert c["sample"] == 2 * 2 + 2 * 2
     assert c["atlas_build"] == c["atlas_trims"] == c["atlas_summary"] == 1
 
 

@@ -54,8 +54,11 @@ def test_each_choice_changes_its_setting_only_and_keeps_the_default_s_deposit():
     r = runs["choice_e_over_1_slow_drag_r44_a1_Fr1_s3"]
     assert r["overrides"]["materials"]["E_n_divided_by"] == 1.0
     assert base_runs["slow_drag_r44_a1_Fr1_s3"]["overrides"]["materials"]["E_n_divided_by"] == 10.0
-    # the cohesive slow drag keeps the atlas' longer bed and later window (by_alpha_c)
-    assert r["reduction"]["slow_drag_plateau"]["start_travel_m"] == 0.20
+    # the cohesive slow drag keeps the atlas' bed and window (one rule for every alpha_c)
+    assert r["overrides"]["mould"] == base_runs["slow_drag_r44_a1_Fr1_s3"]["overrides"]["mould"]
+    assert r["sample"] == "atlas_" + base_runs["slow_drag_r44_a1_Fr1_s3"]["sample"]
+    assert r.get("reduction", base["reduction"]["postproc"])["slow_drag_plateau"] == \
+        base["reduction"]["postproc"]["slow_drag_plateau"]
     # a settled bed: its own deposit, with the run's adhesion
     s = runs["choice_settled_bed_slow_drag_r44_a0p5_Fr1_s1"]
     assert s["sample"].startswith("choice_")

@@ -119,6 +119,7 @@ def _checked(runs) -> pd.DataFrame:
               "U_m_s", "Phi", "S_o_m2", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3",
               "Cd_S_min", "Cd_S_max", "n_grains_bed"):
         df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
+    _fill_area_conventions(df)
     for _, r in df.iterrows():
         if r["method"] not in METHODS:
             raise ValueError(f"run {r['run']!r}: method {r['method']!r} is not one of {METHODS}")
@@ -130,6 +131,19 @@ def _checked(runs) -> pd.DataFrame:
         if not (np.isfinite(r["alpha_c"]) and r["alpha_c"] >= 0):
             raise ValueError(f"run {r['run']!r}: alpha_c = {r['alpha_c']} (NaN or < 0)")
     return df[list(RUN_COLUMNS) + [c for c in df.columns if c not in RUN_COLUMNS]]
+
+
+def _fill_area_conventions(df: pd.DataFrame) -> None:
+    """Cd under each S_o convention (``Cd_S_min``: l_o min(h_o, h_e); ``Cd_S_max``:
+    l_o max(h_o, h_e)) where a row lacks them: Cd x S_o / S_o(convention), from the
+    row's S_o, l_o, h_o and h_e (``h_m``), for a flat face of width l_o without the
+    width correction (the atlas' r44); left NaN otherwise."""
+    lo, ho, he = (df[c].to_numpy(float) for c in ("obstacle_width_m", "obstacle_height_m", "h_m"))
+    plain = ~df["width_correction"].fillna(False).astype(bool).to_numpy()
+    for col, pick in (("Cd_S_min", np.minimum), ("Cd_S_max", np.maximum)):
+        derived = df["Cd"].to_numpy(float) * df["S_o_m2"].to_numpy(float) / (lo * pick(ho, he))
+        fill = df[col].isna().to_numpy() & plain & np.isfinite(derived)
+        df.loc[fill, col] = derived[fill]
 
 
 def _joined(values, prefix: int | None = None) -> str:

@@ -67,6 +67,7 @@ localrules: atlas_record, atlas_build, atlas_trims, atlas_summary, atlas
 rule atlas_record:
     input:
         summary=f"{RESULTS}/runs/{{run}}/summary.json",
+        stale=stale_key,        # a committed record with another key is made again
     output:
         f"{AREC}/{{run}}.json",
     wildcard_constraints:

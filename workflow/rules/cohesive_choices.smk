@@ -83,6 +83,7 @@ localrules: choice_record, cohesive_choices_build, cohesive_choices, cohesive_ch
 rule choice_record:
     input:
         summary=f"{RESULTS}/runs/{{run}}/summary.json",
+        stale=stale_key,        # a committed record with another key is made again
     output:
         f"{CREC}/{{run}}.json",
     wildcard_constraints:

@@ -1,6 +1,7 @@
 # The sweep, expanded from the config (decks/sweep.py), and the
 # helpers the rules share.
 import json
+import os
 import re
 import sys
 
@@ -87,4 +88,35 @@ def runs_to_record(ids, rec_dir, force_flag):
     keys = {rid: record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"]) for rid in ids}
     force = str(config.get(force_flag, False)).lower() in ("1", "true", "yes")
     todo = sorted(r for r, k in keys.items() if force or committed_key(f"{rec_dir}/{r}.json") != k)
+    for r in todo:
+        if not force and os.path.isfile(f"{rec_dir}/{r}.json"):
+            _mark_stale(r, keys[r])
     return keys, todo, "|".join(re.escape(r) for r in todo) or "(?!)"
+
+
+#: run id -> its key file, for a committed record whose key is not the run's
+STALE_KEYS = {}
+
+
+def _mark_stale(run, key):
+    """A record that exists with another key is stale, but Snakemake sees only that
+    the file exists (a fresh clone has no job metadata to compare parameters
+    with): its record rule gets an input that is newer than the record, the
+    run's current key written under RESULTS/record_keys/ (scratch), so the record
+    is made again, with the run it needs."""
+    path = f"{RESULTS}/record_keys/{run}.key"
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    try:
+        with open(path) as f:
+            same = f.read() == key
+    except OSError:
+        same = False
+    if not same:
+        with open(path, "w") as f:
+            f.write(key)
+    STALE_KEYS[run] = path
+
+
+def stale_key(w):
+    """The record rules' input that makes a stale record again (:func:`_mark_stale`)."""
+    return [STALE_KEYS[w.run]] if w.run in STALE_KEYS else []

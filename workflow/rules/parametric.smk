@@ -71,6 +71,7 @@ localrules: parametric_record, parametric_build, parametric, parametric_batch
 rule parametric_record:
     input:
         summary=f"{RESULTS}/runs/{{run}}/summary.json",
+        stale=stale_key,        # a committed record with another key is made again
     output:
         f"{PREC}/{{run}}.json",
     wildcard_constraints:

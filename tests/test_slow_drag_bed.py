@@ -1,0 +1,150 @@
+"""The slow drag's bed as the reference defines it (issue 30): the deposit's
+grain count, h_e and Phi measured on the obstacle's path before it arrives,
+the drag speed from the labelled Fr and that bed, Cd under both S_o
+conventions, and no measured-flow numbers for a scene without an upstream flow.
+No LIGGGHTS run: stand-in beds (body-centred cubic lattices)."""
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import ROOT, write_bcc_sample
+from decks import scenes, sweep
+from decks.cluster import run_size
+from decks.params import ParameterError
+from decks.samples import bcc_lattice, bed_in_box, mean_grain_volume_m3
+from decks.scenes.deposit import check_deposit
+from postproc.imposed import imposed_flow, imposed_values
+
+R = 2.4e-3          # the stand-in grains' radius (m)
+G = 9.81
+
+
+def _reference():
+    return yaml.safe_load((ROOT.parent / "shared" / "reference" / "parameters.yaml").read_text())
+
+
+def test_deposit_takes_a_grain_count_and_refuses_two_sizes():
+    p = check_deposit({"sample": {"length": 0.45, "width": 0.20, "thickness": None, "n_grains": 25000},
+                       "trim_walls": []})
+    assert p["fill"]["n_grains"] == 25000
+    # the thickness that count makes at the expected solid fraction (what the lattice is sized for)
+    with pytest.raises(ParameterError, match=r"sample\.n_grains and sample\.thickness: give one"):
+        check_deposit({"sample": {"n_grains": 25000, "thickness": 0.03}, "trim_walls": []})
+    for bad in (0, -5, 2.5, True, "many"):
+        with pytest.raises(ParameterError, match=r"sample\.n_grains = .*: must be an integer >= 1"):
+            check_deposit({"sample": {"n_grains": bad, "thickness": None}, "trim_walls": []})
+    with pytest.raises(ParameterError, match=r"sample\.n_grains \(its thickness\) = .* smaller than two grain"):
+        check_deposit({"sample": {"n_grains": 10, "thickness": None}, "trim_walls": []})
+
+
+def test_atlas_bed_is_the_references():
+    """config/atlas.yaml's slow-drag bed: the reference's mould (45 x 20 cm) and
+    grain count (about 25 000), so a bed about 3.1 cm deep at Phi 0.565, out
+    of which the 4 cm obstacle stands (checked here on the numbers; the
+    committed records carry the bed as the deposit made it)."""
+    ref = _reference()["slow_drag"]
+    cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    s = cfg["samples"]["slow_drag"]["sample"]
+    mould = cfg["scene_defaults"]["slow_drag"]["mould"]
+    assert (s["length"], s["width"]) == (ref["mould"]["length"], ref["mould"]["width"])
+    assert (mould["length"], mould["width"]) == (ref["mould"]["length"], ref["mould"]["width"])
+    assert s["thickness"] is None and s["n_grains"] == pytest.approx(ref["grains"], rel=0.05)
+    assert cfg["samples"]["slow_drag"]["trim_walls"] == []          # "mould walls kept"
+    h = s["n_grains"] * mean_grain_volume_m3(2.466e-3, 0.02) / (0.565 * s["length"] * s["width"])
+    assert h == pytest.approx(0.031, abs=0.001) and h < 0.04
+    # one window rule for every alpha_c: no per-alpha_c slow-drag settings
+    assert not [e for e in cfg["sweep"].get("by_alpha_c") or [] if e.get("method") == "slow_drag"]
+
+
+def test_bed_in_box_measures_the_lattice():
+    H = 0.03
+    pos = bcc_lattice(0.30, H, 0.20, R)
+    r = np.full(len(pos), R)
+    b = bed_in_box(pos, r, (0.05, 0.25), (0.08, 0.12))
+    top = float((pos[:, 1] + R).max())
+    # every column's highest grain is in the top layer or the one half a cell below
+    a = 1.01 * 4 * R / math.sqrt(3)
+    assert top - a / 2 - 1e-9 <= b["h_e_m"] <= top + 1e-9
+    vol = 4 / 3 * math.pi * R ** 3
+    inside = ((pos[:, 0] >= 0.05) & (pos[:, 0] < 0.25) & (pos[:, 2] >= 0.08) & (pos[:, 2] < 0.12)).sum()
+    assert b["n_grains"] == inside
+    assert b["Phi"] == pytest.approx(inside * vol / (0.20 * 0.04 * b["h_e_m"]), rel=1e-12)
+    assert 0.55 < b["Phi"] < 0.72
+    with pytest.raises(ValueError, match="no grain"):
+        bed_in_box(pos, r, (0.5, 0.6), (0.08, 0.12))
+    with pytest.raises(ValueError, match="smaller than one column"):
+        bed_in_box(pos, r, (0.05, 0.051), (0.08, 0.12))
+
+
+@pytest.fixture
+def bed(tmp_path):
+    (tmp_path / "bed").mkdir()
+    return write_bcc_sample(tmp_path / "bed" / "sample.data", 0.30, 0.20, 0.03, R, 2500.0, "stand-in bed")
+
+
+def _render(bed, tmp_path, drag, name="run"):
+    scenes.render_scene("slow_drag", {"sample": str(bed), "mould": {"length": 0.30, "width": 0.20},
+                                      "drag": drag}, tmp_path / name)
+    return yaml.safe_load((tmp_path / name / "params.yaml").read_text())
+
+
+@pytest.mark.parametrize("fr", [0.32, 1.0, 1.6, 2.4])
+def test_speed_from_the_labelled_fr_and_the_bed_on_the_path(bed, tmp_path, fr):
+    p = _render(bed, tmp_path, {"Fr": fr, "speed": None})
+    b, d = p["bed"], p["drag"]
+    assert d["speed"] / math.sqrt(G * b["h_e_m"]) == pytest.approx(fr, rel=1e-12)
+    assert d["duration"] == pytest.approx(d["travel"] / d["speed"], rel=1e-12)
+    # the path: the face's travel, the obstacle's width at mid-channel
+    o = p["obstacle"]
+    assert b["x_range_m"] == pytest.approx([o["x_face_end"], o["x_face"]])
+    assert b["z_range_m"] == pytest.approx([0.08, 0.12])
+    assert p["derived"]["bed_on_path"] == b and p["derived"]["drag_speed_from"].startswith("drag.Fr")
+    # the deck runs at that speed
+    deck = (tmp_path / "run" / "in.deck").read_text()
+    assert f"linear {-d['speed']:.10g} 0.0 0.0" in deck
+
+
+def test_speed_or_fr_exactly_one(bed, tmp_path):
+    for drag in ({"Fr": 0.6, "speed": 0.3}, {"Fr": None, "speed": None}):
+        with pytest.raises(ParameterError, match=r"drag\.speed and drag\.Fr: give one of them"):
+            _render(bed, tmp_path, drag)
+    with pytest.raises(ParameterError, match=r"drag\.Fr = -1.*allowed > 0"):
+        _render(bed, tmp_path, {"Fr": -1.0, "speed": None})
+    p = _render(bed, tmp_path, {"speed": 0.5}, name="by_speed")          # the default: a speed
+    assert p["drag"]["speed"] == 0.5 and p["drag"]["Fr"] is None and "bed" in p
+
+
+def test_sweep_gives_the_slow_drag_its_fr_not_a_speed():
+    cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    _, runs = sweep.expand(cfg)
+    sd = [r for r in runs.values() if r["scene"] == "slow_drag"]
+    assert len(sd) == 4 * 4 * 3
+    for r in sd:
+        assert r["overrides"]["drag"]["Fr"] == r["Fr"] and r["overrides"]["drag"]["speed"] is None
+        assert r["speed_m_s"] is None and r["thickness_m"] is None
+    cannon = next(r for r in runs.values() if r["scene"] == "cannon")
+    assert cannon["speed_m_s"] == pytest.approx(cannon["Fr"] * math.sqrt(G * 0.04))
+
+
+def test_cluster_size_of_a_slow_drag_by_fr():
+    dep = {"sample": {"length": 0.45, "width": 0.20, "thickness": None, "n_grains": 25000}, "trim_walls": []}
+    a = run_size("slow_drag", {"drag": {"Fr": 0.32, "speed": None}}, dep)
+    b = run_size("slow_drag", {"drag": {"Fr": 1.6, "speed": None}}, dep)
+    assert a["grains"] == 25000
+    assert a["steps"] / b["steps"] == pytest.approx(5.0, rel=0.01)     # time ~ travel / (Fr sqrt(g h))
+
+
+def test_cd_under_both_area_conventions_and_no_measured_flow(bed, tmp_path):
+    p = _render(bed, tmp_path, {"Fr": 0.6, "speed": None})
+    p["postproc"] = {"reference_area": "min"}
+    flow = imposed_flow(p, tmp_path / "run")
+    h_e = p["bed"]["h_e_m"]
+    assert flow["h_m"] == h_e and flow["Phi"] == p["bed"]["Phi"] and h_e < 0.04
+    v = imposed_values({"F_palier_N": 3.0}, p, flow)
+    assert v["Fr"] == pytest.approx(0.6, rel=1e-12)
+    assert v["Cd"] == v["Cd_S_min"]
+    # the obstacle (4 cm) stands out of the bed: the two conventions differ by h_o / h_e
+    assert v["Cd_S_min"] / v["Cd_S_max"] == pytest.approx(0.04 / h_e, rel=1e-12)
+    assert v["Cd_S_min"] == pytest.approx(3.0 / (0.5 * 2500 * flow["Phi"] * flow["U_m_s"] ** 2 * 0.04 * h_e))
