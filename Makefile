@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices progress clean
+.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices slow-drag-plateau progress clean
 
 setup: apt venv plugin
 
@@ -92,6 +92,22 @@ parametric: setup
 	  $(if $(SELECT)$(FORCE),--config $(if $(SELECT),'parametric_select=$(SELECT)') $(if $(FORCE),parametric_force=true)) \
 	  $(if $(FORCE),--forcerun sample scene_run)
 	@echo; echo "parametric: $$(pwd)/data/cd_obstacles.csv (plots, summary: data/obstacles/; records: data/obstacles/runs/)"
+
+# the slow drag's plateau on a 90 cm bed of the reference's depth (config/slow_drag_plateau.yaml:
+# Fr 0.32 and 1.6, alpha_c 0, 0.5, 1; about 50 min on 2 cores): each finished run's force
+# against travel recorded under data/slow_drag/plateau/runs/ (commit them), then the windows'
+# trend tests and the plot (data/slow_drag/plateau.{md,csv,png}; decision 0032)
+PLATEAU_RUNS := results/slow_drag_plateau/runs
+slow-drag-plateau: setup
+	$(PY) -m snakemake --cores $(NP) --configfile config/slow_drag_plateau.yaml --config ranks=$(NP) \
+	  --rerun-incomplete --keep-going
+	@mkdir -p data/slow_drag/plateau/runs
+	@for d in $(PLATEAU_RUNS)/*/; do [ -e "$$d/provenance.json" ] && \
+	  $(PY) workflow/scripts/slow_drag_plateau.py record "$$d" "data/slow_drag/plateau/runs/$$(basename $$d).json"; done; true
+	$(PY) workflow/scripts/slow_drag_plateau.py build data/slow_drag data/slow_drag/plateau/runs/*.json \
+	  --window 0.06 0.15 --window 0.10 0.30 --window 0.20 0.30 --window 0.20 0.60 --window 0.30 0.60 \
+	  --chosen 0.20 0.30
+	@echo; echo "slow-drag-plateau: $$(pwd)/data/slow_drag/plateau.md (plateau_windows.csv, plateau_profiles.csv, plateau.png)"
 
 # after a sweep was killed (kill -9, power loss, OOM): Snakemake's lock stays behind and
 # the next run is refused; this removes it. It removes every lock of this checkout:

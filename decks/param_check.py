@@ -259,14 +259,14 @@ def config_problems(config: dict) -> list[str]:
                                f"given is {_short(given)}: rename it, or give screen: {name}")
     # each method's Fr range (Fr_by_method: the cannon from fr_cannon_min up, the slow drag below)
     fr_min = float(sw.get("fr_cannon_min", 1.6))
-    if sw.get("Fr_by_method"):
+    if sw.get("Fr_by_method") and not sw.get("methods_outside_range", False):
         for key, m, fr in points:
             if m == "cannon" and fr < fr_min:
                 out.append(f"{key} = {fr:g}: below sweep.fr_cannon_min = {fr_min:g}, the cannon's range "
-                           "starts there (a slower flow is the slow drag's)")
+                           "starts there (a slower flow is the slow drag's; sweep.methods_outside_range: true runs it on purpose)")
             if m == "slow_drag" and fr > fr_min:
                 out.append(f"{key} = {fr:g}: above sweep.fr_cannon_min = {fr_min:g}, the slow drag's range "
-                           "ends there (a faster flow is the cannon's)")
+                           "ends there (a faster flow is the cannon's; sweep.methods_outside_range: true runs it on purpose)")
     if not points and sw:
         out.append(f"sweep: no run ({'Fr_by_method gives no Fr' if sw.get('Fr_by_method') else 'no Fr'})")
     for key in ("alpha_c", "obstacles", "seeds"):

@@ -105,6 +105,14 @@ def main(argv=None) -> int:
                          f"({DEFAULT_OBSTACLES}: the atlas' Cd times its shape ratio)")
     cd.add_argument("--obstacles", default=DEFAULT_OBSTACLES,
                     help=f"the parametric studies' table (default {DEFAULT_OBSTACLES})")
+    cd.add_argument("--method", choices=("slow_drag", "cannon"), default=None,
+                    help="the method whose Fr ranges answer (default: the cannon from Fr 1.6 on, "
+                         "the slow drag below); at Fr 1.6 both were computed")
+    cd.add_argument("--area", choices=("min", "max"), default="min",
+                    help="the reference area of Cd: min, S_o = l_o min(h_o, h_e) (the experiments' "
+                         "and the atlas' own, default), or max, l_o max(h_o, h_e) (the cannon "
+                         "chapter's); they differ where the obstacle stands out of the flow (the "
+                         "slow drag's 3 cm bed on the 4 cm obstacle); the force is the same")
     cd.add_argument("--atlas", default=DEFAULT_ATLAS,
                     help=f"fits CSV (default {DEFAULT_ATLAS}, here or in the repository)")
     cd.add_argument("--json", action="store_true", help="print one JSON object")
@@ -223,19 +231,22 @@ def _cmd_cd(args, parser) -> int:
               "`snakemake cohesive_choices` (`make cohesive-choices`)", file=sys.stderr)
         return 2
     import pandas as pd
-    from .atlas import OutOfDomain, force, predict, predict_obstacle
+    from .atlas import OutOfDomain, area_convention_factor, force, predict, predict_obstacle
     fits = pd.read_csv(path)
     table = None
     try:
         if args.obstacle in set(fits["obstacle"].astype(str)):
             p = predict(fits, fr, args.alpha_c, args.obstacle, level=args.level,
-                        extra_rel_sd=args.extra_rel_sd)
+                        extra_rel_sd=args.extra_rel_sd, method=args.method)
         else:
             tpath = find_atlas(args.obstacles)
             if tpath is None:
                 known = ", ".join(sorted(map(str, fits["obstacle"].unique())))
                 raise OutOfDomain(f"obstacle = {args.obstacle!r} is not in the atlas (computed: {known}) "
                                   f"and the parametric studies' table {args.obstacles} is not there")
+            if args.method == "slow_drag":
+                raise OutOfDomain(f"obstacle = {args.obstacle!r}: its shape ratio was measured by the "
+                                  "cannon only; the slow drag takes no ratio it did not measure")
             table = pd.read_csv(tpath)
             p = predict_obstacle(fits, table, fr, args.alpha_c, args.obstacle, level=args.level,
                                  extra_rel_sd=args.extra_rel_sd)
@@ -246,6 +257,14 @@ def _cmd_cd(args, parser) -> int:
         print(f"error: atlas fits file {args.atlas}: {e}", file=sys.stderr)
         return 2
     p["Fr_source"] = fr_source
+    p["area"] = args.area
+    if args.area != "min":
+        try:
+            k = area_convention_factor(fits, p, args.area)
+        except ValueError as e:
+            print(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}", file=sys.stderr)
+            return 2
+        p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
     band_note = None
     if args.model_band:
         try:
@@ -276,6 +295,8 @@ def _cmd_cd(args, parser) -> int:
             geom[key] = v
         rules = rows["area_rule"].dropna() if "area_rule" in rows.columns else []
         rule = ";".join(sorted(set(";".join(map(str, rules)).split(";")) - {""})) or "min"
+        if args.area == "max":          # Cd was converted: the force takes the same S_o
+            rule = rule.replace("min(h_o, h_e)", "max(h_o, h_e)") if "(" in rule else "max"
         try:
             f = force(p, args.h, args.U, args.phi, geom["width"], geom["height"],
                       rho_kg_m3=args.rho, area_rule=rule,
@@ -291,7 +312,10 @@ def _cmd_cd(args, parser) -> int:
         return 0
     pct = f"{100 * args.level:g} %"
     print(f"Cd = {p['Cd']:.4g}   ({pct} prediction interval {p['lo']:.4g} .. {p['hi']:.4g})")
-    print(f"  at {p['obstacle']}, alpha_c = {p['alpha_c']:g}, Fr = {p['Fr']:.4g} ({fr_source})")
+    print(f"  at {p['obstacle']}, alpha_c = {p['alpha_c']:g}, Fr = {p['Fr']:.4g} ({fr_source}), "
+          f"method {p['method']}")
+    if args.area != "min":
+        print(f"  S_o = l_o max(h_o, h_e): Cd of the atlas' l_o min(h_o, h_e) times {p['area_factor']:.4g}")
     if args.model_band:
         where = ("" if p["model_band_Fr_measured_at"] is None else
                  f", {p['model_band_choice']} measured at Fr {p['model_band_Fr_measured_at']:g}, "

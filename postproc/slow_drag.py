@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 from .forces import block_average
 
-__all__ = ["travel_m", "force_by_travel", "window_force"]
+__all__ = ["travel_m", "force_by_travel", "window_force", "window_trend", "wall_rise_start_m"]
 
 
 def travel_m(force: pd.DataFrame) -> np.ndarray:
@@ -60,3 +61,54 @@ def window_force(force: pd.DataFrame, start_m: float, end_m: float | None = None
     mean, sem, nb, _ = block_average(s, force["fx_N"].to_numpy(float), start_m, end_m, block_m)
     return {"F_N": mean, "F_sem_N": sem, "start_m": float(start_m), "end_m": float(end_m),
             "n_blocks": nb}
+
+
+def window_trend(force: pd.DataFrame, start_m: float, end_m: float, block_m: float = 0.02,
+                 level: float = 0.95) -> dict:
+    """Is the force flat over travel [start_m, end_m]? The least-squares line
+    through the block means (blocks of ``block_m`` of travel, whose errors are
+    about independent, as in the block average) against the block centres.
+
+    Returns slope_N_per_m with its ``level`` confidence interval (t with
+    n_blocks - 2 degrees of freedom), ``flat`` (the interval holds zero),
+    drift_N (slope x window length: the change the trend makes across the
+    window), drift_rel (over the window's mean) and n_blocks."""
+    if not end_m > start_m:
+        raise ValueError(f"the window [{start_m:g}, {end_m:g}] m is empty")
+    s = travel_m(force)
+    f = force["fx_N"].to_numpy(float)
+    m = (s >= start_m) & (s <= end_m)
+    nb = int(np.floor((end_m - start_m) / block_m + 1e-9))
+    if nb < 4:
+        raise ValueError(f"the window [{start_m:g}, {end_m:g}] m holds {nb} blocks of {block_m:g} m: "
+                         "a trend needs 4 or more")
+    k = np.minimum(((s[m] - start_m) / block_m).astype(int), nb - 1)
+    counts = np.bincount(k, minlength=nb)
+    ok = counts > 0
+    means = np.bincount(k, weights=f[m], minlength=nb)[ok] / counts[ok]
+    centres = start_m + (np.arange(nb)[ok] + 0.5) * block_m
+    fit = stats.linregress(centres, means)
+    n = int(ok.sum())
+    half = float(stats.t.ppf(0.5 + level / 2, n - 2) * fit.stderr)
+    mean = float(f[m].mean())
+    drift = float(fit.slope * (end_m - start_m))
+    return {"start_m": float(start_m), "end_m": float(end_m), "n_blocks": n, "F_N": mean,
+            "slope_N_per_m": float(fit.slope), "slope_lo_N_per_m": float(fit.slope - half),
+            "slope_hi_N_per_m": float(fit.slope + half),
+            "flat": bool(fit.slope - half <= 0.0 <= fit.slope + half),
+            "drift_N": drift, "drift_rel": drift / mean if mean else float("nan")}
+
+
+def wall_rise_start_m(force: pd.DataFrame, plateau_start_m: float, bin_m: float = 0.02,
+                      rise_rel: float = 0.15) -> float:
+    """Where the far wall's steep rise starts: the face's distance (m) to the far wall
+    (x = 0) at the start of the first travel bin past ``plateau_start_m`` whose mean
+    force exceeds the mean of all the bins before it (from ``plateau_start_m``) by
+    more than ``rise_rel``; NaN when no bin does."""
+    prof = force_by_travel(force, bin_m)
+    prof = prof[prof["travel_lo_m"] >= plateau_start_m - 1e-9].reset_index(drop=True)
+    x0 = float(force["x_face_m"].iloc[0])
+    for i in range(2, len(prof)):
+        if prof["F_N"].iloc[i] > (1 + rise_rel) * prof["F_N"].iloc[:i].mean():
+            return float(x0 - prof["travel_lo_m"].iloc[i])
+    return float("nan")

@@ -148,3 +148,59 @@ def test_cd_under_both_area_conventions_and_no_measured_flow(bed, tmp_path):
     # the obstacle (4 cm) stands out of the bed: the two conventions differ by h_o / h_e
     assert v["Cd_S_min"] / v["Cd_S_max"] == pytest.approx(0.04 / h_e, rel=1e-12)
     assert v["Cd_S_min"] == pytest.approx(3.0 / (0.5 * 2500 * flow["Phi"] * flow["U_m_s"] ** 2 * 0.04 * h_e))
+
+
+def _fits_with_beds(tmp_path):
+    """An atlas fits table from made-up runs: slow drag on a 3 cm bed (0.32-1.6), the
+    cannon's 4 cm flow (1.6-4.4), Cd = a Fr^-b exactly, obstacle 4 x 4 cm."""
+    from postproc.atlas import fit_atlas, runs_frame
+    recs = []
+    for method, frs, a, b, h in (("slow_drag", [0.32, 0.6, 1.0, 1.6], 10.0, 1.5, 0.03),
+                                 ("cannon", [1.6, 2.5, 3.4, 4.4], 4.0, 0.6, 0.04)):
+        for fr in frs:
+            for seed in (1, 2, 3):
+                recs.append({"run": f"{method}-{fr:g}-{seed}", "method": method, "obstacle": "r44",
+                             "alpha_c": 0.0, "seed": seed, "Fr": fr, "Cd": a * fr ** -b * (1 + 0.01 * (seed - 2)),
+                             "h_m": h, "obstacle_width_m": 0.04, "obstacle_height_m": 0.04,
+                             "area_rule": "S_o = l_o * min(h_o, h_e)"})
+    ranges = [{"name": "slow_drag", "method": "slow_drag", "Fr_lo": 0.32, "Fr_hi": 1.6},
+              {"name": "cannon_1", "method": "cannon", "Fr_lo": 1.6, "Fr_hi": 4.4}]
+    fits = fit_atlas(runs_frame(recs), ranges)
+    path = tmp_path / "fits.csv"
+    fits.to_csv(path, index=False)
+    return fits, path
+
+
+def test_cd_answers_by_method_and_area_convention(tmp_path, capsys):
+    import json as _json
+    from postproc.cli import main
+    fits, path = _fits_with_beds(tmp_path)
+    assert fits.set_index("range")["h_e_m"].to_dict() == pytest.approx({"slow_drag": 0.03, "cannon_1": 0.04})
+
+    def ask(*args):
+        rc = main(["cd", "--atlas", str(path), "--alpha-c", "0", "--json", *map(str, args)])
+        return rc, capsys.readouterr()
+    # at Fr 1.6 both methods were computed: the default is the cannon, --method picks
+    rc, out = ask("--Fr", 1.6)
+    default = _json.loads(out.out)
+    assert rc == 0 and default["method"] == "cannon"
+    rc, out = ask("--Fr", 1.6, "--method", "slow_drag")
+    sd = _json.loads(out.out)
+    assert rc == 0 and sd["method"] == "slow_drag" and sd["Cd"] == pytest.approx(10 * 1.6 ** -1.5, rel=0.01)
+    rc, out = ask("--Fr", 0.6, "--method", "cannon")
+    assert rc == 2 and "Fr = 0.6 is outside" in out.err
+    # the other S_o convention: by h_o / h_e on the 3 cm bed, unchanged for the 4 cm flow
+    rc, out = ask("--Fr", 1.0, "--area", "max")
+    mx = _json.loads(out.out)
+    rc0, out0 = ask("--Fr", 1.0)
+    mn = _json.loads(out0.out)
+    assert rc == rc0 == 0 and mx["Cd"] / mn["Cd"] == pytest.approx(0.03 / 0.04, rel=1e-12)
+    assert mx["lo"] / mn["lo"] == pytest.approx(0.75, rel=1e-12) and mx["area"] == "max"
+    rc, out = ask("--Fr", 3.0, "--area", "max")
+    rc0, out0 = ask("--Fr", 3.0)
+    assert _json.loads(out.out)["Cd"] == pytest.approx(_json.loads(out0.out)["Cd"], rel=1e-12)
+    # the force is the same under either convention (on the atlas' own bed)
+    flow = ("--h", 0.03, "--U", 1.0 * math.sqrt(G * 0.03), "--phi", 0.56)
+    rc, out = ask(*flow, "--area", "max")
+    rc0, out0 = ask(*flow)
+    assert _json.loads(out.out)["F_N"] == pytest.approx(_json.loads(out0.out)["F_N"], rel=1e-9)

@@ -29,7 +29,7 @@ Every name is importable from ``postproc.atlas`` itself.
 from .table import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES,
                     REQUIRED_RUN_COLUMNS, RUN_COLUMNS, STUDY_ATLAS_RANGES, OutOfDomain,
                     aggregate, fit_atlas, runs_frame)
-from .predict import force, lagrange_weights, parse_area_rule, predict
+from .predict import area_convention_factor, force, lagrange_weights, parse_area_rule, predict
 from .check import interpolation_check, with_alpha_interpolation_error
 from .plot import plot_atlas
 from .obstacles import predict_obstacle, shape_ratio
@@ -39,7 +39,7 @@ from .model_band import (ATLAS_BAND_COLUMNS, BAND_COLUMNS, CHOICES_COLUMNS, band
 __all__ = [
     "OutOfDomain", "RUN_COLUMNS", "REQUIRED_RUN_COLUMNS", "ATLAS_COLUMNS", "FIT_COLUMNS",
     "STUDY_ATLAS_RANGES", "PUBLISHED_REFERENCES", "runs_frame", "aggregate", "fit_atlas",
-    "predict", "lagrange_weights", "force", "parse_area_rule", "interpolation_check",
+    "predict", "lagrange_weights", "force", "parse_area_rule", "area_convention_factor", "interpolation_check",
     "with_alpha_interpolation_error", "plot_atlas", "predict_obstacle", "shape_ratio",
     "CHOICES_COLUMNS", "BAND_COLUMNS", "ATLAS_BAND_COLUMNS", "band_table", "band_at", "with_model_band",
     "band_for_prediction", "widen_interval",

@@ -38,7 +38,7 @@ from scipy import stats
 from ..dimensionless import reference_area
 from .table import _EPS, FIT_COLUMNS, OutOfDomain, _fit_ok
 
-__all__ = ["predict", "lagrange_weights", "force", "parse_area_rule"]
+__all__ = ["predict", "lagrange_weights", "force", "parse_area_rule", "area_convention_factor"]
 
 
 # ------------------------------------------------------------------------ prediction
@@ -239,6 +239,32 @@ def predict(fits: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str = "r44"
         "method": "/".join(methods), "a": math.exp(p["ln_a"]), "b": float(p["b"]),
         "interpolation": text, "fits_used": p["used"],
     }
+
+
+def area_convention_factor(fits: pd.DataFrame, p: dict, area: str) -> float:
+    """The factor that turns the prediction ``p`` (Cd under the fits' own S_o
+    rule) into Cd under ``area`` ("min": S_o = l_o min(h_o, h_e), the
+    experiments'; "max": l_o max(h_o, h_e), the cannon chapter's): S_o(rule) /
+    S_o(area), with h_e the thickness of the runs of the fits used (their
+    ``h_e_m``) and h_o the obstacle's. 1 where the two coincide (h_e = h_o, the
+    cannon's 4 cm flow on the 4 cm obstacle). ValueError when the fits lack
+    what it needs."""
+    if area not in ("min", "max"):
+        raise ValueError(f"area = {area!r}: allowed 'min', 'max'")
+    factors = []
+    for u in p["fits_used"]:
+        row = fits[(fits["obstacle"].astype(str) == p["obstacle"]) & (fits["range"] == u["range"])
+                   & np.isclose(fits["alpha_c"].to_numpy(float), u["alpha_c"], rtol=0, atol=_EPS)]
+        if row.empty or "h_e_m" not in row.columns or not np.isfinite(float(row["h_e_m"].iloc[0])):
+            raise ValueError(f"range {u['range']!r}: no h_e_m in the fits table (rebuild it: make atlas)")
+        r = row.iloc[0]
+        own, _ = parse_area_rule(r["area_rule"])
+        he, ho = float(r["h_e_m"]), float(r["obstacle_height_m"])
+        pick = {"min": min, "max": max}
+        factors.append(pick[own](ho, he) / pick[area](ho, he))
+    if not factors or max(factors) - min(factors) > 1e-9 * max(factors):
+        raise ValueError("the fits used give different S_o conventions' factors")
+    return float(factors[0])
 
 
 # ---------------------------------------------------------------------------- force

@@ -58,7 +58,7 @@ FIT_COLUMNS = (
     "obstacle", "alpha_c", "range", "method", "Fr_lo", "Fr_hi", "Fr_min", "Fr_max", "n",
     "n_Fr", "a", "b", "a_lo", "a_hi", "b_lo", "b_hi", "ln_a_var", "b_var", "ln_a_b_cov",
     "resid_sd_log", "r2", "dof", "obstacle_width_m", "obstacle_height_m", "area_rule",
-    "alpha_interp_sd_log",
+    "alpha_interp_sd_log", "h_e_m",
 )
 _FIT_NUMERIC = ("a", "b", "ln_a_var", "b_var", "ln_a_b_cov", "resid_sd_log", "dof")
 
@@ -139,7 +139,8 @@ def _fill_area_conventions(df: pd.DataFrame) -> None:
     row's S_o, l_o, h_o and h_e (``h_m``), for a flat face of width l_o without the
     width correction (the atlas' r44); left NaN otherwise."""
     lo, ho, he = (df[c].to_numpy(float) for c in ("obstacle_width_m", "obstacle_height_m", "h_m"))
-    plain = ~df["width_correction"].fillna(False).astype(bool).to_numpy()
+    plain = np.array([not (isinstance(w, (bool, np.bool_)) and w) and str(w).lower() != "true"
+                      for w in df["width_correction"]])
     for col, pick in (("Cd_S_min", np.minimum), ("Cd_S_max", np.maximum)):
         derived = df["Cd"].to_numpy(float) * df["S_o_m2"].to_numpy(float) / (lo * pick(ho, he))
         fill = df[col].isna().to_numpy() & plain & np.isfinite(derived)
@@ -273,7 +274,8 @@ def fit_atlas(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES) -> pd.DataFrame
     runs of its own method with Fr_lo <= Fr <= Fr_hi. A range with fewer than 3
     points or a single distinct Fr keeps its row (with n) and NaN fit values.
     Also records obstacle_width_m, obstacle_height_m and area_rule of the runs
-    (what :func:`force` needs to turn a Cd back into a force).
+    (what :func:`force` needs to turn a Cd back into a force), and the range's
+    mean thickness h_e_m (what the other S_o convention needs).
     """
     df = _checked(runs)
     rng = _check_ranges(ranges)
@@ -288,7 +290,10 @@ def fit_atlas(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES) -> pd.DataFrame
             row = {"obstacle": obst, "alpha_c": float(alpha), "range": r["name"],
                    "method": r["method"], "Fr_lo": r["Fr_lo"], "Fr_hi": r["Fr_hi"]}
             row.update(_fit_row(g.loc[m, "Fr"].to_numpy(float), g.loc[m, "Cd"].to_numpy(float)))
-            row.update(geom, alpha_interp_sd_log=float("nan"))
+            # the flow (or bed) thickness of the range's runs: what turns its Cd into
+            # the other S_o convention (postproc.atlas.predict.area_convention_factor)
+            row.update(geom, alpha_interp_sd_log=float("nan"),
+                       h_e_m=float(g.loc[m, "h_m"].mean()) if m.any() else float("nan"))
             rows.append(row)
     out = pd.DataFrame(rows, columns=list(FIT_COLUMNS))
     return out.sort_values(["obstacle", "alpha_c", "Fr_lo"]).reset_index(drop=True)

@@ -157,6 +157,13 @@ properties:
         exclusiveMinimum: 0
         default: 1.6
         description: the Fr where the cannon's range starts (the study's 1.6); with Fr, slow drag below it
+      methods_outside_range:
+        type: boolean
+        default: false
+        description: >-
+          true: Fr_by_method may run each method outside its own range (the cannon below
+          fr_cannon_min, the slow drag above it), on purpose: the study of where the two
+          methods meet (config/method_overlap.yaml); false: refused, naming the point
       cohesive_parameters:
         oneOf: [{type: boolean}, {type: string, enum: [auto]}]
         default: auto
