@@ -105,7 +105,11 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
         "obstacle_geometry": summary.get("obstacle_geometry"),
         "force_components": {k: _f(v) for k, v in (summary.get("force") or {}).items()
                              if k.startswith("mean_") and k.endswith("_N")},
-        "domain": domain_measures(summary),
+        # the reduction's dead zone, influence length and D_c are those of a fixed
+        # obstacle in a flow: for an obstacle moving through a bed at rest they mean
+        # nothing, so a slow drag's are null
+        "domain": domain_measures(summary) if spec["scene"] != "slow_drag"
+        else {k: None for k in domain_measures({})},
     }
 
 

@@ -204,3 +204,45 @@ def test_cd_answers_by_method_and_area_convention(tmp_path, capsys):
     rc, out = ask(*flow, "--area", "max")
     rc0, out0 = ask(*flow)
     assert _json.loads(out.out)["F_N"] == pytest.approx(_json.loads(out0.out)["F_N"], rel=1e-9)
+
+
+def test_a_slow_drag_record_has_no_numbers_that_do_not_apply():
+    from postproc.atlas_runs import run_record
+    summary = {"Cd": 12.0, "Cd_rel_sem": 0.01, "F_palier_N": 9.0, "h_m": 0.03, "U_m_s": 0.87, "Phi": 0.57,
+               "measured": {"Fr": None, "Cd": None}, "imposed": {"Cd_S_min": 12.0, "Cd_S_max": 9.0},
+               "bed": {"h_e_m": 0.03, "Phi": 0.57, "n_grains_bed": 25000},
+               "dead_zone": {"V_zm_m3": 1e-5, "l_zm_m": 0.08}, "influence": {"D_c_m": 0.12}, "Z": 4.0}
+    spec = {"scene": "slow_drag", "obstacle": "r44", "alpha_c": 1.0, "seed": 1, "Fr": 1.6, "sample": "s",
+            "overrides": {}}
+    rec = run_record(summary, "atlas_slow_drag_x", spec, "k", {}, "abc")
+    assert rec["Fr_measured"] is None and rec["Cd_measured"] is None
+    assert all(v is None for v in rec["domain"].values())
+    assert (rec["Cd_S_min"], rec["Cd_S_max"], rec["n_grains_bed"]) == (12.0, 9.0, 25000)
+    cannon = run_record(summary, "atlas_cannon_x", dict(spec, scene="cannon"), "k", {}, "abc")
+    assert cannon["domain"]["V_zm_m3"] == 1e-5 and cannon["domain"]["Z"] == 4.0
+
+
+def test_ahead_of_face_sees_the_heap_and_the_grains_that_move_with_the_obstacle():
+    """A bed at rest (bcc, 3 cm) and, within 4 cm ahead of the face in its band, a pile
+    1.5 cm higher moving with the obstacle: the heap, co-moving length and disturbed
+    length are those of the pile."""
+    from postproc.slow_drag_frame import FaceGeometry, ahead_of_face
+    pos = bcc_lattice(0.30, 0.03, 0.20, R)
+    geo = FaceGeometry(x_face0_m=0.25, speed_m_s=0.5, z_centre_m=0.10, width_m=0.04, height_m=0.04,
+                       h_e_m=float(bed_in_box(pos, np.full(len(pos), R), (0.0, 0.25), (0.08, 0.12))["h_e_m"]))
+    t = 0.1                                   # the face at x = 0.20
+    keep = ~((pos[:, 0] > 0.20) & (np.abs(pos[:, 2] - 0.10) <= 0.03))   # the obstacle's wake is empty
+    pos = pos[keep]
+    pile = bcc_lattice(0.04, 0.015, 0.04, R) + [0.16, 0.03, 0.08]
+    allpos = np.vstack([pos, pile])
+    vel = np.zeros_like(allpos)
+    vel[len(pos):, 0] = -0.5                   # moving with the obstacle
+    r = np.full(len(allpos), R)
+    out = ahead_of_face(t, allpos, vel, r, geo)
+    assert out["travel_m"] == pytest.approx(0.05)
+    assert out["heap_m"] == pytest.approx(0.015, abs=0.004)
+    assert 0.03 < out["comoving_length_m"] <= 0.04 + 1e-9
+    assert out["comoving_length_m"] == pytest.approx(out["disturbed_length_m"])
+    assert out["comoving_volume_m3"] == pytest.approx(len(pile) * 4 / 3 * math.pi * R ** 3)
+    # beyond the pile the surface is the bed's
+    assert np.nanmean(out["surface_h_m"][6:]) == pytest.approx(geo.h_e_m, abs=0.002)

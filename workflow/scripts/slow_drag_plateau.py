@@ -27,6 +27,7 @@ import yaml
 
 from postproc.atomic import write_text_atomic
 from postproc.slow_drag import force_by_travel, wall_rise_start_m, window_force, window_trend
+from postproc.slow_drag_frame import ahead_of_face_series
 from postproc.tables import markdown_table
 
 #: the resolution a record keeps the force at (m of travel)
@@ -60,6 +61,9 @@ def cmd_record(a) -> int:
            "time_step_s": float(p["time_step"]), "bin_m": RECORD_BIN_M,
            "travel_lo_m": prof["travel_lo_m"].round(6).tolist(), "F_N": prof["F_N"].tolist(),
            "n": prof["n"].tolist(), "x_face_m_first": float(force["x_face_m"].iloc[0]),
+           # the bed ahead of the moving face, per particle snapshot (postproc.slow_drag_frame)
+           "ahead": [{k: (round(v, 7) if isinstance(v, float) else [round(x, 6) for x in v] if isinstance(v, list) else v)
+                      for k, v in fr.items()} for fr in ahead_of_face_series(run)["frames"]],
            "provenance": {k: prov.get(k) for k in ("deck_sha256", "liggghts_version", "plugin_version", "ranks",
                                                    "wall_time_s", "steps", "particle_steps_per_s")},
            "commit": git_commit()}
@@ -92,8 +96,12 @@ def cmd_build(a) -> int:
         for start, end in windows:
             w = window_force(f, start, end)
             t = window_trend(f, start, end)
+            ahead = [x for x in r["ahead"] if start <= x["travel_m"] <= end]
+            mean = (lambda k: float(np.mean([x[k] for x in ahead])) if ahead else float("nan"))
             rows.append({"run": r["run"], "Fr": r["Fr"], "alpha_c": r["alpha_c"], "h_e_m": r["bed"]["h_e_m"],
                          "window_m": f"{start:g}-{end:g}", "F_N": w["F_N"], "F_sem_N": w["F_sem_N"],
+                         "heap_m": mean("heap_m"), "comoving_length_m": mean("comoving_length_m"),
+                         "disturbed_length_m": mean("disturbed_length_m"), "n_snapshots": len(ahead),
                          "slope_N_per_m": t["slope_N_per_m"], "slope_lo_N_per_m": t["slope_lo_N_per_m"],
                          "slope_hi_N_per_m": t["slope_hi_N_per_m"], "flat_95": t["flat"],
                          "drift_rel": t["drift_rel"], "wall_rise_gap_m": gap})
@@ -108,12 +116,16 @@ def cmd_build(a) -> int:
             f"{recs[0]['n_grains_bed']} grains in {recs[0]['mould']['length']:g} x {recs[0]['mould']['width']:g} m).",
             "", "Force per window of travel: mean with its block error, the slope of the block means with its 95 % "
             "interval (`flat_95`: the interval holds zero) and the drift the slope makes across the window, "
-            "relative to the mean.", "",
+            "relative to the mean; the bed ahead of the moving face over the window's snapshots "
+            "(postproc.slow_drag_frame): `heap_m`, the highest surface within 15 cm ahead over h_e; "
+            "`comoving_length_m`, how far ahead the grains moving with the obstacle (v_x <= -U/2) reach; "
+            "`wall_rise_gap_m`, the face's distance to the far wall where the force starts its steep rise.", "",
             markdown_table(win_df.assign(F=lambda d: [f"{m:.2f} ± {s:.2f}" for m, s in zip(d.F_N, d.F_sem_N)],
                                          slope=lambda d: [f"{m:.1f} [{lo:.1f}, {hi:.1f}]" for m, lo, hi in
                                                           zip(d.slope_N_per_m, d.slope_lo_N_per_m, d.slope_hi_N_per_m)],
                                          drift=lambda d: [f"{100 * x:+.1f} %" for x in d.drift_rel])
-                           [["Fr", "alpha_c", "window_m", "F", "slope", "flat_95", "drift", "wall_rise_gap_m"]]
+                           [["Fr", "alpha_c", "window_m", "F", "slope", "flat_95", "drift", "heap_m",
+                             "comoving_length_m", "wall_rise_gap_m"]]
                            .rename(columns={"F": "F (N)", "slope": "slope (N/m) [95 %]", "drift": "drift"})),
             ""]
     write_text_atomic(out / "plateau.md", "\n".join(text))
