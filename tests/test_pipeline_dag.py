@@ -81,7 +81,9 @@ def test_sweep_speed_and_method_from_froude():
     assert runs["cannon_r44_a0_Fr4p8_s1"]["overrides"]["materials"]["E_n_divided_by"] == 10.0
     drag = runs["slow_drag_r44_a0_Fr1_s1"]
     assert drag["scene"] == "slow_drag"
-    assert drag["overrides"]["drag"]["speed"] == pytest.approx(1.0 * math.sqrt(9.81 * 0.05))
+    # the slow drag is given its Fr; its scene sets the speed from the bed it meets
+    assert drag["overrides"]["drag"] == {"Fr": 1.0, "speed": None}
+    assert drag["speed_m_s"] is None
     # runs of one method and seed share the sample
     assert {r["sample"] for r in runs.values() if r["scene"] == "cannon"} == {cannon["sample"]}
 
