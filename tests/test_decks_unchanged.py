@@ -148,7 +148,13 @@ def write_stand_in_sample(path: Path, deposit_overrides: dict) -> Path:
     p = sweep.deep_merge(scenes.default_params("deposit"), deposit_overrides)
     r = float(p["grain"]["mean_radius"])
     L, W = float(p["sample"]["length"]), float(p["sample"]["width"])
-    H = float(p["sample"]["thickness"]) + 2 * r
+    if p["sample"].get("thickness") is not None:
+        H = float(p["sample"]["thickness"]) + 2 * r
+    else:
+        # a deposit given its grain count: the thickness they fill at the expected solid fraction
+        from decks.samples import mean_grain_volume_m3
+        H = (float(p["sample"]["n_grains"]) * mean_grain_volume_m3(r, float(p["grain"]["radius_spread"]))
+             / (float(p["fill"]["solid_fraction_expected"]) * L * W)) + 2 * r
     return write_bcc_sample(path, L, W, H, r, float(p["grain"]["density"]), "stand-in sample")
 
 

@@ -34,6 +34,20 @@ def mesh_extent(run_dir: Path) -> dict | None:
     return {"x": float(span[0]), "y": float(span[1]), "z": float(span[2])}
 
 
+def grains_lost(run_dir: Path) -> int | None:
+    """Grains in the first particle dump minus those in the last (None without dumps)."""
+    from postproc.dumpio import iter_dump
+    from postproc.snapshots import dump_series
+    files = dump_series(run_dir)
+    if not files:
+        return None
+    first = next(iter(iter_dump(files[0])))
+    last = None
+    for last in iter_dump(files[-1]):
+        pass
+    return int(len(first.data) - len(last.data))
+
+
 def main(argv=None) -> int:
     try:
         return summarize(argv)
@@ -77,7 +91,9 @@ def summarize(argv=None) -> int:
         basis = "imposed"
         if params.get("bed") is not None:
             summary["bed"] = {**params["bed"],
-                              "n_grains_bed": (params.get("derived") or {}).get("n_grains_bed")}
+                              "n_grains_bed": (params.get("derived") or {}).get("n_grains_bed"),
+                              # the mould keeps its grains: any lost left the box (thrown out)
+                              "n_grains_lost": grains_lost(args.run_dir)}
     else:
         summary["measured"] = {k: summary.get(k) for k in ("Fr", "Cd", "U_m_s", "h_m", "Phi", "reference_area")}
     if basis == "imposed" and flow is not None:
