@@ -46,6 +46,18 @@ def git_commit() -> str:
         return "unknown"
 
 
+def _grains_lost(run: Path) -> int | None:
+    from postproc.dumpio import iter_dump
+    from postproc.snapshots import dump_series
+    files = dump_series(run)
+    if not files:
+        return None
+    first = next(iter(iter_dump(files[0])))
+    for last in iter_dump(files[-1]):
+        pass
+    return int(len(first.data) - len(last.data))
+
+
 def cmd_record(a) -> int:
     run = a.run_dir
     p = yaml.safe_load((run / "params.yaml").read_text())
@@ -53,9 +65,13 @@ def cmd_record(a) -> int:
     force = pd.read_csv(run / "force.csv")
     prof = force_by_travel(force, RECORD_BIN_M)
     o, dr = p["obstacle"], p["drag"]
+    boundary = next((ln.split(None, 1)[1].strip() for ln in (run / "in.deck").read_text().splitlines()
+                     if ln.startswith("boundary")), None)
     rec = {"run": run.name, "Fr": dr.get("Fr"), "alpha_c": float(p["materials"]["pairs"]["grain-grain"].get("alpha_c", 0.0)),
            "seed": p.get("seed"), "speed_m_s": float(dr["speed"]), "bed": p.get("bed"),
            "n_grains_bed": p["derived"]["n_grains_bed"], "mould": p["mould"],
+           # the box: "f f f" lost the grains thrown above it, "f m f" keeps them (86cdeaf)
+           "boundary": boundary, "n_grains_lost": _grains_lost(run),
            "x_face_start_m": float(o["x_face"]), "travel_m": float(dr["travel"]),
            "obstacle": {k: o[k] for k in ("width", "height", "depth")},
            "time_step_s": float(p["time_step"]), "bin_m": RECORD_BIN_M,
@@ -99,6 +115,7 @@ def cmd_build(a) -> int:
             ahead = [x for x in r["ahead"] if start <= x["travel_m"] <= end]
             mean = (lambda k: float(np.mean([x[k] for x in ahead])) if ahead else float("nan"))
             rows.append({"run": r["run"], "Fr": r["Fr"], "alpha_c": r["alpha_c"], "h_e_m": r["bed"]["h_e_m"],
+                         "boundary": r.get("boundary"), "n_grains_lost": r.get("n_grains_lost"),
                          "window_m": f"{start:g}-{end:g}", "F_N": w["F_N"], "F_sem_N": w["F_sem_N"],
                          "heap_m": mean("heap_m"), "comoving_length_m": mean("comoving_length_m"),
                          "disturbed_length_m": mean("disturbed_length_m"), "n_snapshots": len(ahead),
@@ -119,13 +136,15 @@ def cmd_build(a) -> int:
             "relative to the mean; the bed ahead of the moving face over the window's snapshots "
             "(postproc.slow_drag_frame): `heap_m`, the highest surface within 15 cm ahead over h_e; "
             "`comoving_length_m`, how far ahead the grains moving with the obstacle (v_x <= -U/2) reach; "
-            "`wall_rise_gap_m`, the face's distance to the far wall where the force starts its steep rise.", "",
+            "`wall_rise_gap_m`, the face's distance to the far wall where the force starts its steep rise; "
+            "`n_grains_lost`, grains that left the box (a run with the box fixed in y, before 86cdeaf, lost "
+            "those thrown above it).", "",
             markdown_table(win_df.assign(F=lambda d: [f"{m:.2f} ± {s:.2f}" for m, s in zip(d.F_N, d.F_sem_N)],
                                          slope=lambda d: [f"{m:.1f} [{lo:.1f}, {hi:.1f}]" for m, lo, hi in
                                                           zip(d.slope_N_per_m, d.slope_lo_N_per_m, d.slope_hi_N_per_m)],
                                          drift=lambda d: [f"{100 * x:+.1f} %" for x in d.drift_rel])
                            [["Fr", "alpha_c", "window_m", "F", "slope", "flat_95", "drift", "heap_m",
-                             "comoving_length_m", "wall_rise_gap_m"]]
+                             "comoving_length_m", "wall_rise_gap_m", "n_grains_lost"]]
                            .rename(columns={"F": "F (N)", "slope": "slope (N/m) [95 %]", "drift": "drift"})),
             ""]
     write_text_atomic(out / "plateau.md", "\n".join(text))
