@@ -51,9 +51,10 @@ reduction:
     dt_s: 0.025
     reference_area: min
     # a slow drag's plateau by travel, one rule for every alpha_c (decision 0032,
-    # from the 90 cm beds of config/slow_drag_plateau.yaml): past the start-up
-    # peak and the slow rise, until the face is 9 cm from the far wall
-    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.09}
+    # from the 90 cm beds of config/slow_drag_plateau.yaml): from 20 cm of travel
+    # (past the start-up peak and the slow rise of the dry and fast beds) until the
+    # face is 10 cm from the far wall (where its steep rise starts, 8-10 cm): 20-29 cm
+    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.10}
 
 atlas:
   publish: data                    # committed products: data/cd_atlas*.{csv,png,svg}, data/atlas/

@@ -44,4 +44,4 @@ reduction:
   postproc:
     dt_s: 0.025
     reference_area: min
-    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.09}
+    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.10}

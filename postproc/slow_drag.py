@@ -102,13 +102,15 @@ def window_trend(force: pd.DataFrame, start_m: float, end_m: float, block_m: flo
 def wall_rise_start_m(force: pd.DataFrame, plateau_start_m: float, bin_m: float = 0.02,
                       rise_rel: float = 0.15) -> float:
     """Where the far wall's steep rise starts: the face's distance (m) to the far wall
-    (x = 0) at the start of the first travel bin past ``plateau_start_m`` whose mean
-    force exceeds the mean of all the bins before it (from ``plateau_start_m``) by
-    more than ``rise_rel``; NaN when no bin does."""
+    (x = 0) at the start of the first travel bin past ``plateau_start_m`` from which
+    on every bin's mean force exceeds the mean of all the bins before it (from
+    ``plateau_start_m``) by more than ``rise_rel`` (so that one noisy bin is not a
+    rise); NaN when there is none."""
     prof = force_by_travel(force, bin_m)
     prof = prof[prof["travel_lo_m"] >= plateau_start_m - 1e-9].reset_index(drop=True)
     x0 = float(force["x_face_m"].iloc[0])
-    for i in range(2, len(prof)):
-        if prof["F_N"].iloc[i] > (1 + rise_rel) * prof["F_N"].iloc[:i].mean():
+    F = prof["F_N"].to_numpy(float)
+    for i in range(2, len(F)):
+        if (F[i:] > (1 + rise_rel) * F[:i].mean()).all():
             return float(x0 - prof["travel_lo_m"].iloc[i])
     return float("nan")
