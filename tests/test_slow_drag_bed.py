@@ -246,3 +246,26 @@ def test_ahead_of_face_sees_the_heap_and_the_grains_that_move_with_the_obstacle(
     assert out["comoving_volume_m3"] == pytest.approx(len(pile) * 4 / 3 * math.pi * R ** 3)
     # beyond the pile the surface is the bed's
     assert np.nanmean(out["surface_h_m"][6:]) == pytest.approx(geo.h_e_m, abs=0.002)
+
+
+def test_committed_slow_drag_records_are_of_the_references_bed():
+    """Every committed slow-drag record of the atlas (and its reference size): the
+    reference's bed (about 25 000 grains, none lost), the obstacle standing out of
+    it, its labelled Fr the bed's within 1 %, Cd under both conventions, and no
+    measured-flow numbers."""
+    import json as _json
+    ref = _reference()["slow_drag"]
+    files = sorted((ROOT / "data" / "atlas" / "runs").glob("atlas*_slow_drag_*.json"))
+    assert len(files) == 48 + 12
+    for f in files:
+        r = _json.loads(f.read_text())
+        assert r["n_grains_bed"] == pytest.approx(ref["grains"], rel=0.05), f.name
+        assert r["bed"]["n_grains_lost"] == 0, f.name
+        assert 0.025 < r["h_m"] == r["bed"]["h_e_m"] < r["obstacle_height_m"], f.name
+        assert r["U_m_s"] / math.sqrt(G * r["h_m"]) == pytest.approx(r["Fr"], rel=0.01), f.name
+        assert r["Cd"] == pytest.approx(r["Cd_S_min"], rel=1e-12)
+        assert r["Cd_S_max"] / r["Cd_S_min"] == pytest.approx(r["h_m"] / r["obstacle_height_m"], rel=1e-9)
+        assert r["Fr_measured"] is None and r["Cd_measured"] is None, f.name
+        assert all(v is None for v in r["domain"].values()), f.name
+        assert "+dirty" not in r["commit"], f.name
+        assert r["plateau"]["criterion"].startswith("slow drag by travel: from 0.2 m of travel until the face is 0.1 m")
