@@ -35,6 +35,8 @@ DEFAULT_ATLAS = "data/cd_atlas_fits.csv"
 DEFAULT_OBSTACLES = "data/cd_obstacles.csv"
 #: The cohesive choices table (the model-choice band), looked up as DEFAULT_ATLAS is.
 DEFAULT_CHOICES = "data/cohesive_choices.csv"
+#: Both methods at the same Fr (config/method_overlap.yaml), looked up as DEFAULT_ATLAS is.
+DEFAULT_OVERLAP = "data/method_overlap/overlap.csv"
 
 
 def _ranges(text: str):
@@ -108,6 +110,9 @@ def main(argv=None) -> int:
     cd.add_argument("--method", choices=("slow_drag", "cannon"), default=None,
                     help="the method whose Fr ranges answer (default: the cannon from Fr 1.6 on, "
                          "the slow drag below); at Fr 1.6 both were computed")
+    cd.add_argument("--overlap", default=DEFAULT_OVERLAP,
+                    help=f"both methods at the same Fr (default {DEFAULT_OVERLAP}, here or in the "
+                         "repository): inside it the answer also gives the other method's Cd")
     cd.add_argument("--area", choices=("min", "max"), default="min",
                     help="the reference area of Cd: min, S_o = l_o min(h_o, h_e) (the experiments' "
                          "and the atlas' own, default), or max, l_o max(h_o, h_e) (the cannon "
@@ -265,6 +270,9 @@ def _cmd_cd(args, parser) -> int:
             print(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}", file=sys.stderr)
             return 2
         p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
+    other = _other_method(p, args)
+    if other is not None:
+        p["other_method"] = other
     band_note = None
     if args.model_band:
         try:
@@ -334,6 +342,12 @@ def _cmd_cd(args, parser) -> int:
     print(f"  interpolation: {p['interpolation']}")
     if p.get("Fr_assumption"):
         print(f"  note: {p['Fr_assumption']}")
+    if p.get("other_method"):
+        o = p["other_method"]
+        print(f"  this Fr is computed by both methods: the answer is the {p['method']}'s ({o['why_default']})")
+        print(f"    {p['method']}: {o['physics_answer']}")
+        print(f"    {o['method']}: Cd = {o['Cd']:.4g} ± {o['Cd_sem']:.2g} (standard error; {o['source']}): "
+              f"{o['physics']}; ask it with --method {o['method']}")
     if f is not None:
         print(f"F = {f['F_N']:.4g} N   ({pct} interval {f['F_lo_N']:.4g} .. {f['F_hi_N']:.4g} N)")
         print(f"  F = 0.5 rho Phi U^2 S_o Cd: rho = {f['rho_kg_m3']:g} kg/m^3, Phi = "
@@ -341,6 +355,29 @@ def _cmd_cd(args, parser) -> int:
               f"{f['S_o_m2']:.4g} m^2 ({f['area_formula']}, l_o = {f['width_m']:g} m, "
               f"h_o = {f['height_m']:g} m)")
     return 0
+
+
+def _other_method(p: dict, args) -> dict | None:
+    """The other method's Cd at this Fr when the overlap table has it (no --method asked,
+    the atlas' own obstacle and S_o convention), with what each method stands for."""
+    if args.method is not None or args.obstacle != "r44" or args.area != "min" or "/" in p["method"]:
+        return None
+    path = find_atlas(args.overlap)
+    if path is None:
+        return None
+    import pandas as pd
+    from .atlas.overlap import PHYSICS, default_method, overlap_value
+    other = "slow_drag" if p["method"] == "cannon" else "cannon"
+    try:
+        v = overlap_value(pd.read_csv(path), other, p["Fr"], p["alpha_c"])
+    except (ValueError, OSError, pd.errors.ParserError):
+        return None
+    if v is None:
+        return None
+    v["physics_answer"] = PHYSICS[p["method"]]
+    v["why_default"] = (f"the study's split: the cannon at Fr >= 1.6, the slow drag below; here "
+                        f"{default_method(p['Fr'])}")
+    return v
 
 
 def _with_model_band(p: dict, choices) -> dict:

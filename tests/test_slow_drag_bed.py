@@ -269,3 +269,40 @@ def test_committed_slow_drag_records_are_of_the_references_bed():
         assert all(v is None for v in r["domain"].values()), f.name
         assert "+dirty" not in r["commit"], f.name
         assert r["plateau"]["criterion"].startswith("slow drag by travel: from 0.2 m of travel until the face is 0.1 m")
+
+
+def test_inside_the_overlap_cd_gives_both_methods_and_keeps_the_studys_split(tmp_path, capsys):
+    """The default method is the study's split (cannon from Fr 1.6, slow drag below),
+    pinned here; with an overlap table the answer also gives the other method's Cd,
+    ln Cd linear in ln Fr between its measured Fr, and what each stands for."""
+    import json as _json
+    from postproc.atlas.overlap import default_method, overlap_value
+    from postproc.cli import main
+    assert default_method(1.6) == "cannon" and default_method(1.59) == "slow_drag"
+    fits, path = _fits_with_beds(tmp_path)
+    ov = tmp_path / "overlap.csv"
+    import pandas as pd
+    pd.DataFrame([{"method": m, "Fr": fr, "alpha_c": 0.0, "Cd": cd, "Cd_sem": 0.02 * cd}
+                  for m, pts in (("slow_drag", ((1.2, 8.0), (1.6, 6.0), (2.4, 4.0))),
+                                 ("cannon", ((1.2, 4.0), (1.6, 3.4), (2.4, 2.5))))
+                  for fr, cd in pts]).to_csv(ov, index=False)
+    v = overlap_value(pd.read_csv(ov), "slow_drag", 2.0, 0.0)
+    w = (math.log(2.0) - math.log(1.6)) / (math.log(2.4) - math.log(1.6))
+    assert v["Cd"] == pytest.approx(math.exp((1 - w) * math.log(6.0) + w * math.log(4.0)), rel=1e-12)
+    assert overlap_value(pd.read_csv(ov), "slow_drag", 1.6, 0.0)["Cd"] == 6.0
+    assert overlap_value(pd.read_csv(ov), "slow_drag", 2.5, 0.0) is None      # outside its Fr
+    assert overlap_value(pd.read_csv(ov), "slow_drag", 2.0, 0.5) is None      # an alpha_c not measured
+    rc = main(["cd", "--atlas", str(path), "--overlap", str(ov), "--alpha-c", "0", "--Fr", "2.0"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "computed by both methods: the answer is the cannon's" in out
+    assert "slow_drag: Cd = " in out and "--method slow_drag" in out and "bed at rest" in out
+    rc = main(["cd", "--atlas", str(path), "--overlap", str(ov), "--alpha-c", "0", "--Fr", "1.4", "--json"])
+    d = _json.loads(capsys.readouterr().out)
+    assert rc == 0 and d["method"] == "slow_drag" and d["other_method"]["method"] == "cannon"
+    w = math.log(1.4 / 1.2) / math.log(1.6 / 1.2)
+    assert d["other_method"]["Cd"] == pytest.approx(math.exp((1 - w) * math.log(4.0) + w * math.log(3.4)), rel=1e-12)
+    # asked for one method: that one only
+    rc = main(["cd", "--atlas", str(path), "--overlap", str(ov), "--alpha-c", "0", "--Fr", "1.6",
+               "--method", "slow_drag", "--json"])
+    d = _json.loads(capsys.readouterr().out)
+    assert rc == 0 and "other_method" not in d
