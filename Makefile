@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices slow-drag-plateau progress clean
+.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices slow-drag-plateau slow-drag-bed progress clean
 
 setup: apt venv plugin
 
@@ -108,6 +108,14 @@ slow-drag-plateau: setup
 	  --window 0.06 0.15 --window 0.10 0.30 --window 0.20 0.30 --window 0.20 0.60 --window 0.30 0.60 \
 	  --chosen 0.20 0.30
 	@echo; echo "slow-drag-plateau: $$(pwd)/data/slow_drag/plateau.md (plateau_windows.csv, plateau_profiles.csv, plateau.png)"
+
+# the slow drag at bed depths h_o / h_e 0.75-2 (config/slow_drag_bed.yaml; the reference bed's
+# runs are the atlas' records): data/slow_drag_bed.csv, data/slow_drag/bed.*; records under
+# data/slow_drag/bed/runs/ (commit them); FORCE=1 reruns all
+slow-drag-bed: setup
+	$(PY) -m snakemake slow_drag_bed --cores $(NP) --rerun-incomplete --keep-going --config ranks=$(NP) \
+	  $(if $(FORCE),slow_drag_bed_force=true --forcerun sample scene_run)
+	@echo; echo "slow-drag-bed: $$(pwd)/data/slow_drag_bed.csv (plot, summary: data/slow_drag/bed.*; records: data/slow_drag/bed/runs/)"
 
 # after a sweep was killed (kill -9, power loss, OOM): Snakemake's lock stays behind and
 # the next run is refused; this removes it. It removes every lock of this checkout:

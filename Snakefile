@@ -40,6 +40,7 @@ include: "workflow/rules/validation.smk"
 include: "workflow/rules/atlas.smk"
 include: "workflow/rules/parametric.smk"
 include: "workflow/rules/cohesive_choices.smk"
+include: "workflow/rules/slow_drag_bed.smk"
 
 
 rule all:

@@ -306,3 +306,31 @@ def test_inside_the_overlap_cd_gives_both_methods_and_keeps_the_studys_split(tmp
                "--method", "slow_drag", "--json"])
     d = _json.loads(capsys.readouterr().out)
     assert rc == 0 and "other_method" not in d
+
+
+def test_bed_study_config_spans_the_asked_depths_and_its_table():
+    """config/slow_drag_bed.yaml: beds from h_o / h_e about 2 to 0.75 (h_e in proportion
+    to the grains, 3.0 cm for the reference's 25 000), the reference bed the atlas';
+    the table's rows from made-up records."""
+    from conftest import load_script
+    cfg = yaml.safe_load((ROOT / "config" / "slow_drag_bed.yaml").read_text())
+    beds = {b["name"]: b["n_grains"] for b in cfg["slow_drag_bed"]["beds"]}
+    assert beds[cfg["slow_drag_bed"]["reference_bed"]] == _reference()["slow_drag"]["grains"]
+    ratios = sorted(0.04 / (0.030 * n / 25000) for n in beds.values())
+    assert ratios[0] == pytest.approx(0.75, abs=0.02) and ratios[-1] == pytest.approx(2.0, abs=0.05)
+    atlas = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
+    for key in ("scene_defaults", "reduction"):
+        assert cfg[key]["slow_drag" if key == "scene_defaults" else "postproc"] == \
+            atlas[key]["slow_drag" if key == "scene_defaults" else "postproc"]
+    m = load_script("slow_drag_bed")
+    recs = [{"run": f"r{n}_{fr}_{a}_{s}", "method": "slow_drag", "n_grains_bed": n, "h_m": 0.03 * n / 25000,
+             "obstacle_height_m": 0.04, "Fr": fr, "alpha_c": a, "seed": s, "Cd": 10.0 * (1 + 0.01 * s),
+             "Cd_S_max": 10.0 * (1 + 0.01 * s) * min(1.0, 0.03 * n / 25000 / 0.04), "F_palier_N": 3.0,
+             "U_m_s": 0.5, "Phi": 0.58, "commit": "abc"}
+            for n in (16700, 25000) for fr in (0.6, 1.6) for a in (0.0, 1.0) for s in (1, 2, 3)]
+    t = m.bed_table(recs)
+    assert len(t) == 8 and (t["n_seeds"] == 3).all()
+    assert t["Cd"].to_numpy() == pytest.approx(10.2)
+    assert sorted(set(t["h_o_over_h_e"].round(3))) == pytest.approx([1.333, 1.996], abs=1e-3)
+    with pytest.raises(ValueError, match="a seed appears twice"):
+        m.bed_table(recs + [dict(recs[0], run="dup")])

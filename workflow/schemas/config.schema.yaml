@@ -55,6 +55,14 @@ properties:
     properties:
       studies: {type: array, items: {type: string}, description: 'study names of config/parametric.yaml; absent or empty: all'}
       alpha_c: {type: array, items: {type: [number, string]}, description: 'alpha_c values of the sweep (numbers; --config gives them as strings); absent or empty: all'}
+  slow_drag_bed_config:
+    type: string
+    default: config/slow_drag_bed.yaml
+    description: the slow drag's bed-depth study's own config file (workflow/rules/slow_drag_bed.smk; workflow/schemas/slow_drag_bed.schema.yaml)
+  slow_drag_bed_force:
+    type: [boolean, integer, string]
+    default: false
+    description: 'true: rerun every bed-depth run, committed record or not (make slow-drag-bed FORCE=1)'
   cohesive_choices_config:
     type: string
     default: config/cohesive_choices.yaml
@@ -255,6 +263,9 @@ properties:
   parametric:
     $ref: parametric.schema.yaml
     description: the parametric studies' section (config/parametric.yaml; workflow/schemas/parametric.schema.yaml); no default, used by the parametric target only
+  slow_drag_bed:
+    $ref: slow_drag_bed.schema.yaml
+    description: the slow drag's bed-depth study's section (config/slow_drag_bed.yaml; workflow/schemas/slow_drag_bed.schema.yaml); no default, used by the slow_drag_bed target only
 required: [sweep]
 
 $defs:
