@@ -42,7 +42,7 @@ scene_defaults:
     output: {dump_every_s: 0.02}
   slow_drag:
     mould: {length: 0.45, width: 0.20}
-    drag: {end_gap: 0.09}          # the run ends where the plateau does (below)
+    drag: {end_gap: 0.12}          # the run ends where the plateau does (below)
     time_step_fraction: 0.45
     output: {dump_every_s: 0.05}
 
@@ -53,8 +53,8 @@ reduction:
     # a slow drag's plateau by travel, one rule for every alpha_c (decision 0032,
     # from the 90 cm beds of config/slow_drag_plateau.yaml): from 20 cm of travel
     # (past the start-up peak and the slow rise of the dry and fast beds) until the
-    # face is 10 cm from the far wall (where its steep rise starts, 8-10 cm): 20-29 cm
-    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.10}
+    # face is 12 cm from the far wall (where its steep rise starts, 6-12 cm): 20-27 cm
+    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.12}
 
 atlas:
   publish: data                    # committed products: data/cd_atlas*.{csv,png,svg}, data/atlas/

@@ -35,7 +35,7 @@ scene_defaults:
     output: {dump_every_s: 0.02}
   slow_drag:
     mould: {length: 0.45, width: 0.20}
-    drag: {end_gap: 0.09}
+    drag: {end_gap: 0.12}          # the run ends where the plateau does
     time_step_fraction: 0.45
     output: {dump_every_s: 0.05}
 
@@ -44,4 +44,4 @@ reduction:
   postproc:
     dt_s: 0.025
     reference_area: min
-    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.10}
+    slow_drag_plateau: {start_travel_m: 0.20, end_wall_gap_m: 0.12}

@@ -67,7 +67,8 @@ def window_trend(force: pd.DataFrame, start_m: float, end_m: float, block_m: flo
                  level: float = 0.95) -> dict:
     """Is the force flat over travel [start_m, end_m]? The least-squares line
     through the block means (blocks of ``block_m`` of travel, whose errors are
-    about independent, as in the block average) against the block centres.
+    about independent, as in the block average; shortened to give 4 blocks in a
+    short window) against the block centres.
 
     Returns slope_N_per_m with its ``level`` confidence interval (t with
     n_blocks - 2 degrees of freedom), ``flat`` (the interval holds zero),
@@ -78,10 +79,9 @@ def window_trend(force: pd.DataFrame, start_m: float, end_m: float, block_m: flo
     s = travel_m(force)
     f = force["fx_N"].to_numpy(float)
     m = (s >= start_m) & (s <= end_m)
+    # at least 4 blocks: a short window's blocks are shortened to give 4 (as the block average does)
+    block_m = min(block_m, (end_m - start_m) / 4)
     nb = int(np.floor((end_m - start_m) / block_m + 1e-9))
-    if nb < 4:
-        raise ValueError(f"the window [{start_m:g}, {end_m:g}] m holds {nb} blocks of {block_m:g} m: "
-                         "a trend needs 4 or more")
     k = np.minimum(((s[m] - start_m) / block_m).astype(int), nb - 1)
     counts = np.bincount(k, minlength=nb)
     ok = counts > 0

@@ -268,7 +268,7 @@ def test_committed_slow_drag_records_are_of_the_references_bed():
         assert r["Fr_measured"] is None and r["Cd_measured"] is None, f.name
         assert all(v is None for v in r["domain"].values()), f.name
         assert "+dirty" not in r["commit"], f.name
-        assert r["plateau"]["criterion"].startswith("slow drag by travel: from 0.2 m of travel until the face is 0.1 m")
+        assert r["plateau"]["criterion"].startswith("slow drag by travel: from 0.2 m of travel until the face is 0.12 m")
 
 
 def test_inside_the_overlap_cd_gives_both_methods_and_keeps_the_studys_split(tmp_path, capsys):
