@@ -105,7 +105,7 @@ slow-drag-plateau: setup
 	@for d in $(PLATEAU_RUNS)/*/; do [ -e "$$d/provenance.json" ] && \
 	  $(PY) workflow/scripts/slow_drag_plateau.py record "$$d" "data/slow_drag/plateau/runs/$$(basename $$d).json"; done; true
 	$(PY) workflow/scripts/slow_drag_plateau.py build data/slow_drag data/slow_drag/plateau/runs/*.json \
-	  --window 0.06 0.15 --window 0.10 0.30 --window 0.20 0.27 --window 0.20 0.60 --window 0.30 0.60 \
+	  --window 0.06 0.15 --window 0.10 0.30 --window 0.20 0.27 --window 0.20 0.60 --window 0.30 0.60 --window 0.45 0.70 \
 	  --chosen 0.20 0.27
 	@echo; echo "slow-drag-plateau: $$(pwd)/data/slow_drag/plateau.md (plateau_windows.csv, plateau_profiles.csv, plateau.png)"
 
