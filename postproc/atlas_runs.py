@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["record_key", "run_record", "domain_measures", "atlas_frame", "withhold", "load_records", "committed_key", "trim_table",
-           "cost_table", "RECORD_VERSION"]
+           "cost_table", "end_to_end", "RECORD_VERSION"]
 
 #: Bumped when a record's fields change meaning (old records are then stale).
 RECORD_VERSION = 1
@@ -100,6 +100,10 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
         "ranks": prov.get("ranks"), "wall_time_s": _f(prov.get("wall_time_s")),
         "steps": prov.get("steps"), "particle_steps_per_s": _f(prov.get("particle_steps_per_s")),
         "sample": spec["sample"], "sample_wall_time_s": _f(sample_provenance.get("wall_time_s")),
+        # when the run and its deposit ran (UTC; absent in a record made before they were kept)
+        "started_at": prov.get("started_at"), "finished_at": prov.get("finished_at"),
+        "sample_started_at": sample_provenance.get("started_at"),
+        "sample_finished_at": sample_provenance.get("finished_at"),
         "overrides": spec["overrides"],
         # the obstacle as run (its meshes' extents too) and what the obstacle's studies read
         "obstacle_geometry": summary.get("obstacle_geometry"),
@@ -206,6 +210,29 @@ def trim_table(records: list[dict], pairs: list[tuple[str, str]], tolerance_rel:
                     "wall_time_atlas_s": ta, "wall_time_reference_s": tr, "speedup": tr / ta,
                     "within": bool(abs(diff) <= tolerance_rel)})
     return pd.DataFrame(out)
+
+
+def end_to_end(records: list[dict]) -> dict:
+    """The wall time from the first start (a run's or its deposit's) to the last
+    finish among ``records`` that carry their time stamps: what a sweep computed
+    in one go from nothing took, whatever ran in parallel (not a sum of run
+    times). Returns {first_start, last_finish, wall_s, n_timed, n}; wall_s None
+    when no record carries time stamps."""
+    import datetime
+
+    def parse(t):
+        return datetime.datetime.strptime(t, "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=datetime.timezone.utc)
+    starts, ends, timed = [], [], 0
+    for r in records:
+        if r.get("started_at") and r.get("finished_at"):
+            timed += 1
+            starts += [parse(r["started_at"])] + ([parse(r["sample_started_at"])] if r.get("sample_started_at") else [])
+            ends.append(parse(r["finished_at"]))
+    if not timed:
+        return {"first_start": None, "last_finish": None, "wall_s": None, "n_timed": 0, "n": len(records)}
+    a, b = min(starts), max(ends)
+    return {"first_start": a.strftime("%Y-%m-%dT%H:%M:%SZ"), "last_finish": b.strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "wall_s": (b - a).total_seconds(), "n_timed": timed, "n": len(records)}
 
 
 def cost_table(records: list[dict]) -> pd.DataFrame:

@@ -319,3 +319,19 @@ def test_withhold_keeps_the_rest_and_says_why():
     assert list(out["reason"]) == ["failed check"]
     kept, out = R.withhold(frame, [])
     assert len(kept) == 3 and out.empty
+
+
+def test_end_to_end_wall_time_is_from_time_stamps_not_a_sum():
+    """Two runs that overlapped in time (2 cores): the end-to-end time is first start
+    (a deposit) to last finish, not the sum of the run times; records without time
+    stamps are counted apart."""
+    recs = [_record("a", "cannon", 0.0, 2.5, 1, 2.0, wall=600.0),
+            _record("b", "cannon", 0.0, 4.8, 1, 1.8, wall=600.0),
+            _record("c", "cannon", 0.0, 7.2, 1, 1.6, wall=50.0)]
+    recs[0].update(started_at="2026-12-24T03:00:00Z", finished_at="2026-12-24T03:10:00Z",
+                   sample_started_at="2026-12-24T02:58:00Z")
+    recs[1].update(started_at="2026-12-24T03:05:00Z", finished_at="2026-12-24T03:15:00Z")
+    e = R.end_to_end(recs)
+    assert e["wall_s"] == 17 * 60 and (e["n_timed"], e["n"]) == (2, 3)
+    assert e["first_start"] == "2026-12-24T02:58:00Z" and e["last_finish"] == "2026-12-24T03:15:00Z"
+    assert R.end_to_end(recs[2:])["wall_s"] is None

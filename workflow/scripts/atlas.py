@@ -114,12 +114,23 @@ def cmd_summary(a) -> int:
     ref_cost = R.cost_table([r for r in recs if r["run"].startswith("atlasref_")])
     ratios = cohesion_ratios(atlas, cfg["atlas"]["fit_ranges"])
     commits = sorted({r["commit"] for r in recs})
+    e2e = R.end_to_end(recs)
+    if e2e["wall_s"] is None:
+        e2e_text = ("End to end: no record carries its run's time stamps (records made before they were "
+                    "kept); `make atlas FORCE=1` from nothing gives them.")
+    else:
+        e2e_text = (f"End to end: {e2e['wall_s']:.0f} s ({e2e['wall_s'] / 60:.1f} min) from the first start "
+                    f"({e2e['first_start']}) to the last finish ({e2e['last_finish']}) of the "
+                    f"{e2e['n_timed']} of {e2e['n']} records that carry time stamps"
+                    + ("" if e2e["n_timed"] == e2e["n"] else
+                       "; the others ran earlier, so this is the wall time of this batch only") + ".")
     parts = [
         "# The atlas, as computed (written by `make atlas`; do not edit)", "",
         f"Runs: {len(atlas['runs'].str.split(';').explode())} atlas runs in {len(atlas)} points, "
         f"{sum(r['run'].startswith('atlasref_') for r in recs)} reference-size runs; "
         f"commits of the runs: {', '.join(commits)}.", "",
         "## Cost (wall time of the LIGGGHTS runs and their deposits, 2 MPI ranks each)", "",
+        e2e_text, "",
         markdown_table(cost, floatfmt=".1f"), "",
         "Reference-size runs of the trim check:", "",
         markdown_table(ref_cost, floatfmt=".1f"), "",

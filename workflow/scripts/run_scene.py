@@ -83,6 +83,12 @@ def check_last_snapshot(outdir: Path, max_speed_m_s: float) -> None:
                                f"> max_speed {max_speed_m_s:g} m/s (energy blow-up)")
 
 
+def _utc(t: float) -> str:
+    """A time.time() as an ISO 8601 UTC time stamp, to the second."""
+    import datetime
+    return datetime.datetime.fromtimestamp(t, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene")
@@ -105,7 +111,10 @@ def main(argv=None) -> int:
         print(f"run_scene {args.scene} {args.outdir}: {exc}", file=sys.stderr)
         return 1
     deck = (args.outdir / "in.deck").read_text()
-    prov = {"scene": args.scene, "ranks": args.np, "wall_time_s": time.time() - t0,
+    t1 = time.time()
+    prov = {"scene": args.scene, "ranks": args.np, "wall_time_s": t1 - t0,
+            # when it ran (UTC): a sweep's end-to-end wall time is from its first start to its last finish
+            "started_at": _utc(t0), "finished_at": _utc(t1),
             "deck_sha256": deck_hash(deck), "liggghts_version": liggghts_version(),
             "plugin_version": (ROOT / "contact_models" / "VERSION").read_text().strip(),
             **throughput(res.log), "overrides": json.loads(args.overrides),
