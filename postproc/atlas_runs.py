@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["record_key", "run_record", "domain_measures", "atlas_frame", "withhold", "load_records", "committed_key", "trim_table",
-           "cost_table", "end_to_end", "RECORD_VERSION"]
+           "cost_table", "end_to_end", "git_commit", "RECORD_VERSION"]
 
 #: Bumped when a record's fields change meaning (old records are then stale).
 RECORD_VERSION = 1
@@ -34,6 +34,22 @@ RECORD_VERSION = 1
 #: reduction options that only one scene reads: left out of the other scenes' keys
 #: (a cannon's result does not depend on the slow drag's window)
 SCENE_ONLY_REDUCTION = {"slow_drag_plateau": "slow_drag"}
+
+
+def git_commit(cwd=None) -> str:
+    """The checkout's commit (12 hex digits), '+dirty' when tracked files other than
+    ``data/`` differ from it: the code that makes a record. ``data/`` is left out
+    because the pipeline writes its records and products there as it goes (a
+    sweep's first record would otherwise make every later one '+dirty')."""
+    import subprocess
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
+                              text=True, check=True, cwd=cwd).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!data"],
+                               capture_output=True, text=True, check=True, cwd=cwd).stdout.strip()
+        return head + ("+dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
 
 
 def record_key(run: dict, sample: dict, reduction: dict) -> str:

@@ -335,3 +335,23 @@ def test_end_to_end_wall_time_is_from_time_stamps_not_a_sum():
     assert e["wall_s"] == 17 * 60 and (e["n_timed"], e["n"]) == (2, 3)
     assert e["first_start"] == "2026-12-24T02:58:00Z" and e["last_finish"] == "2026-12-24T03:15:00Z"
     assert R.end_to_end(recs[2:])["wall_s"] is None
+
+
+def test_a_record_names_its_commit_clean_while_the_pipeline_writes_data(tmp_path):
+    """The records and products a sweep writes under data/ as it goes do not make the
+    next record's commit '+dirty'; a changed code file does."""
+    import subprocess
+    run = lambda *a: subprocess.run(["git", *a], cwd=tmp_path, check=True, capture_output=True)  # noqa: E731
+    run("init", "-q")
+    run("config", "user.email", "t@t")
+    run("config", "user.name", "t")
+    (tmp_path / "data").mkdir()
+    (tmp_path / "data" / "rec.json").write_text("{}")
+    (tmp_path / "code.py").write_text("x = 1\n")
+    run("add", ".")
+    run("commit", "-qm", "c")
+    (tmp_path / "data" / "rec.json").write_text('{"new": 1}')
+    c = R.git_commit(cwd=tmp_path)
+    assert len(c) == 12 and not c.endswith("+dirty")
+    (tmp_path / "code.py").write_text("x = 2\n")
+    assert R.git_commit(cwd=tmp_path).endswith("+dirty")

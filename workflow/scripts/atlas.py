@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -22,23 +21,13 @@ from postproc import atlas_runs as R
 from postproc.tables import markdown_table
 
 
-def git_commit() -> str:
-    """The checkout's commit, '+dirty' when tracked files differ from it."""
-    try:
-        head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-        return head + ("+dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def cmd_record(a) -> int:
     summary = json.loads(a.summary.read_text())
     spec = json.loads(a.spec)
     sprov = json.loads(a.sample_provenance.read_text()) if a.sample_provenance and a.sample_provenance.exists() else {}
-    rec = R.run_record(summary, spec["run"], spec, a.key, sprov, git_commit())
+    rec = R.run_record(summary, spec["run"], spec, a.key, sprov, R.git_commit())
     if rec["Cd"] is None:
         raise SystemExit(f"{a.summary}: no Cd (no force plateau): the run is not recorded")
     a.out.parent.mkdir(parents=True, exist_ok=True)

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -27,21 +26,13 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from postproc.atlas_runs import git_commit
 from postproc.atomic import write_text_atomic
 from postproc.slow_drag import window_trend
 from postproc.slow_drag_frame import ahead_of_face_series
 from postproc.tables import markdown_table
 
 
-def git_commit() -> str:
-    try:
-        head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-        return head + ("+dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def cmd_record(a) -> int:

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -25,6 +24,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from postproc.atlas_runs import git_commit
 from postproc.atomic import write_text_atomic
 from postproc.slow_drag import force_by_travel, wall_rise_start_m, window_force, window_trend
 from postproc.slow_drag_frame import ahead_of_face_series
@@ -34,16 +34,6 @@ from postproc.tables import markdown_table
 RECORD_BIN_M = 0.01
 
 
-def git_commit() -> str:
-    """The checkout's commit, '+dirty' when tracked files differ from it."""
-    try:
-        head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-        return head + ("+dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def _grains_lost(run: Path) -> int | None:
