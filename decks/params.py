@@ -31,9 +31,21 @@ def merge(base: dict, override: dict | None) -> dict:
     return out
 
 
+def _defaults_file() -> dict:
+    """decks/defaults.yaml, parsed once per content: a DAG build asks for a scene's
+    defaults hundreds of times (parsing the file each time was most of a dry run)."""
+    text = DEFAULTS_FILE.read_text()
+    if _DEFAULTS_CACHE.get("text") != text:
+        _DEFAULTS_CACHE.update(text=text, data=yaml.safe_load(text))
+    return _DEFAULTS_CACHE["data"]
+
+
+_DEFAULTS_CACHE: dict = {}
+
+
 def default_params(scene: str) -> dict:
-    """The study's parameter set of ``scene`` (a fresh dict)."""
-    d = yaml.safe_load(DEFAULTS_FILE.read_text())
+    """The study's parameter set of ``scene`` (a fresh dict: the cache is never handed out)."""
+    d = _defaults_file()
     scenes = [k for k in d if k != "common"]      # every scene has its section there
     if scene not in scenes:
         raise ParameterError(f"scene = {scene!r}, allowed {', '.join(scenes)}")
