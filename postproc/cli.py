@@ -324,7 +324,9 @@ def _cmd_cd(args, parser) -> int:
           f"method {p['method']}")
     if args.area != "min":
         print(f"  S_o = l_o max(h_o, h_e): Cd of the atlas' l_o min(h_o, h_e) times {p['area_factor']:.4g}")
-    if args.model_band:
+    if args.model_band and p["model_band_rel"] == 0:
+        print(f"  model-choice band included: none here ({p['model_band_rule']})")
+    elif args.model_band:
         where = ("" if p["model_band_Fr_measured_at"] is None else
                  f", {p['model_band_choice']} measured at Fr {p['model_band_Fr_measured_at']:g}, "
                  f"alpha_c {p['model_band_alpha_c_measured_at']:g}")
@@ -336,9 +338,9 @@ def _cmd_cd(args, parser) -> int:
         print(f"  {band_note}")
     for u in p["fits_used"]:
         print(f"  fit: range {u['range']} ({u['method']}, {u['Fr_lo']:g} <= Fr <= "
-              f"{u['Fr_hi']:g}) at alpha_c {u['alpha_c']:g}: Cd = {u['a']:.4g} Fr^-{u['b']:.4g}"
+              f"{u['Fr_hi']:g}) at alpha_c {u['alpha_c']:g}: Cd = {u['a']:.4g} {power_law_text(u['b'])}"
               f"  (n = {u['n']}, weight {u['weight']:.3g}, evaluated at Fr {u['at_Fr']:.4g})")
-    print(f"  local power law used: Cd = {p['a']:.4g} Fr^-{p['b']:.4g}")
+    print(f"  local power law used: Cd = {p['a']:.4g} {power_law_text(p['b'])}")
     print(f"  interpolation: {p['interpolation']}")
     if p.get("Fr_assumption"):
         print(f"  note: {p['Fr_assumption']}")
@@ -394,7 +396,14 @@ def _band_left_out(p: dict, choices) -> str:
         band = band_for_prediction(band_table(choices), p)
     except ValueError as e:
         return f"model-choice band not included (--model-band): none here ({e})"
+    if band["band_rel"] == 0:
+        return "model-choice band: none here (no open choice changes a dry run)"
     return f"model-choice band not included (--model-band): ±{100 * band['band_rel']:.3g} %"
+
+
+def power_law_text(b: float) -> str:
+    """``Fr^-b`` written with b's sign: Fr^-0.64, or Fr^+0.05 when b < 0 (not Fr^--0.05)."""
+    return f"Fr^-{b:.4g}" if b >= 0 else f"Fr^+{-b:.4g}"
 
 
 if __name__ == "__main__":

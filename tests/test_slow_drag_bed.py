@@ -334,3 +334,10 @@ def test_bed_study_config_spans_the_asked_depths_and_its_table():
     assert sorted(set(t["h_o_over_h_e"].round(3))) == pytest.approx([1.333, 1.996], abs=1e-3)
     with pytest.raises(ValueError, match="a seed appears twice"):
         m.bed_table(recs + [dict(recs[0], run="dup")])
+
+
+def test_power_law_text_keeps_b_sign():
+    from postproc.cli import power_law_text
+    assert power_law_text(0.64) == "Fr^-0.64"
+    assert power_law_text(-0.05258) == "Fr^+0.05258"
+    assert "--" not in power_law_text(-1e-3)
