@@ -37,6 +37,8 @@ DEFAULT_OBSTACLES = "data/cd_obstacles.csv"
 DEFAULT_CHOICES = "data/cohesive_choices.csv"
 #: Both methods at the same Fr (config/method_overlap.yaml), looked up as DEFAULT_ATLAS is.
 DEFAULT_OVERLAP = "data/method_overlap/overlap.csv"
+#: The slow drag's force against travel on long beds (make slow-drag-plateau).
+DEFAULT_PLATEAU = "data/slow_drag/plateau_windows.csv"
 
 
 def _ranges(text: str):
@@ -273,6 +275,9 @@ def _cmd_cd(args, parser) -> int:
     other = _other_method(p, args)
     if other is not None:
         p["other_method"] = other
+    travel = _travel_note(p)
+    if travel is not None:
+        p["travel_note"] = travel
     band_note = None
     if args.model_band:
         try:
@@ -344,6 +349,8 @@ def _cmd_cd(args, parser) -> int:
     print(f"  interpolation: {p['interpolation']}")
     if p.get("Fr_assumption"):
         print(f"  note: {p['Fr_assumption']}")
+    if p.get("travel_note"):
+        print(f"  note: {p['travel_note']}")
     if p.get("other_method"):
         o = p["other_method"]
         print(f"  this Fr is computed by both methods: the answer is the {p['method']}'s ({o['why_default']})")
@@ -357,6 +364,27 @@ def _cmd_cd(args, parser) -> int:
               f"{f['S_o_m2']:.4g} m^2 ({f['area_formula']}, l_o = {f['width_m']:g} m, "
               f"h_o = {f['height_m']:g} m)")
     return 0
+
+
+def _travel_note(p: dict) -> str | None:
+    """For a slow-drag answer: what its Cd is (the mean over the published window of
+    travel) and how much a longer travel raises it (the plateau study), when known."""
+    if "slow_drag" not in p["method"]:
+        return None
+    path = find_atlas(DEFAULT_PLATEAU)
+    if path is None:
+        return None
+    import pandas as pd
+    from .atlas.travel import travel_factor
+    try:
+        t = travel_factor(pd.read_csv(path), p["alpha_c"])
+    except (ValueError, OSError, pd.errors.ParserError):
+        return None
+    if t is None:
+        return None
+    return (f"the slow drag's Cd is the mean force over 20-27 cm of travel in the reference's 45 cm mould "
+            f"(decision 0032); on a 90 cm bed the force over 45-70 cm is {t['factor_min']:.3g}-"
+            f"{t['factor_max']:.3g} times it at alpha_c {t['alpha_c_measured']:g} ({DEFAULT_PLATEAU})")
 
 
 def _other_method(p: dict, args) -> dict | None:

@@ -341,3 +341,21 @@ def test_power_law_text_keeps_b_sign():
     assert power_law_text(0.64) == "Fr^-0.64"
     assert power_law_text(-0.05258) == "Fr^+0.05258"
     assert "--" not in power_law_text(-1e-3)
+
+
+def test_travel_factor_of_the_committed_plateau_study():
+    """The look-up's note on a slow-drag answer: the committed plateau study's
+    45-70 cm plateau over the published 20-27 cm window, at the measured alpha_c
+    at or above the asked one."""
+    import pandas as pd
+    from postproc.atlas.travel import travel_factor
+    w = pd.read_csv(ROOT / "data" / "slow_drag" / "plateau_windows.csv")
+    assert {"0.2-0.27", "0.45-0.7"} <= set(w["window_m"])
+    for alpha, measured in ((0.0, 0.0), (0.3, 0.5), (0.5, 0.5), (0.8, 1.0), (1.0, 1.0)):
+        t = travel_factor(w, alpha)
+        assert t["alpha_c_measured"] == measured and set(t["by_Fr"]) == {0.32, 1.6}
+        pub = w[(w["window_m"] == "0.2-0.27") & (w["alpha_c"] == measured)].set_index("Fr")["F_N"]
+        lng = w[(w["window_m"] == "0.45-0.7") & (w["alpha_c"] == measured)].set_index("Fr")["F_N"]
+        assert t["factor_max"] == pytest.approx(float((lng / pub).max()))
+        assert 0.9 < t["factor_min"] <= t["factor_max"] < 1.3
+    assert travel_factor(w[w["window_m"] != "0.45-0.7"], 0.5) is None
