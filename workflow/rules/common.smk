@@ -90,7 +90,7 @@ def runs_to_record(ids, rec_dir, force_flag):
     todo = sorted(r for r, k in keys.items() if force or committed_key(f"{rec_dir}/{r}.json") != k)
     for r in todo:
         if not force and os.path.isfile(f"{rec_dir}/{r}.json"):
-            _mark_stale(r, keys[r])
+            _mark_stale(r, keys[r], f"{rec_dir}/{r}.json")
     return keys, todo, "|".join(re.escape(r) for r in todo) or "(?!)"
 
 
@@ -98,7 +98,7 @@ def runs_to_record(ids, rec_dir, force_flag):
 STALE_KEYS = {}
 
 
-def _mark_stale(run, key):
+def _mark_stale(run, key, record):
     """A record that exists with another key is stale, but Snakemake sees only that
     the file exists (a fresh clone has no job metadata to compare parameters
     with): its record rule gets an input that is newer than the record, the
@@ -114,6 +114,11 @@ def _mark_stale(run, key):
     if not same:
         with open(path, "w") as f:
             f.write(key)
+    if os.path.getmtime(path) <= os.path.getmtime(record):
+        # a record put back (git checkout) after its key file was written is newer
+        # than it: the key file must stay the newer, or the stale record stays
+        t = os.path.getmtime(record) + 1.0
+        os.utime(path, (t, t))
     STALE_KEYS[run] = path
 
 
