@@ -355,8 +355,10 @@ def _cmd_cd(args, parser) -> int:
         o = p["other_method"]
         print(f"  this Fr is computed by both methods: the answer is the {p['method']}'s ({o['why_default']})")
         print(f"    {p['method']}: {o['physics_answer']}")
+        ask = (f"ask it with --method {o['method']}" if o["in_atlas"] else
+               f"the atlas' {o['method']} does not reach Fr {p['Fr']:g}: the overlap study's value only")
         print(f"    {o['method']}: Cd = {o['Cd']:.4g} ± {o['Cd_sem']:.2g} (standard error; {o['source']}): "
-              f"{o['physics']}; ask it with --method {o['method']}")
+              f"{o['physics']}; {ask}")
     if f is not None:
         print(f"F = {f['F_N']:.4g} N   ({pct} interval {f['F_lo_N']:.4g} .. {f['F_hi_N']:.4g} N)")
         print(f"  F = 0.5 rho Phi U^2 S_o Cd: rho = {f['rho_kg_m3']:g} kg/m^3, Phi = "
@@ -405,6 +407,13 @@ def _other_method(p: dict, args) -> dict | None:
     if v is None:
         return None
     v["physics_answer"] = PHYSICS[p["method"]]
+    # whether the atlas itself answers for the other method at this Fr (its ranges)
+    try:
+        from .atlas import predict
+        predict(pd.read_csv(find_atlas(args.atlas)), p["Fr"], p["alpha_c"], args.obstacle, method=other)
+        v["in_atlas"] = True
+    except ValueError:
+        v["in_atlas"] = False
     v["why_default"] = (f"the study's split: the cannon at Fr >= 1.6, the slow drag below; here "
                         f"{default_method(p['Fr'])}")
     return v
