@@ -295,7 +295,10 @@ def test_inside_the_overlap_cd_gives_both_methods_and_keeps_the_studys_split(tmp
     rc = main(["cd", "--atlas", str(path), "--overlap", str(ov), "--alpha-c", "0", "--Fr", "2.0"])
     out = capsys.readouterr().out
     assert rc == 0 and "computed by both methods: the answer is the cannon's" in out
-    assert "slow_drag: Cd = " in out and "--method slow_drag" in out and "bed at rest" in out
+    assert "slow_drag: Cd = " in out and "bed at rest" in out
+    assert "the atlas' slow_drag does not reach Fr 2: the overlap study's value only" in out
+    rc = main(["cd", "--atlas", str(path), "--overlap", str(ov), "--alpha-c", "0", "--Fr", "1.6"])
+    assert rc == 0 and "ask it with --method slow_drag" in capsys.readouterr().out
     rc = main(["cd", "--atlas", str(path), "--overlap", str(ov), "--alpha-c", "0", "--Fr", "1.4", "--json"])
     d = _json.loads(capsys.readouterr().out)
     assert rc == 0 and d["method"] == "slow_drag" and d["other_method"]["method"] == "cannon"
