@@ -45,7 +45,7 @@ from typing import Callable, Iterable, Iterator, Optional, Sequence
 
 from .dumpio import find_dump_files, iter_dump
 
-__all__ = ["GUARD_S", "Analysis", "FrameRows", "SnapshotSeries", "dump_series", "file_step",
+__all__ = ["GUARD_S", "Analysis", "FrameRows", "SnapshotSeries", "dump_series", "file_step", "grains_lost",
            "in_window", "run_analyses"]
 
 #: Guard (s) on a snapshot's time at the window's edges: ``step * timestep``
@@ -210,3 +210,16 @@ def run_analyses(series: SnapshotSeries, analyses: Sequence, to_frame: Optional[
     if keep is not None:
         keep.update({p: frames for p, frames in kept.items() if p in series.whole_files})
     return [a.conclude() for a in analyses]
+
+
+def grains_lost(run_dir) -> Optional[int]:
+    """Grains in a run's first particle dump minus those in its last (None without dumps):
+    in a closed mould, the grains that left the box."""
+    files = dump_series(run_dir)
+    if not files:
+        return None
+    first = next(iter(iter_dump(files[0])))
+    last = first
+    for last in iter_dump(files[-1]):
+        pass
+    return int(len(first.data) - len(last.data))

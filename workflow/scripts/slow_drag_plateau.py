@@ -28,6 +28,7 @@ from postproc.atlas_runs import git_commit
 from postproc.atomic import write_text_atomic
 from postproc.slow_drag import force_by_travel, wall_rise_start_m, window_force, window_trend
 from postproc.slow_drag_frame import ahead_of_face_series
+from postproc.snapshots import grains_lost
 from postproc.tables import markdown_table
 
 #: the resolution a record keeps the force at (m of travel)
@@ -36,16 +37,6 @@ RECORD_BIN_M = 0.01
 
 
 
-def _grains_lost(run: Path) -> int | None:
-    from postproc.dumpio import iter_dump
-    from postproc.snapshots import dump_series
-    files = dump_series(run)
-    if not files:
-        return None
-    first = next(iter(iter_dump(files[0])))
-    for last in iter_dump(files[-1]):
-        pass
-    return int(len(first.data) - len(last.data))
 
 
 def cmd_record(a) -> int:
@@ -61,7 +52,7 @@ def cmd_record(a) -> int:
            "seed": p.get("seed"), "speed_m_s": float(dr["speed"]), "bed": p.get("bed"),
            "n_grains_bed": p["derived"]["n_grains_bed"], "mould": p["mould"],
            # the box: "f f f" lost the grains thrown above it, "f m f" keeps them (86cdeaf)
-           "boundary": boundary, "n_grains_lost": _grains_lost(run),
+           "boundary": boundary, "n_grains_lost": grains_lost(run),
            "x_face_start_m": float(o["x_face"]), "travel_m": float(dr["travel"]),
            "obstacle": {k: o[k] for k in ("width", "height", "depth")},
            "time_step_s": float(p["time_step"]), "bin_m": RECORD_BIN_M,

@@ -21,6 +21,7 @@ from postproc.imposed import imposed_flow, imposed_values
 from postproc.integrity import IncompleteRunError, check_run_files, strict_files
 from postproc.plots import plot_force_history
 from postproc.run import load_params, reduce_run
+from postproc.snapshots import grains_lost
 from postproc.views import side_view, snapshot_near, write_vtk_points
 
 
@@ -34,18 +35,6 @@ def mesh_extent(run_dir: Path) -> dict | None:
     return {"x": float(span[0]), "y": float(span[1]), "z": float(span[2])}
 
 
-def grains_lost(run_dir: Path) -> int | None:
-    """Grains in the first particle dump minus those in the last (None without dumps)."""
-    from postproc.dumpio import iter_dump
-    from postproc.snapshots import dump_series
-    files = dump_series(run_dir)
-    if not files:
-        return None
-    first = next(iter(iter_dump(files[0])))
-    last = None
-    for last in iter_dump(files[-1]):
-        pass
-    return int(len(first.data) - len(last.data))
 
 
 def main(argv=None) -> int:
