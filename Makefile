@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices slow-drag-plateau slow-drag-bed progress clean
+.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices slow-drag-plateau slow-drag-bed bench-dry-run progress clean
 
 setup: apt venv plugin
 
@@ -134,6 +134,10 @@ test: setup
 
 bench: setup
 	$(PY) workflow/scripts/bench_all.py $(if $(QUICK),--quick)
+
+# how long a dry run takes: the default config and a 1 000-run sweep, beside snakemake --version
+bench-dry-run: setup
+	$(PY) workflow/scripts/bench_dry_run.py
 
 clean:
 	rm -rf build results .snakemake

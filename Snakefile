@@ -10,10 +10,15 @@
 # snakemake --cores 2 cohesive_choices      (config/cohesive_choices.yaml: the cohesive runs' open choices, data/cohesive_choices.csv)
 import os
 from snakemake.utils import min_version, validate
-from decks import param_check
+from decks import config_yaml, param_check
 
 min_version("8.0")
 
+# the config files read strictly first: a key given twice, a YAML 1.1 boolean
+# (off, yes) or an exponent number read as text (1e-3) is refused with its file
+# and line (decks/config_yaml.py); Snakemake's own reading keeps them silently
+config_yaml.check_files([os.path.join(workflow.basedir, "config", "config.yaml"),
+                         *map(str, workflow.overwrite_configfiles)], "config files")
 configfile: "config/config.yaml"
 # Every input checked before the first job (config/README.md): the config's keys
 # against its schema, each unknown one with the nearest known keys, then the

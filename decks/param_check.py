@@ -267,6 +267,20 @@ def config_problems(config: dict) -> list[str]:
             if m == "slow_drag" and fr > fr_min:
                 out.append(f"{key} = {fr:g}: above sweep.fr_cannon_min = {fr_min:g}, the slow drag's range "
                            "ends there (a faster flow is the cannon's; sweep.methods_outside_range: true runs it on purpose)")
+    # every point asked for is a run: a value given twice would be one run silently
+    lists = [(key, v) for key, _, v in points] + \
+        [(f"sweep.{k}[{i}]", v) for k in ("alpha_c", "seeds") for i, v in enumerate(sw.get(k) or [])]
+    seen: dict = {}
+    for key, v in lists:
+        group = key.rsplit("[", 1)[0]
+        try:
+            fv = float(v)
+        except (TypeError, ValueError):
+            continue  # the schema names a value that is not a number
+        if (group, fv) in seen:
+            out.append(f"{key} = {_short(v)}: the same value as {seen[group, fv]}: each point once "
+                       "(one run per value)")
+        seen.setdefault((group, fv), key)
     if not points and sw:
         out.append(f"sweep: no run ({'Fr_by_method gives no Fr' if sw.get('Fr_by_method') else 'no Fr'})")
     for key in ("alpha_c", "obstacles", "seeds"):

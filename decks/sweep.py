@@ -50,8 +50,14 @@ def speed_for_froude(fr: float, thickness_m: float, g_m_s2: float) -> float:
 
 
 def tag(v: float) -> str:
-    """A number as a file-name-safe tag: 0.5 -> 0p5."""
-    return f"{v:g}".replace(".", "p").replace("-", "m")
+    """A number as a file-name-safe tag that keeps its value: 0.5 -> 0p5,
+    2.4000001 -> 2p4000001. Six significant digits (``:g``) when they give the
+    value back exactly (every id made so far), else the shortest text that does
+    (``repr``), so two distinct values never share a run id."""
+    text = f"{v:g}"
+    if float(text) != float(v):
+        text = repr(float(v))
+    return text.replace(".", "p").replace("-", "m").replace("+", "")
 
 
 def short_hash(obj) -> str:
@@ -159,6 +165,12 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
                     sid = f"{method}_s{seed}_{short_hash(dep)}"
                     samples[sid] = {"method": method, "seed": seed, "overrides": dep}
                     rid = f"{method}_{obstacle['name']}_a{tag(alpha)}_Fr{tag(fr)}_s{seed}"
+                    if rid in runs:
+                        # a point asked for twice (param_check refuses duplicated values
+                        # first); never let one run stand for two points silently
+                        raise ValueError(f"sweep: run id {rid} stands for two points (obstacle "
+                                         f"{obstacle['name']!r}, alpha_c {alpha!r}, Fr {fr!r}, seed {seed!r}): "
+                                         "each value once in sweep.alpha_c, the Fr lists, seeds and obstacle names")
                     runs[rid] = {"scene": method, "sample": sid, "Fr": float(fr), "alpha_c": float(alpha),
                                  "obstacle": obstacle["name"], "seed": int(seed), "speed_m_s": speed,
                                  "thickness_m": h, "overrides": ov}
@@ -168,3 +180,19 @@ def expand(config: dict, thickness_of=None) -> tuple[dict, dict]:
                             red = deep_merge(red, e.get("reduction") or {})
                         runs[rid]["reduction"] = red
     return samples, runs
+
+
+def study_members(studies: list[dict]) -> dict[str, list[str]]:
+    """obstacle name -> the studies that hold it; an obstacle in two studies
+    must be given the same parameters in both (it is one set of runs)."""
+    seen: dict[str, dict] = {}
+    out: dict[str, list[str]] = {}
+    for st in studies:
+        for ob in st["obstacles"]:
+            name = ob["name"]
+            if name in seen and seen[name] != ob:
+                raise ValueError(f"parametric.studies: obstacle {name!r} is given as {seen[name]} and, in "
+                                 f"study {st['name']!r}, as {ob}: one name, one obstacle")
+            seen[name] = ob
+            out.setdefault(name, []).append(st["name"])
+    return out

@@ -28,22 +28,35 @@ synth         writers of LIGGGHTS-format files and synthetic states (tests, benc
 Command line: ``python -m postproc summary RUN_DIR`` (see :mod:`postproc.cli`).
 """
 
-from .errors import (DumpFormatError, ForceFileError, ParamsError, PostprocError,
-                     TruncatedSnapshotWarning)
-from .dumpio import (Snapshot, find_dump_files, gran_local_column_names, iter_dump,
-                     iter_dump_series, read_force_series, rename_columns)
-from .forces import (Plateau, block_average, detect_plateau, moving_average_centered,
-                     plateau_force, sigma_about_smoothed)
-from .dimensionless import drag_coefficient, froude, reference_area
-from .fits import STUDY_FR_RANGES, PowerLawFit, fit_by_ranges, fit_power_law
-from .run import reduce_run
+# The package's names, imported on first use (PEP 562): the workflow imports
+# postproc's light modules (postproc.options, postproc.atlas_runs) while it
+# builds its DAG, and must not load pandas and scipy for it.
+_EXPORTS = {
+    "errors": ("DumpFormatError", "ForceFileError", "ParamsError", "PostprocError", "TruncatedSnapshotWarning"),
+    "dumpio": ("Snapshot", "find_dump_files", "gran_local_column_names", "iter_dump", "iter_dump_series",
+               "read_force_series", "rename_columns"),
+    "forces": ("Plateau", "block_average", "detect_plateau", "moving_average_centered", "plateau_force",
+               "sigma_about_smoothed"),
+    "dimensionless": ("drag_coefficient", "froude", "reference_area"),
+    "fits": ("STUDY_FR_RANGES", "PowerLawFit", "fit_by_ranges", "fit_power_law"),
+    "run": ("reduce_run",),
+}
+_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
+__all__ = [name for names in _EXPORTS.values() for name in names]
 
-__all__ = [
-    "DumpFormatError", "ForceFileError", "ParamsError", "PostprocError",
-    "TruncatedSnapshotWarning", "Snapshot", "find_dump_files", "gran_local_column_names",
-    "iter_dump", "iter_dump_series", "read_force_series", "rename_columns", "Plateau",
-    "block_average", "detect_plateau", "moving_average_centered", "plateau_force",
-    "sigma_about_smoothed", "drag_coefficient", "froude", "reference_area",
-    "STUDY_FR_RANGES", "PowerLawFit", "fit_by_ranges", "fit_power_law", "reduce_run",
-]
+
+def __getattr__(name):
+    mod = _WHERE.get(name)
+    if mod is None:
+        raise AttributeError(f"module 'postproc' has no attribute {name!r}")
+    import importlib
+    value = getattr(importlib.import_module(f".{mod}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
+
+
 __version__ = "0.1.0"

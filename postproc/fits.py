@@ -13,7 +13,6 @@ from dataclasses import dataclass, asdict
 from typing import Sequence
 
 import numpy as np
-from scipy import stats
 
 __all__ = ["PowerLawFit", "fit_power_law", "fit_by_ranges", "STUDY_FR_RANGES"]
 
@@ -59,6 +58,7 @@ def fit_power_law(Fr: Sequence[float], Cd: Sequence[float],
     if n < 3:
         raise ValueError(f"need at least 3 positive points for a fit with CIs, got {n}")
     lx, ly = np.log(x), np.log(y)
+    from scipy import stats  # here, not at import: the workflow imports postproc to build its DAG
     res = stats.linregress(lx, ly)
     b = -res.slope
     a = float(np.exp(res.intercept))

@@ -28,6 +28,8 @@ from typing import Iterable
 import numpy as np
 import pandas as pd
 
+from decks.sweep import study_members  # noqa: F401 (re-exported; the workflow needs it without pandas)
+
 __all__ = ["TABLE_COLUMNS", "study_members", "runs_frame", "obstacle_table", "screens_vs_experiments",
            "width_scaling", "power_fit"]
 
@@ -41,22 +43,6 @@ TABLE_COLUMNS = (
     "D_c_influence_m", "D_c_influence_sd_m", "D_peak_m", "Z", "pressure_Pa",
     "wall_time_s", "commit", "plugin_version", "liggghts_version", "deck_sha256", "runs",
 )
-
-
-def study_members(studies: list[dict]) -> dict[str, list[str]]:
-    """obstacle name -> the studies that hold it; an obstacle in two studies
-    must be given the same parameters in both (it is one set of runs)."""
-    seen: dict[str, dict] = {}
-    out: dict[str, list[str]] = {}
-    for st in studies:
-        for ob in st["obstacles"]:
-            name = ob["name"]
-            if name in seen and seen[name] != ob:
-                raise ValueError(f"parametric.studies: obstacle {name!r} is given as {seen[name]} and, in "
-                                 f"study {st['name']!r}, as {ob}: one name, one obstacle")
-            seen[name] = ob
-            out.setdefault(name, []).append(st["name"])
-    return out
 
 
 def _num(v):

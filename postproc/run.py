@@ -99,9 +99,9 @@ from .contacts import contact_persistence
 from .dimensionless import drag_coefficient, froude, reference_area
 from .dumpio import find_dump_files, read_force_series
 from .errors import ParamsError
+from .options import check_postproc, influence_options, slow_drag_plateau_option, station_window_option
 from .forces import plateau_force
-from .granular import (check_influence_rule, centre_volume,
-                       dead_zone_length, depth_average, influence_length, mean_over_depth,
+from .granular import (centre_volume, dead_zone_length, depth_average, influence_length, mean_over_depth,
                        pick_instants, transit_lag_s, wall_volume)
 from .run_frames import (ContactDurations, DeadZoneSeries, ResidenceTimes, StationMeans,
                          StationVelocity, StripGeometry, make_run_frame)
@@ -109,12 +109,7 @@ from .snapshots import SnapshotSeries, run_analyses
 from .wall_contacts import run_walls
 
 __all__ = ["reduce_run", "load_params", "RunConfig", "influence_options", "check_postproc",
-           "station_window_option", "PARTICLE_REQUIRED"]
-
-#: How each station's snapshots are chosen: "force", the force plateau window
-#: at every D_o; "transit", that window moved earlier by the time the flow takes
-#: from the station to the face (granular.transit_lag_s).
-STATION_WINDOWS = ("force", "transit")
+           "station_window_option", "slow_drag_plateau_option", "PARTICLE_REQUIRED"]
 
 #: Per-grain columns the reduction needs in the particle dumps.
 PARTICLE_REQUIRED = ("id", "radius", "x", "y", "z", "vx", "vy", "vz")
@@ -146,18 +141,6 @@ def _get(d: dict, path: str, default=KeyError):
     return cur
 
 
-def influence_options(pp: dict) -> tuple:
-    """(D_c_rule, drop_frac, stall_tol) of a ``postproc`` section, defaults
-    filled in (stall, 0.05, 0.005), checked: ParamsError naming the bad one."""
-    opts = (pp.get("D_c_rule", "stall"), float(pp.get("drop_frac", 0.05)),
-            float(pp.get("stall_tol", 0.005)))
-    try:
-        check_influence_rule(*opts)
-    except ValueError as e:
-        raise ParamsError(str(e)) from None
-    return opts
-
-
 def thickness_sem_m(h_sum_m: float, h_sq_m2: float, n: float) -> float:
     """Standard error (m) of a mean thickness from its sum, sum of squares and
     count over the snapshots (sample variance, ddof 1); NaN under 2 snapshots.
@@ -167,41 +150,6 @@ def thickness_sem_m(h_sum_m: float, h_sq_m2: float, n: float) -> float:
         return float("nan")
     var = max(h_sq_m2 - h_sum_m * h_sum_m / n, 0.0) / (n - 1)
     return float(np.sqrt(var / n))
-
-
-def station_window_option(pp: dict) -> str:
-    """``station_window`` of a ``postproc`` section (default "transit"), checked."""
-    choice = pp.get("station_window", "transit")
-    if choice not in STATION_WINDOWS:
-        raise ParamsError(f"postproc.station_window must be one of {STATION_WINDOWS}, "
-                          f"got {choice!r}")
-    return choice
-
-
-def slow_drag_plateau_option(pp: dict):
-    """``slow_drag_plateau`` of a ``postproc`` section, checked: None (the
-    plateau found in the force history) or ``{start_travel_m, end_wall_gap_m
-    [, end_travel_m]}``, the plateau of a slow drag by the obstacle's travel:
-    from ``start_travel_m`` of travel (past the start-up peak and the slow rise,
-    scenes.md section 4) until its face is ``end_wall_gap_m`` from the far wall
-    (before the steep rise) or, if given and sooner, until ``end_travel_m`` of
-    travel: then the window is the same for a mould of any length, which a
-    force that still rises (a cohesive bed's) needs for its Cd to be one
-    quantity."""
-    opt = pp.get("slow_drag_plateau")
-    if opt is None:
-        return None
-    keys = {"start_travel_m", "end_wall_gap_m"}
-    if not isinstance(opt, dict) or not keys <= set(opt) <= keys | {"end_travel_m"}:
-        raise ParamsError("postproc.slow_drag_plateau must be {start_travel_m: m, end_wall_gap_m: m"
-                          f"[, end_travel_m: m]}}, got {opt!r}")
-    for k, v in opt.items():
-        if not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
-            raise ParamsError(f"postproc.slow_drag_plateau.{k} = {v!r}: must be in [0, 1] m")
-    if "end_travel_m" in opt and float(opt["end_travel_m"]) <= float(opt["start_travel_m"]):
-        raise ParamsError(f"postproc.slow_drag_plateau.end_travel_m = {opt['end_travel_m']!r}: must be "
-                          f"above start_travel_m = {opt['start_travel_m']!r}")
-    return {k: float(v) for k, v in opt.items()}
 
 
 def slow_drag_plateau_window(params: dict, opt: dict) -> list:
@@ -220,16 +168,6 @@ def slow_drag_plateau_window(params: dict, opt: dict) -> list:
                               f"after {s1:.4g} m of travel (a longer mould or a smaller drag.end_gap)")
         s1 = opt["end_travel_m"]
     return [s0 / V, s1 / V]
-
-
-def check_postproc(pp: dict) -> None:
-    """Refuse, with a ParamsError naming it, a bad choice in a ``postproc``
-    section: the D_c rule and its tolerances, the station window, the
-    slow-drag plateau. The pipeline calls it when it builds the DAG, before
-    any run starts."""
-    influence_options(pp)
-    station_window_option(pp)
-    slow_drag_plateau_option(pp)
 
 
 class RunConfig:

@@ -26,9 +26,14 @@ def snakemake(*args, timeout=900, env=None):
     return p.stdout + p.stderr
 
 
+#: the results folder's name: a space, a quote, unicode and what a shell would run
+#: unquoted (issue 28): every rule must keep it one word and execute none of it
+HOSTILE = "r e;touch PWNED;#'\u00e9$(touch PWNED2)`touch PWNED3`"
+
+
 @pytest.fixture(scope="module")
 def tiny_results(tmp_path_factory):
-    out = tmp_path_factory.mktemp("tiny") / "results"
+    out = tmp_path_factory.mktemp("tiny") / HOSTILE / "results"
     cfg = yaml.safe_load((ROOT / "config" / "tiny.yaml").read_text())
     cfg["results"] = str(out)
     path = out.parent / "tiny.yaml"
@@ -39,6 +44,8 @@ def tiny_results(tmp_path_factory):
 
 def test_tiny_sweep_gives_finite_cd(tiny_results):
     out, _ = tiny_results
+    # the hostile folder name was never executed
+    assert not list(out.parent.parent.rglob("PWNED*")) and not list(ROOT.glob("PWNED*"))
     table = pd.read_csv(out / "cd_table.csv")
     assert len(table) == 3
     assert table["Cd"].notna().all() and (table["Cd"] > 0).all()

@@ -76,6 +76,8 @@ def set_key(d: dict, dotted: str, value) -> dict:
 def value_tag(v) -> str:
     """File-name-safe tag of a knob value: 0.25 -> 0p25, 2.466e-3 -> 0p002466."""
     s = f"{float(v):.6g}" if abs(float(v)) >= 1e-4 or float(v) == 0 else f"{float(v):.3e}"
+    if float(s) != float(v):
+        s = repr(float(v))  # the value exactly: two knob values never share a run id
     return s.replace(".", "p").replace("-", "m").replace("+", "")
 
 

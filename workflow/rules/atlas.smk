@@ -8,12 +8,10 @@
 # A run whose committed record has the current key (postproc.atlas_runs.record_key:
 # scene, overrides, deposit, reduction) is not run again: no rule can make its
 # record (atlas_record's wildcard is limited to the runs still to do).
-import yaml as _ayaml
 from snakemake.utils import validate as _avalidate
 
 ACONFIG_FILE = config["atlas_config"]
-with open(ACONFIG_FILE) as _f:
-    ACONF = _ayaml.safe_load(_f)
+ACONF = config_yaml.load(ACONFIG_FILE, "target config")  # strict: file and line of a YAML mistake
 # checked as any sweep config (Snakefile, common.smk), before anything is expanded
 param_check.check_keys(ACONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), ACONFIG_FILE)
 _avalidate(ACONF, "../schemas/config.schema.yaml")
@@ -21,6 +19,7 @@ _avalidate(ACONF["atlas"], "../schemas/atlas.schema.yaml")  # the atlas' own sec
 param_check.check_config(ACONF, ACONFIG_FILE)
 check_postproc(ACONF.get("reduction", {}).get("postproc", {}))
 APUB = ACONF["atlas"]["publish"]
+config_paths.check_output_dirs({"atlas.publish": APUB}, ACONFIG_FILE, writable=False)  # a name; written only by its target
 AREC = f"{APUB}/atlas/runs"
 AREDUCTION = ACONF.get("reduction", {}).get("postproc", {})
 
@@ -81,8 +80,8 @@ rule atlas_record:
     log:
         f"{RESULTS}/logs/atlas_record_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/atlas.py record {input.summary} {output} --spec {params.spec} "
-        "--key {params.key} --sample-provenance {params.sample_prov} > {log} 2>&1"
+        "{PY:q} workflow/scripts/atlas.py record {input.summary:q} {output:q} --spec {params.spec:q} "
+        "--key {params.key:q} --sample-provenance {params.sample_prov:q} > {log:q} 2>&1"
 
 
 def _achoices(w=None):
@@ -107,12 +106,12 @@ rule atlas_build:
     params:
         ranges=as_json(ACONF["atlas"]["fit_ranges"]),
         withhold=as_json(ACONF["atlas"].get("withhold", [])),
-        choices=lambda w: " ".join(f"--choices {p}" for p in _achoices()),
+        choices=lambda w: [t for p in _achoices() for t in ("--choices", p)],  # each token quoted
     log:
         f"{RESULTS}/logs/atlas_build.log",
     shell:
-        "{PY} workflow/scripts/atlas.py build {APUB} {input.records} --ranges {params.ranges} "
-        "--withhold {params.withhold} {params.choices} > {log} 2>&1"
+        "{PY:q} workflow/scripts/atlas.py build {APUB:q} {input.records:q} --ranges {params.ranges:q} "
+        "--withhold {params.withhold:q} {params.choices:q} > {log:q} 2>&1"
 
 
 rule atlas_trims:
@@ -126,8 +125,8 @@ rule atlas_trims:
     log:
         f"{RESULTS}/logs/atlas_trims.log",
     shell:
-        "{PY} workflow/scripts/atlas.py trims {output} {input} --pairs {params.pairs} "
-        "--tolerance {params.tol} > {log} 2>&1"
+        "{PY:q} workflow/scripts/atlas.py trims {output:q} {input:q} --pairs {params.pairs:q} "
+        "--tolerance {params.tol:q} > {log:q} 2>&1"
 
 
 rule atlas_summary:
@@ -142,8 +141,8 @@ rule atlas_summary:
     log:
         f"{RESULTS}/logs/atlas_summary.log",
     shell:
-        "{PY} workflow/scripts/atlas.py summary {output} --atlas-dir {APUB} --records {input.records} "
-        "--trims {input.trims} --config {ACONFIG_FILE} > {log} 2>&1"
+        "{PY:q} workflow/scripts/atlas.py summary {output:q} --atlas-dir {APUB:q} --records {input.records:q} "
+        "--trims {input.trims:q} --config {ACONFIG_FILE:q} > {log:q} 2>&1"
 
 
 rule atlas:

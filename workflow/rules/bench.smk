@@ -19,7 +19,7 @@ rule bench:
     log:
         f"{RESULTS}/logs/bench.log",
     shell:
-        "{PY} workflow/scripts/bench_all.py --results {RESULTS} 2>&1 | tee {log}"
+        "{PY:q} workflow/scripts/bench_all.py --results {RESULTS:q} 2>&1 | tee {log:q}"
 
 
 rule bench_quick:
@@ -29,4 +29,4 @@ rule bench_quick:
     log:
         f"{RESULTS}/logs/bench_quick.log",
     shell:
-        "{PY} workflow/scripts/bench_all.py --quick --results {RESULTS} 2>&1 | tee {log}"
+        "{PY:q} workflow/scripts/bench_all.py --quick --results {RESULTS:q} 2>&1 | tee {log:q}"

@@ -8,15 +8,14 @@
 #   snakemake --cores 2 cohesive_choices           (make cohesive-choices)
 #   snakemake --cores 2 cohesive_choices_batch --config 'cohesive_choices_select={"choices": ["tangential_k1"]}'
 # A run whose committed record has the current key is not run again.
-import yaml as _cyaml
 from snakemake.utils import validate as _cvalidate
 from decks import choice_sweep as _csweep  # noqa: E402
 
 CCONFIG_FILE = config["cohesive_choices_config"]
-with open(CCONFIG_FILE) as _f:
-    CCONF = _cyaml.safe_load(_f)
+CCONF = config_yaml.load(CCONFIG_FILE, "target config")  # strict: file and line of a YAML mistake
 _cvalidate(CCONF, "../schemas/cohesive_choices.schema.yaml")
 CPUB = CCONF["publish"]
+config_paths.check_output_dirs({"publish": CPUB}, CCONFIG_FILE, writable=False)  # a name; written only by its target
 CREC = f"{CPUB}/cohesive_choices/runs"
 
 
@@ -97,8 +96,8 @@ rule choice_record:
     log:
         f"{RESULTS}/logs/choice_record_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/atlas.py record {input.summary} {output} --spec {params.spec} "
-        "--key {params.key} --sample-provenance {params.sample_prov} > {log} 2>&1"
+        "{PY:q} workflow/scripts/atlas.py record {input.summary:q} {output:q} --spec {params.spec:q} "
+        "--key {params.key:q} --sample-provenance {params.sample_prov:q} > {log:q} 2>&1"
 
 
 rule cohesive_choices_build:
@@ -114,8 +113,8 @@ rule cohesive_choices_build:
     log:
         f"{RESULTS}/logs/cohesive_choices_build.log",
     shell:
-        "{PY} workflow/scripts/cohesive_choices.py build {output.table} {output.summary} "
-        "{input.choices} {input.atlas} --pairs {params.pairs} --config {CCONFIG_FILE} > {log} 2>&1"
+        "{PY:q} workflow/scripts/cohesive_choices.py build {output.table:q} {output.summary:q} "
+        "{input.choices:q} {input.atlas:q} --pairs {params.pairs:q} --config {CCONFIG_FILE:q} > {log:q} 2>&1"
 
 
 rule cohesive_choices:

@@ -5,11 +5,21 @@ import os
 import re
 import sys
 
-from decks import cluster, param_check, sweep
-from postproc.run import check_postproc
+from decks import cluster, config_paths, param_check, results_lock, sweep
+from postproc.options import check_postproc
 
 # the schema (workflow/schemas/config.schema.yaml) has filled in the defaults
 RESULTS = config["results"]
+# a folder the pipeline can write, before any job (decks/config_paths.py): an empty
+# path would send every sample and run to the filesystem's root
+config_paths.check_output_dirs({"results": RESULTS}, CONFIG_NAME)
+
+
+# One sweep per results folder, from any checkout or user (decks/results_lock.py):
+# taken before the first job, held by this Snakemake process until it ends
+# (cluster jobs run with --no-hooks and take none). A dry run takes nothing.
+onstart:
+    results_lock.acquire(RESULTS, checkout=workflow.basedir)
 RANKS = int(config["ranks"])
 MPI_LAUNCHER = config["mpi_launcher"]   # or srun on SLURM
 # before any job starts: the scene keys of scene_defaults, samples and the
@@ -56,10 +66,10 @@ check_postproc(config["reduction"]["postproc"])
 
 
 def as_json(obj):
-    """A JSON argument for the shell, single-quoted (no single quotes inside)."""
-    text = json.dumps(obj, sort_keys=True)
-    assert "'" not in text, "quotes in a parameter value"
-    return f"'{text}'"
+    """A parameter as one JSON text (keys sorted). The rules' shell lines quote it
+    ({params.x:q}, shlex.quote) like every other value that reaches a shell, so
+    no character a config holds is ever executed (tests/test_shell_quoting.py)."""
+    return json.dumps(obj, sort_keys=True)
 
 
 def run_labels(run):
@@ -84,7 +94,7 @@ def runs_to_record(ids, rec_dir, force_flag):
     run is to do when its record is missing or has another key, or when the
     config flag ``force_flag`` is set (all). The regex matches none when there
     are none."""
-    from postproc.atlas_runs import committed_key, record_key
+    from postproc.record_keys import committed_key, record_key
     keys = {rid: record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"]) for rid in ids}
     force = str(config.get(force_flag, False)).lower() in ("1", "true", "yes")
     todo = sorted(r for r, k in keys.items() if force or committed_key(f"{rec_dir}/{r}.json") != k)

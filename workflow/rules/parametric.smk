@@ -8,22 +8,21 @@
 #   snakemake --cores 2 parametric                  (make parametric)
 #   snakemake --cores 2 parametric_batch --config 'parametric_select={"alpha_c": [0.0]}'
 # A run whose committed record has the current key is not run again.
-import yaml as _pyaml
 from snakemake.utils import validate as _pvalidate
-from postproc import obstacle_study as _pstudy  # noqa: E402
+from decks.sweep import study_members as _pstudy_members  # noqa: E402
 
 PCONFIG_FILE = config["parametric_config"]
-with open(PCONFIG_FILE) as _f:
-    PCONF = _pyaml.safe_load(_f)
+PCONF = config_yaml.load(PCONFIG_FILE, "target config")  # strict: file and line of a YAML mistake
 param_check.check_keys(PCONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), PCONFIG_FILE)
 _pvalidate(PCONF, "../schemas/config.schema.yaml")
 _pvalidate(PCONF["parametric"], "../schemas/parametric.schema.yaml")
 check_postproc(PCONF.get("reduction", {}).get("postproc", {}))
 PPUB = PCONF["parametric"]["publish"]
+config_paths.check_output_dirs({"parametric.publish": PPUB}, PCONFIG_FILE, writable=False)  # a name; written only by its target
 PREC = f"{PPUB}/obstacles/runs"
 PREDUCTION = PCONF.get("reduction", {}).get("postproc", {})
 PSTUDIES = PCONF["parametric"]["studies"]
-PMEMBERS = _pstudy.study_members(PSTUDIES)     # one name, one obstacle, across the studies
+PMEMBERS = _pstudy_members(PSTUDIES)     # one name, one obstacle, across the studies
 # every study's obstacles in one sweep: an obstacle in several studies is one set of runs;
 # the config is checked as that sweep (its own sweep.obstacles is replaced)
 _pcfg = dict(PCONF, sweep=dict(PCONF["sweep"], obstacles=[
@@ -85,8 +84,8 @@ rule parametric_record:
     log:
         f"{RESULTS}/logs/parametric_record_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/atlas.py record {input.summary} {output} --spec {params.spec} "
-        "--key {params.key} --sample-provenance {params.sample_prov} > {log} 2>&1"
+        "{PY:q} workflow/scripts/atlas.py record {input.summary:q} {output:q} --spec {params.spec:q} "
+        "--key {params.key:q} --sample-provenance {params.sample_prov:q} > {log:q} 2>&1"
 
 
 rule parametric_build:
@@ -100,13 +99,13 @@ rule parametric_build:
         plots=[f"{PPUB}/obstacles/cd_{st['name']}.png" for st in PSTUDIES],
     params:
         # the lab's screens, when the reference digest is there (a clone without it: no comparison)
-        experiments=lambda w: (f"--experiments {_pexp}" if os.path.isfile(_pexp := os.path.join(
-            PCONF["parametric"]["reference"], "experiments_force.csv")) else ""),
+        experiments=lambda w: (["--experiments", _pexp] if os.path.isfile(_pexp := os.path.join(
+            PCONF["parametric"]["reference"], "experiments_force.csv")) else []),
     log:
         f"{RESULTS}/logs/parametric_build.log",
     shell:
-        "{PY} workflow/scripts/parametric.py build {PPUB} {input} --config {PCONFIG_FILE} "
-        "{params.experiments} > {log} 2>&1"
+        "{PY:q} workflow/scripts/parametric.py build {PPUB:q} {input:q} --config {PCONFIG_FILE:q} "
+        "{params.experiments:q} > {log:q} 2>&1"
 
 
 rule parametric:

@@ -12,5 +12,5 @@ rule report:
     log:
         f"{RESULTS}/logs/report.log",
     shell:
-        "{PY} workflow/scripts/make_report.py {output} --table {input.table} --fits {input.fits} "
-        "--cd-plot {input.plot} --force-plots {input.forces} --side-views {input.sides} > {log} 2>&1"
+        "{PY:q} workflow/scripts/make_report.py {output:q} --table {input.table:q} --fits {input.fits:q} "
+        "--cd-plot {input.plot:q} --force-plots {input.forces:q} --side-views {input.sides:q} > {log:q} 2>&1"

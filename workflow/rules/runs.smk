@@ -23,8 +23,8 @@ rule scene_run:
     log:
         f"{RESULTS}/logs/run_{{run}}.log",
     shell:
-        "LIGGGHTS_MPI_LAUNCHER={MPI_LAUNCHER} {PY} workflow/scripts/run_scene.py {params.scene} {params.outdir} --np {threads} "
-        "--sample {input.sample} --overrides {params.overrides} > {log} 2>&1"
+        "LIGGGHTS_MPI_LAUNCHER={MPI_LAUNCHER:q} {PY:q} workflow/scripts/run_scene.py {params.scene:q} {params.outdir:q} --np {threads} "
+        "--sample {input.sample:q} --overrides {params.overrides:q} > {log:q} 2>&1"
 
 
 rule summarize_run:
@@ -46,8 +46,8 @@ rule summarize_run:
     log:
         f"{RESULTS}/logs/summary_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/summarize_run.py {params.run_dir} {output.summary} "
-        "--labels {params.labels} --reduction {params.reduction} --force-plot {output.plot} --side-view {output.side} > {log} 2>&1"
+        "{PY:q} workflow/scripts/summarize_run.py {params.run_dir:q} {output.summary:q} "
+        "--labels {params.labels:q} --reduction {params.reduction:q} --force-plot {output.plot:q} --side-view {output.side:q} > {log:q} 2>&1"
 
 
 # ParaView files on request: snakemake vtk
@@ -62,8 +62,8 @@ rule vtk_run:
     log:
         f"{RESULTS}/logs/vtk_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/summarize_run.py {params.run_dir} {params.tmp} --vtk {output} > {log} 2>&1 "
-        "&& rm {params.tmp}"
+        "{PY:q} workflow/scripts/summarize_run.py {params.run_dir:q} {params.tmp:q} --vtk {output:q} > {log:q} 2>&1 "
+        "&& rm {params.tmp:q}"
 
 
 rule vtk:

@@ -17,5 +17,5 @@ rule sample:
     log:
         f"{RESULTS}/logs/sample_{{sample}}.log",
     shell:
-        "LIGGGHTS_MPI_LAUNCHER={MPI_LAUNCHER} {PY} workflow/scripts/run_scene.py deposit {params.outdir} --np {threads} "
-        "--overrides {params.overrides} > {log} 2>&1"
+        "LIGGGHTS_MPI_LAUNCHER={MPI_LAUNCHER:q} {PY:q} workflow/scripts/run_scene.py deposit {params.outdir:q} --np {threads} "
+        "--overrides {params.overrides:q} > {log:q} 2>&1"

@@ -6,18 +6,17 @@
 # bed's runs are the atlas' own records (checked to have the same key); the
 # products (data/slow_drag_bed.csv, data/slow_drag/bed.png) built from records only.
 #   snakemake --cores 2 slow_drag_bed            (make slow-drag-bed)
-import yaml as _byaml
 from snakemake.utils import validate as _bvalidate
 
 SBCONFIG_FILE = config["slow_drag_bed_config"]
-with open(SBCONFIG_FILE) as _f:
-    SBCONF = _byaml.safe_load(_f)
+SBCONF = config_yaml.load(SBCONFIG_FILE, "target config")  # strict: file and line of a YAML mistake
 param_check.check_keys(SBCONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), SBCONFIG_FILE)
 _bvalidate(SBCONF, "../schemas/config.schema.yaml")
 _bvalidate(SBCONF["slow_drag_bed"], "../schemas/slow_drag_bed.schema.yaml")
 param_check.check_config(SBCONF, SBCONFIG_FILE)
 check_postproc(SBCONF.get("reduction", {}).get("postproc", {}))
 SB = SBCONF["slow_drag_bed"]
+config_paths.check_output_dirs({"slow_drag_bed.publish": SB["publish"]}, SBCONFIG_FILE, writable=False)
 SBREC = f"{SB['publish']}/slow_drag/bed/runs"
 SBREDUCTION = SBCONF.get("reduction", {}).get("postproc", {})
 
@@ -26,7 +25,7 @@ def _bexpand():
     """(run ids to record, {reference run: atlas record}, error or None): every bed's
     runs registered as bed_<bed>_<run>; the reference bed's taken from the atlas'
     records, each checked to have this sweep's key (else the error says why)."""
-    from postproc.atlas_runs import committed_key, record_key
+    from postproc.record_keys import committed_key, record_key
     names = [b["name"] for b in SB["beds"]]
     if len(set(names)) != len(names) or SB["reference_bed"] not in names:
         return [], {}, (f"{SBCONFIG_FILE}: slow_drag_bed.beds: names must be unique and include "
@@ -80,8 +79,8 @@ rule slow_drag_bed_record:
     log:
         f"{RESULTS}/logs/slow_drag_bed_record_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/atlas.py record {input.summary} {output} --spec {params.spec} "
-        "--key {params.key} --sample-provenance {params.sample_prov} > {log} 2>&1"
+        "{PY:q} workflow/scripts/atlas.py record {input.summary:q} {output:q} --spec {params.spec:q} "
+        "--key {params.key:q} --sample-provenance {params.sample_prov:q} > {log:q} 2>&1"
 
 
 def _bref(w=None):
@@ -102,8 +101,8 @@ rule slow_drag_bed_build:
     log:
         f"{RESULTS}/logs/slow_drag_bed_build.log",
     shell:
-        "{PY} workflow/scripts/slow_drag_bed.py {SB[publish]} {input.records} {input.reference} "
-        "> {log} 2>&1"
+        "{PY:q} workflow/scripts/slow_drag_bed.py {SB[publish]} {input.records:q} {input.reference:q} "
+        "> {log:q} 2>&1"
 
 
 rule slow_drag_bed:

@@ -10,7 +10,7 @@ rule cd_table:
     log:
         f"{RESULTS}/logs/cd_table.log",
     shell:
-        "{PY} workflow/scripts/make_tables.py table {output} {input} > {log} 2>&1"
+        "{PY:q} workflow/scripts/make_tables.py table {output:q} {input:q} > {log:q} 2>&1"
 
 
 rule cd_fits:
@@ -26,5 +26,5 @@ rule cd_fits:
     log:
         f"{RESULTS}/logs/cd_fits.log",
     shell:
-        "{PY} workflow/scripts/make_tables.py fits {output.fits} {input} --ranges {params.ranges} "
-        "--plot {output.plot} > {log} 2>&1"
+        "{PY:q} workflow/scripts/make_tables.py fits {output.fits:q} {input:q} --ranges {params.ranges:q} "
+        "--plot {output.plot:q} > {log:q} 2>&1"

@@ -32,8 +32,8 @@ rule vsample:
     log:
         f"{VWORK}/logs/sample_{{sample}}.log",
     shell:
-        "{VFLOCK}{PY} workflow/scripts/run_scene.py deposit {params.outdir} --np {threads} "
-        "--overrides {params.overrides} > {log} 2>&1"
+        "{VFLOCK}{PY:q} workflow/scripts/run_scene.py deposit {params.outdir:q} --np {threads} "
+        "--overrides {params.overrides:q} > {log:q} 2>&1"
 
 
 rule vrun:
@@ -48,7 +48,7 @@ rule vrun:
         sample=vsample_arg,
         outdir=lambda w, output: os.path.dirname(output[0]),
         postproc=lambda w: vpostproc_of(w.run),
-        instrument=lambda w: "--instrument" if VRUNS[w.run]["group"] == "stability" else "",
+        instrument=lambda w: ["--instrument"] if VRUNS[w.run]["group"] == "stability" else [],
     threads: VRANKS
     resources:
         mpi=mpi_resource(VRANKS),
@@ -59,8 +59,8 @@ rule vrun:
     log:
         f"{VWORK}/logs/run_{{run}}.log",
     shell:
-        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} {params.sample} "
-        "--np {threads} --lock '{VLOCK}' --postproc {params.postproc} {params.instrument} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_run.py {params.spec:q} {params.outdir:q} {params.sample:q} "
+        "--np {threads} --lock={VLOCK:q} --postproc {params.postproc:q} {params.instrument:q} > {log:q} 2>&1"
 
 
 # The full-size flume: no CPU lock (a run of hours must not hold the shared
@@ -84,8 +84,8 @@ rule vrun_flume_full:
     log:
         f"{VWORK}/logs/run_flume_full.log",
     shell:
-        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} --np {threads} "
-        "--lock '' --postproc {params.postproc} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_run.py {params.spec:q} {params.outdir:q} --np {threads} "
+        "--lock '' --postproc {params.postproc:q} > {log:q} 2>&1"
 
 
 rule vrun_flume_variant:
@@ -108,8 +108,8 @@ rule vrun_flume_variant:
     log:
         f"{VWORK}/logs/run_flume_full_{{variant}}.log",
     shell:
-        "{PY} workflow/scripts/validate_run.py {params.spec} {params.outdir} --np {threads} "
-        "--lock '' --postproc {params.postproc} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_run.py {params.spec:q} {params.outdir:q} --np {threads} "
+        "--lock '' --postproc {params.postproc:q} > {log:q} 2>&1"
 
 
 rule full_flume_sensitivity:
@@ -124,8 +124,8 @@ rule full_flume_sensitivity:
     log:
         f"{VWORK}/logs/flume_sensitivity.log",
     shell:
-        "{PY} workflow/scripts/validate_flume_sensitivity.py {output.table} --md {output.md} "
-        "--base {input.full} {params.archived} --variants {input.variants} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_flume_sensitivity.py {output.table:q} --md {output.md:q} "
+        "--base {input.full:q} {params.archived:q} --variants {input.variants:q} > {log:q} 2>&1"
 
 
 rule flume_scatter:
@@ -138,8 +138,8 @@ rule flume_scatter:
     log:
         f"{VWORK}/logs/flume_scatter.log",
     shell:
-        "{PY} workflow/scripts/validate_flume_scatter.py {output.table} --md {output.md} "
-        "--runs {input.base} {input.replicas} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_flume_scatter.py {output.table:q} --md {output.md:q} "
+        "--runs {input.base:q} {input.replicas:q} > {log:q} 2>&1"
 
 
 # the short runs' table: the cannons and the reduced flume
@@ -154,8 +154,8 @@ rule validation_table:
     log:
         f"{VWORK}/logs/validation_table.log",
     shell:
-        "{PY} workflow/scripts/validate_table.py {output.table} --md {output.md} --plot {output.plot} "
-        "--reference {VREF} --cannon {input.cannon} --flume {input.flume} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_table.py {output.table:q} --md {output.md:q} --plot {output.plot:q} "
+        "--reference {VREF:q} --cannon {input.cannon:q} --flume {input.flume:q} > {log:q} 2>&1"
 
 
 # the same with the full-size flume's rows, and those of the departures that have
@@ -174,9 +174,9 @@ rule full_flume_table:
     log:
         f"{VWORK}/logs/validation_full_flume.log",
     shell:
-        "{PY} workflow/scripts/validate_table.py {output.table} --md {output.md} --plot {output.plot} "
-        "--reference {VREF} --cannon {input.cannon} --flume {input.flume} --flume-full {input.full} "
-        "--flume-departures {params.departures} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_table.py {output.table:q} --md {output.md:q} --plot {output.plot:q} "
+        "--reference {VREF:q} --cannon {input.cannon:q} --flume {input.flume:q} --flume-full {input.full:q} "
+        "--flume-departures {params.departures:q} > {log:q} 2>&1"
 
 
 rule speed_vs_error_table:
@@ -192,8 +192,8 @@ rule speed_vs_error_table:
     log:
         f"{VWORK}/logs/speed_vs_error.log",
     shell:
-        "{PY} workflow/scripts/validate_speed.py {output.table} --md {output.md} --plot {output.plot} "
-        "--config {VCONFIG_FILE} --runs-dir {params.runs_dir} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_speed.py {output.table:q} --md {output.md:q} --plot {output.plot:q} "
+        "--config {VCONFIG_FILE:q} --runs-dir {params.runs_dir:q} > {log:q} 2>&1"
 
 
 rule stability_table:
@@ -205,8 +205,8 @@ rule stability_table:
     log:
         f"{VWORK}/logs/stability.log",
     shell:
-        "{PY} workflow/scripts/validate_stability.py {output.table} --md {output.md} "
-        "--config {VCONFIG_FILE} --results {input} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_stability.py {output.table:q} --md {output.md:q} "
+        "--config {VCONFIG_FILE:q} --results {input:q} > {log:q} 2>&1"
 
 
 rule flume_history:
@@ -221,9 +221,9 @@ rule flume_history:
     log:
         f"{VWORK}/logs/flume_history.log",
     shell:
-        "{PY} workflow/scripts/validate_flume_history.py {input} "
-        "--reference {params.lab} --csv {output.csv} --md {output.md} "
-        "--plot {output.plot} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_flume_history.py {input:q} "
+        "--reference {params.lab:q} --csv {output.csv:q} --md {output.md:q} "
+        "--plot {output.plot:q} > {log:q} 2>&1"
 
 
 rule validation_report:
@@ -234,7 +234,7 @@ rule validation_report:
     log:
         f"{VWORK}/logs/validation_report.log",
     shell:
-        "{PY} workflow/scripts/validate_report.py {output} {input} > {log} 2>&1"
+        "{PY:q} workflow/scripts/validate_report.py {output:q} {input:q} > {log:q} 2>&1"
 
 
 rule validation:

@@ -4,17 +4,17 @@
 # ones named), the schema's types and ranges (its defaults filled in), and the
 # scene keys of its overrides against the scenes' own (decks/param_check.py).
 import os
+import shlex
 from pathlib import Path
 
-import yaml as _vyaml
 from snakemake.utils import validate as _vvalidate
 
 from decks import param_check as _vcheck
-from postproc.run import check_postproc
+from postproc.options import check_postproc
 from postproc.validation import specs as vspecs
 
 VCONFIG_FILE = config["validation_config"]
-VCONF = _vyaml.safe_load(open(VCONFIG_FILE))
+VCONF = config_yaml.load(VCONFIG_FILE, "validation config")  # strict: file and line of a YAML mistake
 _vcheck.check_keys(VCONF, f"{workflow.basedir}/workflow/schemas/validation.schema.yaml", VCONFIG_FILE)
 _vvalidate(VCONF, "../schemas/validation.schema.yaml")
 _vcheck.check_validation(VCONF, VCONFIG_FILE)
@@ -23,10 +23,11 @@ VSAMPLES, VRUNS = vspecs.expand(VCONF)
 # the schema has filled in the defaults (workdir: none, it follows results)
 VRES = VCONF["results"]
 VWORK = VCONF.get("workdir", f"{VRES}/validation")
+config_paths.check_output_dirs({"workdir": VWORK}, VCONFIG_FILE)
 VRANKS = int(VCONF["ranks"])
 VLOCK = VCONF["cpu_lock"] or ""
 VREF = VCONF["reference"]
-VFLOCK = f"flock {VLOCK} " if VLOCK else ""
+VFLOCK = f"flock {shlex.quote(VLOCK)} " if VLOCK else ""  # a command prefix: quoted here, not by the rule
 VFULL_RANKS = int((VCONF.get("full_flume") or {}).get("full_ranks", 2))
 # full-size variants that reach one of the study's inputs by a departure: the
 # full-flume table lists those that have been run (hours each: not required)
@@ -76,7 +77,7 @@ def vrun_sample(w):
 
 def vsample_arg(w):
     s = vrun_sample(w)
-    return f"--sample {s[0]}" if s else ""
+    return ["--sample", s[0]] if s else []  # tokens: the rule quotes each
 
 
 def vpostproc_dict(run):

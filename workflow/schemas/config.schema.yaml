@@ -250,6 +250,7 @@ properties:
     properties:
       fit_ranges:
         type: array
+        minItems: 1
         default: [[0.16, 1.6], [1.6, 4.4], [4.8, 7.2], [7.6, 11.2]]
         description: Fr ranges [lo, hi] of the power-law fits Cd = a Fr^-b (cd_fits.csv)
         items: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2}

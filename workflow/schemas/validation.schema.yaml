@@ -122,6 +122,7 @@ properties:
               description: "a value's own sample (value -> a name of samples); others use speed_vs_error.sample"
       tolerances:
         type: array
+        minItems: 1
         items: {type: number, exclusiveMinimum: 0}
         default: [0.02, 0.05]
         description: relative errors the table marks each knob's fastest value within
