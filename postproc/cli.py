@@ -40,6 +40,23 @@ DEFAULT_OVERLAP = "data/method_overlap/overlap.csv"
 #: The slow drag's force against travel on long beds (make slow-drag-plateau).
 DEFAULT_PLATEAU = "data/slow_drag/plateau_windows.csv"
 
+#: each published table the look-up reads: (required columns, key: one row per value)
+TABLES = {
+    "fits": (("obstacle", "alpha_c", "range", "method", "Fr_lo", "Fr_hi", "a", "b"), ("obstacle", "alpha_c", "range")),
+    "obstacles": (("obstacle", "alpha_c", "Fr", "Cd"), ("obstacle", "alpha_c", "Fr")),
+    "choices": (("choice", "method", "Fr", "alpha_c"), ("choice", "method", "Fr", "alpha_c")),
+    "overlap": (("method", "Fr", "alpha_c", "Cd"), ("method", "Fr", "alpha_c")),
+    "plateau": (("run", "alpha_c", "window_m", "F_N"), ("run", "window_m")),
+}
+
+
+def read_published(path, kind: str):
+    """A published table, checked against its manifest and for its columns and
+    duplicate rows (postproc.data_manifest.read_table); DataIntegrityError otherwise."""
+    from .data_manifest import read_table
+    required, key = TABLES[kind]
+    return read_table(path, required, key)
+
 
 def _ranges(text: str):
     out = []
@@ -82,7 +99,9 @@ def find_atlas(path: str, root: Path | None = None) -> Path | None:
     return None
 
 
-def main(argv=None) -> int:
+def build_parser():
+    """(the command line's parser, its ``cd`` subparser); the Python look-up
+    (:func:`postproc.lookup.drag_coefficient`) reads its defaults and checks from it too."""
     ap = argparse.ArgumentParser(prog="python -m postproc", description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     s = sub.add_parser("summary", help="reduce a run folder, print the summary as JSON")
@@ -146,6 +165,11 @@ def main(argv=None) -> int:
                     help="obstacle height (m; default the atlas obstacle's)")
     cd.add_argument("--rho", type=_number("rho", 0, unit=" kg/m^3"), default=2500.0,
                     help="grain density (kg/m^3, default 2500)")
+    return ap, cd
+
+
+def main(argv=None) -> int:
+    ap, cd = build_parser()
     args = ap.parse_args(argv)
 
     if args.cmd == "summary":
@@ -202,44 +226,68 @@ def main(argv=None) -> int:
     return 2
 
 
-def _cmd_cd(args, parser) -> int:
-    """The ``cd`` subcommand (see the module docstring)."""
+class Refusal(Exception):
+    """The look-up cannot answer (out of the domain, a missing or damaged table):
+    the command line prints it and exits 2; the Python look-up raises it."""
+
+
+def resolve_froude(args, error) -> tuple[float, str]:
+    """(Fr, where it comes from) of the ``cd`` arguments; ``error(message)`` for
+    arguments that do not go together (argparse's error, or a raise)."""
     from .dimensionless import froude
     if args.U is not None and args.h is not None:
         fr_uh = froude(args.U, args.h)
         if args.Fr is None:
             fr, fr_source = fr_uh, "U / sqrt(g h)"
         elif abs(args.Fr / fr_uh - 1) > 0.01:
-            parser.error(f"--Fr {args.Fr:g} disagrees with --U {args.U:g} and --h {args.h:g} "
-                         f"(U / sqrt(9.81 h) = {fr_uh:.4g}) by more than 1 %")
+            error(f"--Fr {args.Fr:g} disagrees with --U {args.U:g} and --h {args.h:g} "
+                  f"(U / sqrt(9.81 h) = {fr_uh:.4g}) by more than 1 %")
         else:
             fr, fr_source = args.Fr, "given (U / sqrt(g h) agrees within 1 %)"
     elif args.Fr is not None:
         fr, fr_source = args.Fr, "given"
     else:
-        parser.error("give --Fr, or both --U and --h")
+        error("give --Fr, or both --U and --h")
+    return fr, fr_source
+
+
+def _cmd_cd(args, parser) -> int:
+    """The ``cd`` subcommand (see the module docstring)."""
+    fr, fr_source = resolve_froude(args, parser.error)
     flow = [args.h, args.U, args.phi]
     want_force = all(v is not None for v in flow)
     if args.phi is not None and not want_force:
         parser.error("the force needs --h, --U and --phi together")
     if (args.width is not None or args.height is not None) and not want_force:
         parser.error("--width/--height are used for the force only: give --h, --U and --phi")
+    try:
+        p, fits, table, band_note = answer(args, fr, fr_source)
+    except Refusal as e:
+        print(e, file=sys.stderr)
+        return 2
+    return _print_cd(args, p, fits, table, band_note, want_force, fr_source)
 
+
+def answer(args, fr: float, fr_source: str):
+    """The look-up's answer to the ``cd`` arguments at ``fr``: (the prediction, with its
+    notes; the fits table; the studies' obstacle row or None; the model-band note),
+    or :class:`Refusal` saying why there is none."""
+    from .atlas import OutOfDomain, area_convention_factor, predict, predict_obstacle
+    from .data_manifest import DataIntegrityError, data_version
     path = find_atlas(args.atlas)
     if path is None:
-        print(f"error: atlas fits file {args.atlas} not found (looked in the current "
-              "directory and in the repository root); build it with the atlas step",
-              file=sys.stderr)
-        return 2
+        raise Refusal(f"error: atlas fits file {args.atlas} not found (looked in the current "
+                      "directory and in the repository root); build it with the atlas step")
     choices_path = find_atlas(args.choices)
     if args.model_band and choices_path is None:
-        print(f"error: cohesive choices table {args.choices} not found (looked in the current "
-              "directory and in the repository root): --model-band needs it; make it with "
-              "`snakemake cohesive_choices` (`make cohesive-choices`)", file=sys.stderr)
-        return 2
-    import pandas as pd
-    from .atlas import OutOfDomain, area_convention_factor, force, predict, predict_obstacle
-    fits = pd.read_csv(path)
+        raise Refusal(f"error: cohesive choices table {args.choices} not found (looked in the current "
+                      "directory and in the repository root): --model-band needs it; make it with "
+                      "`snakemake cohesive_choices` (`make cohesive-choices`)")
+    try:
+        fits = read_published(path, "fits")
+        choices = read_published(choices_path, "choices") if choices_path is not None else None
+    except DataIntegrityError as e:
+        raise Refusal(f"error: {e}") from None
     table = None
     try:
         if args.obstacle in set(fits["obstacle"].astype(str)):
@@ -254,25 +302,29 @@ def _cmd_cd(args, parser) -> int:
             if args.method == "slow_drag":
                 raise OutOfDomain(f"obstacle = {args.obstacle!r}: its shape ratio was measured by the "
                                   "cannon only; the slow drag takes no ratio it did not measure")
-            table = pd.read_csv(tpath)
+            table = read_published(tpath, "obstacles")
             p = predict_obstacle(fits, table, fr, args.alpha_c, args.obstacle, level=args.level,
                                  extra_rel_sd=args.extra_rel_sd)
     except OutOfDomain as e:
-        print(f"out of the atlas' domain: {e}", file=sys.stderr)
-        return 2
-    except ValueError as e:
-        print(f"error: atlas fits file {args.atlas}: {e}", file=sys.stderr)
-        return 2
+        raise Refusal(f"out of the atlas' domain: {e}") from None
+    except DataIntegrityError as e:
+        raise Refusal(f"error: {e}") from None
+    except (ValueError, KeyError, TypeError) as e:
+        # a table that passed its checks but not the look-up's (a hand-made one): no traceback
+        raise Refusal(f"error: atlas fits file {args.atlas}: {e}") from None
     p["Fr_source"] = fr_source
     p["area"] = args.area
+    p["data_version"] = data_version(path.resolve().parent) if path.resolve().parent.name == "data" else "unversioned"
     if args.area != "min":
         try:
             k = area_convention_factor(fits, p, args.area)
         except ValueError as e:
-            print(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}", file=sys.stderr)
-            return 2
+            raise Refusal(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}") from None
         p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
-    other = _other_method(p, args)
+    try:
+        other = _other_method(p, args)
+    except DataIntegrityError as e:
+        raise Refusal(f"error: {e}") from None
     if other is not None:
         p["other_method"] = other
     travel = _travel_note(p)
@@ -281,12 +333,18 @@ def _cmd_cd(args, parser) -> int:
     band_note = None
     if args.model_band:
         try:
-            p = _with_model_band(p, pd.read_csv(choices_path))
+            p = _with_model_band(p, choices)
         except ValueError as e:
-            print(f"error: cohesive choices table {args.choices}: {e}", file=sys.stderr)
-            return 2
+            raise Refusal(f"error: cohesive choices table {args.choices}: {e}") from None
     elif args.alpha_c > 0 and choices_path is not None:
-        band_note = _band_left_out(p, pd.read_csv(choices_path))
+        band_note = _band_left_out(p, choices)
+    return p, fits, table, band_note
+
+
+def _print_cd(args, p, fits, table, band_note, want_force, fr_source) -> int:
+    """Print the answer (text or --json) with the force when asked; 2 when the force cannot be had."""
+    import pandas as pd
+    from .atlas import force
     f = None
     if want_force:
         rows = fits[fits["obstacle"].astype(str) == args.obstacle]
@@ -326,7 +384,7 @@ def _cmd_cd(args, parser) -> int:
     pct = f"{100 * args.level:g} %"
     print(f"Cd = {p['Cd']:.4g}   ({pct} prediction interval {p['lo']:.4g} .. {p['hi']:.4g})")
     print(f"  at {p['obstacle']}, alpha_c = {p['alpha_c']:g}, Fr = {p['Fr']:.4g} ({fr_source}), "
-          f"method {p['method']}")
+          f"method {p['method']}; data version {p['data_version']}")
     if args.area != "min":
         print(f"  S_o = l_o max(h_o, h_e): Cd of the atlas' l_o min(h_o, h_e) times {p['area_factor']:.4g}")
     if args.model_band and p["model_band_rel"] == 0:
@@ -376,11 +434,13 @@ def _travel_note(p: dict) -> str | None:
     path = find_atlas(DEFAULT_PLATEAU)
     if path is None:
         return None
-    import pandas as pd
     from .atlas.travel import travel_factor
+    from .data_manifest import DataIntegrityError
     try:
-        t = travel_factor(pd.read_csv(path), p["alpha_c"])
-    except (ValueError, OSError, pd.errors.ParserError):
+        t = travel_factor(read_published(path, "plateau"), p["alpha_c"])
+    except DataIntegrityError as e:
+        return f"the plateau study's table is not usable ({e})"
+    except (ValueError, KeyError):
         return None
     if t is None:
         return None
@@ -397,12 +457,14 @@ def _other_method(p: dict, args) -> dict | None:
     path = find_atlas(args.overlap)
     if path is None:
         return None
-    import pandas as pd
     from .atlas.overlap import PHYSICS, default_method, overlap_value
     other = "slow_drag" if p["method"] == "cannon" else "cannon"
+    from .data_manifest import DataIntegrityError
     try:
-        v = overlap_value(pd.read_csv(path), other, p["Fr"], p["alpha_c"])
-    except (ValueError, OSError, pd.errors.ParserError):
+        v = overlap_value(read_published(path, "overlap"), other, p["Fr"], p["alpha_c"])
+    except DataIntegrityError:
+        raise                                   # a damaged published table is refused, not skipped
+    except (ValueError, KeyError):
         return None
     if v is None:
         return None
@@ -410,7 +472,7 @@ def _other_method(p: dict, args) -> dict | None:
     # whether the atlas itself answers for the other method at this Fr (its ranges)
     try:
         from .atlas import predict
-        predict(pd.read_csv(find_atlas(args.atlas)), p["Fr"], p["alpha_c"], args.obstacle, method=other)
+        predict(read_published(find_atlas(args.atlas), "fits"), p["Fr"], p["alpha_c"], args.obstacle, method=other)
         v["in_atlas"] = True
     except ValueError:
         v["in_atlas"] = False

@@ -103,6 +103,7 @@ rule atlas_build:
         svg=f"{APUB}/cd_atlas.svg",
         interpolation=f"{APUB}/atlas/interpolation_check.csv",
         withheld=f"{APUB}/atlas/withheld.csv",
+        manifest=f"{APUB}/atlas/manifest.json",
     params:
         ranges=as_json(ACONF["atlas"]["fit_ranges"]),
         withhold=as_json(ACONF["atlas"].get("withhold", [])),

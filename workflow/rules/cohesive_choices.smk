@@ -108,6 +108,7 @@ rule cohesive_choices_build:
     output:
         table=f"{CPUB}/cohesive_choices.csv",
         summary=f"{CPUB}/cohesive_choices/summary.md",
+        manifest=f"{CPUB}/cohesive_choices/manifest.json",   # written beside the summary
     params:
         pairs=as_json(CPAIRS),
     log:

@@ -96,6 +96,7 @@ rule parametric_build:
         summary=f"{PPUB}/obstacles/summary.md",
         screens=f"{PPUB}/obstacles/screens_vs_experiments.csv",
         width=f"{PPUB}/obstacles/width_scaling.csv",
+        manifest=f"{PPUB}/obstacles/manifest.json",
         plots=[f"{PPUB}/obstacles/cd_{st['name']}.png" for st in PSTUDIES],
     params:
         # the lab's screens, when the reference digest is there (a clone without it: no comparison)

@@ -98,6 +98,7 @@ rule slow_drag_bed_build:
         png=f"{SB['publish']}/slow_drag/bed.png",
         svg=f"{SB['publish']}/slow_drag/bed.svg",
         summary=f"{SB['publish']}/slow_drag/bed.md",
+        manifest=f"{SB['publish']}/slow_drag/bed/manifest.json",
     log:
         f"{RESULTS}/logs/slow_drag_bed_build.log",
     shell:

@@ -18,6 +18,7 @@ import pandas as pd
 
 from postproc import atlas as A
 from postproc import atlas_runs as R
+from postproc import data_manifest
 from postproc.tables import markdown_table
 
 
@@ -64,6 +65,10 @@ def cmd_build(a) -> int:
     fits.to_csv(out / "cd_atlas_fits.csv", index=False)
     check.to_csv(out / "atlas" / "interpolation_check.csv", index=False)
     A.plot_atlas(atlas, fits, out / "cd_atlas.png", out / "cd_atlas.svg")
+    # the tables the look-up reads, with their checksums (postproc.data_manifest)
+    data_manifest.write(out / "atlas" / data_manifest.MANIFEST_NAME,
+                        [out / "cd_atlas.csv", out / "cd_atlas_fits.csv", out / "atlas" / "interpolation_check.csv",
+                         out / "atlas" / "withheld.csv"], made_by="atlas_build (make atlas)", commit=R.git_commit())
     return 0
 
 

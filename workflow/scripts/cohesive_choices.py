@@ -18,6 +18,7 @@ import yaml
 
 from decks.choice_sweep import DEFAULT_CHOICE
 from postproc import atlas_runs as R
+from postproc import data_manifest
 from postproc import choice_effects as E
 from postproc.atomic import replacing
 from postproc.tables import markdown_table
@@ -30,6 +31,8 @@ def cmd_build(a) -> int:
     a.table.parent.mkdir(parents=True, exist_ok=True)
     with replacing(a.table) as tmp:
         table.to_csv(tmp, index=False)
+    data_manifest.write(a.summary.parent / data_manifest.MANIFEST_NAME, [a.table],
+                        made_by="cohesive_choices_build (make cohesive-choices)", commit=R.git_commit())
     shown = table.assign(rel_change_pct=100 * table["rel_change"], noise_pct=100 * table["rel_change_sem"],
                          own_change_pct=100 * table["own_change"], own_noise_pct=100 * table["own_change_sem"],
                          default_sd_pct=100 * table["Cd_default_sd"] / table["Cd_default"])

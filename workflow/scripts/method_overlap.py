@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from postproc import data_manifest
 from postproc.atlas_runs import git_commit
 from postproc.atomic import write_text_atomic
 from postproc.slow_drag import window_trend
@@ -98,6 +99,8 @@ def cmd_build(a) -> int:
     piv = out.pivot_table(index=["Fr", "alpha_c"], columns="method", values="Cd")
     a.out_dir.mkdir(parents=True, exist_ok=True)
     write_text_atomic(a.out_dir / "overlap.csv", out.to_csv(index=False, float_format="%.6g"))
+    data_manifest.write(a.out_dir / data_manifest.MANIFEST_NAME, [a.out_dir / "overlap.csv"],
+                        made_by="method_overlap.py build (config/method_overlap.yaml)", commit=git_commit())
     ratio = (piv["slow_drag"] / piv["cannon"]).rename("slow_drag_over_cannon").reset_index() \
         if {"slow_drag", "cannon"} <= set(piv.columns) else pd.DataFrame()
     commits = sorted({r["commit"] for r in recs})

@@ -19,6 +19,7 @@ import yaml
 
 from decks.params import default_params
 from postproc import atlas_runs as R
+from postproc import data_manifest
 from postproc import obstacle_plots as P
 from postproc import obstacle_study as S
 from postproc.atomic import replacing
@@ -42,6 +43,8 @@ def cmd_build(a) -> int:
     sub.mkdir(parents=True, exist_ok=True)
     with replacing(out / "cd_obstacles.csv") as tmp:
         table.to_csv(tmp, index=False)
+    data_manifest.write(sub / data_manifest.MANIFEST_NAME, [out / "cd_obstacles.csv"],
+                        made_by="parametric_build (make parametric)", commit=R.git_commit())
     lines = ["# The obstacle's parametric studies (cd_obstacles.csv)", "",
              f"Built from {len(runs)} run records by `snakemake parametric` (config {a.config}); "
              f"cannon reference set, Fr {', '.join(f'{v:g}' for v in sorted(runs['Fr'].unique()))}, "

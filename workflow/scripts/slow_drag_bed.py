@@ -19,7 +19,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from postproc import data_manifest
 from postproc.atomic import write_text_atomic
+from postproc.record_keys import git_commit
 from postproc.tables import markdown_table
 
 COLUMNS = ("n_grains_bed", "h_e_m", "h_o_over_h_e", "Fr", "alpha_c", "n_seeds", "Cd", "Cd_sd", "Cd_sem",
@@ -82,6 +84,9 @@ def main(argv=None) -> int:
     sub = a.out_dir / "slow_drag"
     sub.mkdir(parents=True, exist_ok=True)
     write_text_atomic(a.out_dir / "slow_drag_bed.csv", t.to_csv(index=False, float_format="%.6g"))
+    (sub / "bed").mkdir(exist_ok=True)
+    data_manifest.write(sub / "bed" / data_manifest.MANIFEST_NAME, [a.out_dir / "slow_drag_bed.csv"],
+                        made_by="slow_drag_bed_build (make slow-drag-bed)", commit=git_commit())
     _plot(t, sub)
     text = ["# The slow drag against its bed's depth (written by `make slow-drag-bed`; do not edit)", "",
             f"{int(t['n_seeds'].sum())} runs; commits: {';'.join(sorted(set(';'.join(t['commit']).split(';'))))}.", "",

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from postproc import data_manifest
 from postproc.atlas_runs import git_commit
 from postproc.atomic import write_text_atomic
 from postproc.slow_drag import force_by_travel, wall_rise_start_m, window_force, window_trend
@@ -106,6 +107,10 @@ def cmd_build(a) -> int:
     prof_df, win_df = pd.DataFrame(profiles), pd.DataFrame(rows)
     write_text_atomic(out / "plateau_profiles.csv", prof_df.to_csv(index=False, float_format="%.6g"))
     write_text_atomic(out / "plateau_windows.csv", win_df.to_csv(index=False, float_format="%.6g"))
+    (out / "plateau").mkdir(exist_ok=True)
+    data_manifest.write(out / "plateau" / data_manifest.MANIFEST_NAME,
+                        [out / "plateau_windows.csv", out / "plateau_profiles.csv"],
+                        made_by="make slow-drag-plateau", commit=git_commit())
     _plot(recs, prof_df, a.chosen, out)
     commits = sorted({r["commit"] for r in recs})
     text = ["# The slow drag's plateau on a 90 cm bed (written by `make slow-drag-plateau`; do not edit)", "",
