@@ -39,6 +39,7 @@ def replacing(path) -> Iterator[Path]:
         with open(tmp, "rb+") as fh:        # on disk before the rename, so a crash leaves one or the other
             os.fsync(fh.fileno())
         os.replace(tmp, path)
+        _fsync_dir(path.parent)             # the rename itself on disk: a power loss keeps the new name
     except OSError as exc:
         _remove(tmp)
         code = exc.errno if exc.errno is not None else errno.EIO
@@ -55,6 +56,19 @@ def write_text_atomic(path, text: str) -> Path:
     with replacing(path) as tmp:
         tmp.write_text(text)
     return path
+
+
+def _fsync_dir(folder: Path) -> None:
+    """fsync a folder, so that a rename in it survives a power loss (POSIX; a
+    filesystem that cannot fsync a folder, EINVAL, is left as it is)."""
+    fd = os.open(folder if str(folder) else ".", os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    try:
+        os.fsync(fd)
+    except OSError as exc:
+        if exc.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
+    finally:
+        os.close(fd)
 
 
 def _remove(tmp: Path) -> None:

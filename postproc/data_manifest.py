@@ -21,6 +21,8 @@ import os
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from .atomic import write_text_atomic
+
 __all__ = ["MANIFEST_NAME", "DataIntegrityError", "write", "sha256_of", "manifests_under", "listed",
            "verify", "read_table", "data_version"]
 
@@ -60,9 +62,7 @@ def write(manifest: str | Path, files: Iterable[str | Path], made_by: str, commi
     doc = {"manifest_version": MANIFEST_VERSION, "made_by": made_by, "commit": commit,
            "files": dict(sorted(entries.items())),
            "version": _version_of(entries)}
-    tmp = manifest.with_name(manifest.name + ".tmp")
-    tmp.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
-    tmp.replace(manifest)
+    write_text_atomic(manifest, json.dumps(doc, indent=1, sort_keys=True) + "\n")
     return doc
 
 

@@ -340,3 +340,20 @@ def test_a_run_that_cannot_fit_on_its_disk_is_refused_before_it_starts(tmp_path,
                                                     r"about \d+ MB, 1.0 MB are free"):
         runner.run_scene("cannon", p, tmp_path / "run")
     assert not (tmp_path / "run" / "log.liggghts").exists()          # LIGGGHTS never started
+
+
+def test_an_atomic_write_fsyncs_the_file_and_then_its_folder(tmp_path, monkeypatch):
+    """The rename is on disk too: after os.replace, the folder itself is fsynced
+    (a power loss then keeps the new file under its name, never the old one or none)."""
+    import stat
+    synced = []
+    real = os.fsync
+
+    def spy(fd):
+        synced.append(stat.S_ISDIR(os.fstat(fd).st_mode))
+        return real(fd)
+    monkeypatch.setattr(os, "fsync", spy)
+    out = tmp_path / "table.csv"
+    atomic.write_text_atomic(out, "a,b\n1,2\n")
+    assert out.read_text() == "a,b\n1,2\n"
+    assert synced == [False, True]          # the file's data first, then the folder's entry

@@ -19,6 +19,7 @@ import pandas as pd
 from postproc import atlas as A
 from postproc import atlas_runs as R
 from postproc import data_manifest
+from postproc.atomic import write_text_atomic
 from postproc.tables import markdown_table
 
 
@@ -32,9 +33,7 @@ def cmd_record(a) -> int:
     if rec["Cd"] is None:
         raise SystemExit(f"{a.summary}: no Cd (no force plateau): the run is not recorded")
     a.out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = a.out.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
-    tmp.replace(a.out)        # never half a record
+    write_text_atomic(a.out, json.dumps(rec, indent=1, sort_keys=True) + "\n")   # never half a record
     return 0
 
 
