@@ -334,6 +334,10 @@ def test_end_to_end_wall_time_is_from_time_stamps_not_a_sum():
     e = R.end_to_end(recs)
     assert e["wall_s"] == 17 * 60 and (e["n_timed"], e["n"]) == (2, 3)
     assert e["first_start"] == "2026-12-24T02:58:00Z" and e["last_finish"] == "2026-12-24T03:15:00Z"
+    # of it: the runs' own time, the deposit once, the rest (negative here: the runs overlapped)
+    recs[0]["sample_wall_time_s"] = 90.0
+    e = R.end_to_end(recs)
+    assert (e["runs_wall_s"], e["deposits_wall_s"]) == (1200.0, 90.0) and e["other_s"] == 17 * 60 - 1290.0
     assert R.end_to_end(recs[2:])["wall_s"] is None
 
 

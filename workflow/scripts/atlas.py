@@ -116,7 +116,10 @@ def cmd_summary(a) -> int:
                     f"({e2e['first_start']}) to the last finish ({e2e['last_finish']}) of the "
                     f"{e2e['n_timed']} of {e2e['n']} records that carry time stamps"
                     + ("" if e2e["n_timed"] == e2e["n"] else
-                       "; the others ran earlier, so this is the wall time of this batch only") + ".")
+                       "; the others ran earlier, so this is the wall time of this batch only") + ". "
+                    f"Of it: the LIGGGHTS runs {e2e['runs_wall_s']:.0f} s, their {sum(1 for _ in set(r.get('sample_started_at') for r in recs if r.get('sample_started_at')))} "
+                    f"deposits {e2e['deposits_wall_s']:.0f} s, the rest (reductions, records, Snakemake between jobs; "
+                    f"exact when one job ran at a time) {e2e['other_s']:.0f} s.")
     parts = [
         "# The atlas, as computed (written by `make atlas`; do not edit)", "",
         f"Runs: {len(atlas['runs'].str.split(';').explode())} atlas runs in {len(atlas)} points, "
