@@ -39,6 +39,8 @@ DEFAULT_CHOICES = "data/cohesive_choices.csv"
 DEFAULT_OVERLAP = "data/method_overlap/overlap.csv"
 #: The slow drag's force against travel on long beds (make slow-drag-plateau).
 DEFAULT_PLATEAU = "data/slow_drag/plateau_windows.csv"
+#: The atlas' domain in dimensionless numbers (make atlas: postproc.atlas.domain).
+DEFAULT_DOMAIN = "data/atlas/domain.csv"
 
 #: each published table the look-up reads: (required columns, key: one row per value)
 TABLES = {
@@ -47,6 +49,8 @@ TABLES = {
     "choices": (("choice", "method", "Fr", "alpha_c"), ("choice", "method", "Fr", "alpha_c")),
     "overlap": (("method", "Fr", "alpha_c", "Cd"), ("method", "Fr", "alpha_c")),
     "plateau": (("run", "alpha_c", "window_m", "F_N"), ("run", "window_m")),
+    "domain": (("obstacle", "method", "h_over_d_min", "h_over_d_max", "l_o_over_d_min", "l_o_over_d_max",
+                "h_o_over_h_e_min", "h_o_over_h_e_max", "blockage_min", "blockage_max"), ("obstacle", "method")),
 }
 
 
@@ -165,6 +169,16 @@ def build_parser():
                     help="obstacle height (m; default the atlas obstacle's)")
     cd.add_argument("--rho", type=_number("rho", 0, unit=" kg/m^3"), default=2500.0,
                     help="grain density (kg/m^3, default 2500)")
+    cd.add_argument("--d", type=_number("d", 0, unit=" m"), default=None,
+                    help="the grains' mean diameter (m): checks h/d and l_o/d against the atlas' domain")
+    cd.add_argument("--channel-width", dest="channel_width", type=_number("channel-width", 0, unit=" m"),
+                    default=None, help="the channel's width W (m): checks the blockage l_o/W")
+    cd.add_argument("--extrapolate", action="store_true",
+                    help="answer outside the computed domain (h/d, l_o/d, h_o/h_e, l_o/W, the obstacle's "
+                         "size), with a warning and the interval's ln half-width times 1 + 2 sum "
+                         "|ln(x / x_edge)| (postproc.atlas.domain.widening)")
+    cd.add_argument("--domain", default=DEFAULT_DOMAIN,
+                    help=f"the atlas' domain table (default {DEFAULT_DOMAIN})")
     return ap, cd
 
 
@@ -338,7 +352,87 @@ def answer(args, fr: float, fr_source: str):
             raise Refusal(f"error: cohesive choices table {args.choices}: {e}") from None
     elif args.alpha_c > 0 and choices_path is not None:
         band_note = _band_left_out(p, choices)
+    _check_domain(args, p, fits, table)
     return p, fits, table, band_note
+
+
+def _obstacle_size(args, p: dict, fits, table) -> tuple[float, float]:
+    """(l_o, h_o) in m of the obstacle the answer is for: the atlas' or the studies' own."""
+    g = p.get("geometry")
+    if table is not None and g:
+        return float(g["width_m"]), float(g["height_m"])
+    rows = fits[fits["obstacle"].astype(str) == args.obstacle]
+    return float(rows["obstacle_width_m"].dropna().iloc[0]), float(rows["obstacle_height_m"].dropna().iloc[0])
+
+
+def _check_domain(args, p: dict, fits, table) -> None:
+    """The query's numbers against the atlas' domain (postproc.atlas.domain): Refusal
+    naming every number outside, or, under --extrapolate, a warning and the interval
+    widened; what could not be checked is said (p['domain'])."""
+    import math
+
+    import pandas as pd
+    from .atlas.domain import GEOMETRY, check_query, describe, query_numbers, widening
+    from .data_manifest import DataIntegrityError
+    try:
+        l_o, h_o = _obstacle_size(args, p, fits, table)
+    except (KeyError, IndexError, ValueError):
+        raise Refusal(f"error: the atlas gives no size for obstacle {args.obstacle}") from None
+    # the domain of these fits: the table beside them (data/atlas/domain.csv for data/cd_atlas_fits.csv)
+    fits_path = find_atlas(args.atlas)
+    path = (fits_path.parent / "atlas" / "domain.csv" if args.domain == DEFAULT_DOMAIN and fits_path is not None
+            else find_atlas(args.domain))
+    dom = None
+    if path is not None and path.is_file():
+        try:
+            dom = read_published(path, "domain")
+        except DataIntegrityError as e:
+            raise Refusal(f"error: {e}") from None
+    methods = p["method"].split("/")
+    rows = dom[(dom["obstacle"] == "r44") & dom["method"].isin(methods)] if dom is not None else None
+    if rows is None or rows.empty:
+        # no domain table for these fits: the obstacle's own size is still checked
+        rows = pd.DataFrame([{f"{k}_{e}": v for k in ("h_over_d", "l_o_over_d", "h_o_over_h_e", "blockage")
+                              for e, v in (("min", 0.0), ("max", math.inf))}])
+        no_table = f"no domain table beside {args.atlas}: h/d, l_o/d, h_o/h_e and l_o/W not checked"
+    else:
+        no_table = None
+    row = rows.iloc[0].copy()
+    for k in ("h_over_d", "l_o_over_d", "h_o_over_h_e", "blockage"):
+        row[f"{k}_min"], row[f"{k}_max"] = rows[f"{k}_min"].min(), rows[f"{k}_max"].max()
+    if table is not None and no_table is None:
+        # a studies' obstacle ran in the cannon's reference flow (h_i, d, W of r44's cannon rows)
+        h_ref = float(row["h_o_m"]) / float(row["h_o_over_h_e_min"])
+        for k, v in (("l_o_over_d", l_o / float(row["d_m"])), ("h_o_over_h_e", h_o / h_ref),
+                     ("blockage", l_o / float(row["W_m"]))):
+            row[f"{k}_min"] = row[f"{k}_max"] = v
+    numbers = query_numbers(h_m=args.h, d_m=args.d, width_m=l_o, height_m=h_o, channel_width_m=args.channel_width)
+    outside = check_query(row, numbers)
+    for name, asked, own in (("l_o_m", args.width, l_o), ("h_o_m", args.height, h_o)):
+        if asked is not None and abs(asked / own - 1) > 0.01:
+            outside.append({"number": name, "value": float(asked), "lo": own, "hi": own, "factor": asked / own})
+            numbers[name] = float(asked)
+    unchecked = [k for k, why in (("h_over_d", "--h and --d"), ("l_o_over_d", "--d"),
+                                  ("h_o_over_h_e", "--h"), ("blockage", "--channel-width")) if k not in numbers]
+    note = ("checked: " + (", ".join(f"{k} = {v:.3g}" for k, v in numbers.items()) or "nothing")
+            + ("; not checked: " + ", ".join(unchecked) + " (give --h, --d, --channel-width)" if unchecked else ""))
+    if no_table:
+        note = no_table + ("; the obstacle's size checked" if any(k in numbers for k in GEOMETRY) else "")
+    p["domain"] = {"checked": sorted(numbers), "outside": outside, "note": note}
+    if not outside:
+        return
+    text = describe(outside)
+    sizes = [o for o in outside if o["number"] in GEOMETRY]
+    hint = (f"; the parametric studies' obstacles ({args.obstacles}: cd --obstacle NAME) hold other widths and "
+            "heights" if sizes else "")
+    if not args.extrapolate:
+        raise Refusal(f"out of the atlas' domain: {text}{hint}; --extrapolate answers anyway, with a warning "
+                      "and a widened interval")
+    k = widening(outside)
+    cd, lo, hi = p["Cd"], p["lo"], p["hi"]
+    p.update(lo=cd * math.exp(-k * math.log(cd / lo)), hi=cd * math.exp(k * math.log(hi / cd)),
+             extrapolated=f"EXTRAPOLATED, nothing was computed here: {text}; the interval's ln half-width "
+                          f"is {k:.3g} times the computed one's (1 + 2 sum |ln(x / x_edge)|)")
 
 
 def _print_cd(args, p, fits, table, band_note, want_force, fr_source) -> int:
@@ -405,6 +499,10 @@ def _print_cd(args, p, fits, table, band_note, want_force, fr_source) -> int:
               f"  (n = {u['n']}, weight {u['weight']:.3g}, evaluated at Fr {u['at_Fr']:.4g})")
     print(f"  local power law used: Cd = {p['a']:.4g} {power_law_text(p['b'])}")
     print(f"  interpolation: {p['interpolation']}")
+    if p.get("extrapolated"):
+        print(f"  WARNING: {p['extrapolated']}")
+    if p.get("domain"):
+        print(f"  domain: {p['domain']['note']}")
     if p.get("Fr_assumption"):
         print(f"  note: {p['Fr_assumption']}")
     if p.get("travel_note"):

@@ -305,10 +305,13 @@ def test_cd_look_up_on_the_committed_atlas(capsys):
     assert main(["cd", "--Fr", "12", "--alpha-c", "0"]) == 2
     assert "0.32 <= Fr <= 11.2" in capsys.readouterr().err
     # the force of a flow, from its U, h and Phi: Fr from them
-    assert main(["cd", "--alpha-c", "0", "--U", "2.5", "--h", "0.03", "--phi", "0.5", "--json"]) == 0
+    assert main(["cd", "--alpha-c", "0", "--U", "2.5", "--h", "0.04", "--phi", "0.5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["Fr"] == pytest.approx(2.5 / math.sqrt(9.81 * 0.03))
-    assert out["F_N"] == pytest.approx(out["Cd"] * 0.5 * 2500 * 0.5 * 2.5 ** 2 * 0.04 * 0.03)
+    assert out["Fr"] == pytest.approx(2.5 / math.sqrt(9.81 * 0.04))
+    assert out["F_N"] == pytest.approx(out["Cd"] * 0.5 * 2500 * 0.5 * 2.5 ** 2 * 0.04 * 0.04)
+    # a 3 cm flow on the 4 cm obstacle: h_o / h_e 1.33, which the atlas' cannon never ran (1 only)
+    assert main(["cd", "--alpha-c", "0", "--U", "2.5", "--h", "0.03", "--phi", "0.5"]) == 2
+    assert "h_o_over_h_e = 1.33" in capsys.readouterr().err
 
 
 def test_withhold_keeps_the_rest_and_says_why():

@@ -19,6 +19,8 @@ Modules
 ``plot``     the atlas figure
 ``obstacles`` another obstacle's Cd: the atlas' times its shape ratio from the
              parametric studies (data/cd_obstacles.csv)
+``domain``   the domain in the numbers that carry over (Fr, alpha_c, h/d, l_o/d,
+             h_o/h_e, l_o/W), a query's numbers outside it, the --extrapolate widening
 ``model_band`` the model-choice band: Cd's change under the modelling choices the
              reference leaves open (data/cohesive_choices.csv), its look-up
              and the interval it widens
@@ -32,6 +34,7 @@ from .table import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES,
 from .predict import area_convention_factor, force, lagrange_weights, parse_area_rule, predict
 from .check import interpolation_check, with_alpha_interpolation_error
 from .plot import plot_atlas
+from .domain import check_query, domain_table, query_numbers, widening
 from .obstacles import predict_obstacle, shape_ratio
 from .model_band import (ATLAS_BAND_COLUMNS, BAND_COLUMNS, CHOICES_COLUMNS, band_at,
                          band_for_prediction, band_table, widen_interval, with_model_band)
@@ -42,5 +45,5 @@ __all__ = [
     "predict", "lagrange_weights", "force", "parse_area_rule", "area_convention_factor", "interpolation_check",
     "with_alpha_interpolation_error", "plot_atlas", "predict_obstacle", "shape_ratio",
     "CHOICES_COLUMNS", "BAND_COLUMNS", "ATLAS_BAND_COLUMNS", "band_table", "band_at", "with_model_band",
-    "band_for_prediction", "widen_interval",
+    "band_for_prediction", "widen_interval", "domain_table", "query_numbers", "check_query", "widening",
 ]

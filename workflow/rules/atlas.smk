@@ -103,6 +103,7 @@ rule atlas_build:
         svg=f"{APUB}/cd_atlas.svg",
         interpolation=f"{APUB}/atlas/interpolation_check.csv",
         withheld=f"{APUB}/atlas/withheld.csv",
+        domain=f"{APUB}/atlas/domain.csv",
         manifest=f"{APUB}/atlas/manifest.json",
     params:
         ranges=as_json(ACONF["atlas"]["fit_ranges"]),

@@ -51,7 +51,8 @@ def with_choices_band(atlas: pd.DataFrame, choices: Path | None) -> pd.DataFrame
 
 
 def cmd_build(a) -> int:
-    runs = R.atlas_frame(R.load_records(a.records))
+    records = R.load_records(a.records)
+    runs = R.atlas_frame(records)
     ranges = json.loads(a.ranges)
     out = a.out_dir
     (out / "atlas").mkdir(parents=True, exist_ok=True)
@@ -63,11 +64,13 @@ def cmd_build(a) -> int:
     with_choices_band(atlas, a.choices).to_csv(out / "cd_atlas.csv", index=False)
     fits.to_csv(out / "cd_atlas_fits.csv", index=False)
     check.to_csv(out / "atlas" / "interpolation_check.csv", index=False)
+    published = set(runs["run"])
+    A.domain_table([r for r in records if r["run"] in published]).to_csv(out / "atlas" / "domain.csv", index=False)
     A.plot_atlas(atlas, fits, out / "cd_atlas.png", out / "cd_atlas.svg")
     # the tables the look-up reads, with their checksums (postproc.data_manifest)
     data_manifest.write(out / "atlas" / data_manifest.MANIFEST_NAME,
                         [out / "cd_atlas.csv", out / "cd_atlas_fits.csv", out / "atlas" / "interpolation_check.csv",
-                         out / "atlas" / "withheld.csv"], made_by="atlas_build (make atlas)", commit=R.git_commit())
+                         out / "atlas" / "withheld.csv", out / "atlas" / "domain.csv"], made_by="atlas_build (make atlas)", commit=R.git_commit())
     return 0
 
 
