@@ -2,8 +2,10 @@
 
 An empty ``results`` sends the samples and runs to the filesystem's root (the
 rules write ``{results}/samples/...``); a control character in a path makes
-a file name no tool can show; an unwritable folder passes the dry run and fails
-the first job. :func:`check_output_dirs` refuses each of these at the dry run,
+a file name no tool can show; a single quote or a backslash does not survive
+Snakemake's own command line of a cluster job (``--config`` values quoted with
+Python's ``repr``: with a ``'`` inside, in double quotes, where a shell expands
+``$(...)``); an unwritable folder passes the dry run and fails the first job. :func:`check_output_dirs` refuses each of these at the dry run,
 naming the key. It creates nothing: the folder, or its nearest existing parent,
 must be a writable folder.
 """
@@ -26,6 +28,14 @@ def path_problems(key: str, value, writable: bool = True) -> list[str]:
     bad = sorted({c for c in value if ord(c) < 32 or ord(c) == 127})
     if bad:
         out.append(f"{key} = {value!r}: a control character ({', '.join(repr(c) for c in bad)}) in a path")
+    quotes = sorted({c for c in value if c in "'\\"})
+    if quotes:
+        # Snakemake's cluster executors pass --config values to each job through Python's
+        # repr: with a ' in it, repr switches to double quotes, in which a shell runs $(...)
+        # and `...`; a backslash comes back doubled (snakemake-interface-executor-plugins)
+        out.append(f"{key} = {value!r}: a {' or '.join(repr(c) for c in quotes)} in a path, which a cluster "
+                   "job's command line (Snakemake's --config, quoted by repr) cannot carry unchanged or "
+                   "safely: rename the folder")
     if value != value.strip():
         out.append(f"{key} = {value!r}: leading or trailing blanks in a path")
     if os.path.abspath(value) == os.path.abspath(os.sep):

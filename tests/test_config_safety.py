@@ -19,7 +19,7 @@ from decks.config_errors import ConfigError
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-HOSTILE = "r e;touch PWNED;#'\u00e9$(touch PWNED2)`touch PWNED3`"
+HOSTILE = "r e;touch PWNED;#\"\u00e9$(touch PWNED2)`touch PWNED3`&|"
 
 
 def dry_run(*args, cwd=ROOT, python=(sys.executable,)):
@@ -108,6 +108,8 @@ def test_empty_required_lists_are_refused_at_the_dry_run(tmp_path):
     ("", "results = '': an empty path"),
     ("res\nults", "a control character ('\\n') in a path"),
     ("/", "the filesystem's root"),
+    ("it's/results", "a \"'\" in a path, which a cluster job's command line"),
+    ("a\\b", "a '\\\\' in a path"),
     (" results", "leading or trailing blanks"),
 ])
 def test_bad_results_folders_are_refused(value, message):

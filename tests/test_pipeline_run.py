@@ -26,9 +26,10 @@ def snakemake(*args, timeout=900, env=None):
     return p.stdout + p.stderr
 
 
-#: the results folder's name: a space, a quote, unicode and what a shell would run
-#: unquoted (issue 28): every rule must keep it one word and execute none of it
-HOSTILE = "r e;touch PWNED;#'\u00e9$(touch PWNED2)`touch PWNED3`"
+#: the results folder's name: a space, a double quote, unicode and what a shell would
+#: run unquoted (issue 28): every rule, and Snakemake's own cluster job lines, must keep it
+#: one word and execute none of it (a single quote is refused: tests/test_config_safety.py)
+HOSTILE = "r e;touch PWNED;#\"\u00e9$(touch PWNED2)`touch PWNED3`&|"
 
 
 @pytest.fixture(scope="module")
@@ -36,6 +37,7 @@ def tiny_results(tmp_path_factory):
     out = tmp_path_factory.mktemp("tiny") / HOSTILE / "results"
     cfg = yaml.safe_load((ROOT / "config" / "tiny.yaml").read_text())
     cfg["results"] = str(out)
+    out.parent.mkdir(parents=True)
     path = out.parent / "tiny.yaml"
     path.write_text(yaml.safe_dump(cfg))
     snakemake("--cores", "2", "--configfile", str(path))
@@ -117,3 +119,5 @@ def test_generic_cluster_executor_runs_the_same_rules(tiny_results, tmp_path):
     assert "summarize_run" in text
     assert len(pd.read_csv(out / "cd_table.csv")) == 3
     assert list((out / "logs" / "cluster").glob("snakejob.*.out"))
+    # Snakemake's own job lines (--config results=... in each job script) executed nothing either
+    assert not list(out.parent.parent.rglob("PWNED*")) and not list(ROOT.glob("PWNED*"))
