@@ -31,6 +31,7 @@ def cmd_build(a) -> int:
     a.table.parent.mkdir(parents=True, exist_ok=True)
     with replacing(a.table) as tmp:
         table.to_csv(tmp, index=False)
+    a.summary.parent.mkdir(parents=True, exist_ok=True)
     data_manifest.write(a.summary.parent / data_manifest.MANIFEST_NAME, [a.table],
                         made_by="cohesive_choices_build (make cohesive-choices)", commit=R.git_commit())
     shown = table.assign(rel_change_pct=100 * table["rel_change"], noise_pct=100 * table["rel_change_sem"],
