@@ -49,8 +49,8 @@ def main(argv=None) -> int:
         res = f"results={tmp}/results"
         cases = [
             ("snakemake --version (baseline)", sm + ["--version"], None),
-            ("snakemake -n, config/config.yaml", sm + ["-n", "--cores", "2", "-q", "--config", res], 3.0),
-            ("snakemake -n, 1 000 runs", sm + ["-n", "--cores", "2", "-q", "--configfile", str(sweep),
+            ("snakemake -n, config/config.yaml", sm + ["-n", "--cores", "2", "--config", res], 3.0),
+            ("snakemake -n, 1 000 runs", sm + ["-n", "--cores", "2", "--configfile", str(sweep),
                                                "--config", res], 15.0),
         ]
         rows = [(name, best_of(cmd, a.repeat), goal) for name, cmd, goal in cases]
