@@ -71,10 +71,11 @@ _StrictLoader.add_constructor("tag:yaml.org,2002:bool", _StrictLoader.construct_
 _StrictLoader.add_constructor("tag:yaml.org,2002:str", _StrictLoader.construct_yaml_str)
 
 
-def problems_of(path: str | Path) -> tuple[object, list[str]]:
+def problems_of(path: str | Path, what: str = "config") -> tuple[object, list[str]]:
     """(the document, its problems) of a YAML file: a syntax error, duplicate
     keys, YAML 1.1 booleans and exponent numbers read as text, each with
-    ``file:line``. The document is None when it could not be read."""
+    ``file:line``, and a document that is not a mapping (a ``what``). The
+    document is None when it could not be read."""
     source = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
@@ -88,20 +89,20 @@ def problems_of(path: str | Path) -> tuple[object, list[str]]:
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
-        what = " ".join(x for x in (e.context, e.problem) if x)
-        return None, [f"{where}: not valid YAML: {what}"]
+        problem = " ".join(x for x in (e.context, e.problem) if x)
+        return None, [f"{where}: not valid YAML: {problem}"]
     except yaml.YAMLError as e:
         return None, [f"{source}: not valid YAML: {e}"]
     finally:
         loader.dispose()
+    if doc is not None and not isinstance(doc, dict) and not loader.problems:
+        return doc, [f"{source}: a {what} is a mapping of keys (key: value), not a {type(doc).__name__}"]
     return doc, loader.problems
 
 
 def load(path: str | Path, what: str = "config") -> dict:
     """The mapping in a YAML config file, or a :class:`ConfigError` naming file and line."""
-    doc, problems = problems_of(path)
-    if not problems and doc is not None and not isinstance(doc, dict):
-        problems = [f"{path}: a {what} is a mapping of keys (key: value), not a {type(doc).__name__}"]
+    doc, problems = problems_of(path, what)
     if problems:
         raise ConfigError(str(path), problems)
     return doc or {}
@@ -112,9 +113,6 @@ def check_files(paths, where: str = "config") -> None:
     :class:`ConfigError`; nothing when all read as meant."""
     out: list[str] = []
     for p in paths:
-        doc, problems = problems_of(p)
-        out += problems
-        if not problems and doc is not None and not isinstance(doc, dict):
-            out.append(f"{p}: a config is a mapping of keys (key: value), not a {type(doc).__name__}")
+        out += problems_of(p)[1]
     if out:
         raise ConfigError(where, out)

@@ -188,7 +188,7 @@ def end_to_end(records: list[dict]) -> dict:
     finish among ``records`` that carry their time stamps: what a sweep computed
     in one go from nothing took, whatever ran in parallel (not a sum of run
     times). Returns {first_start, last_finish, wall_s, n_timed, n, runs_wall_s,
-    deposits_wall_s, other_s}: of the wall time, the LIGGGHTS runs' own, their
+    n_deposits, deposits_wall_s, other_s}: of the wall time, the LIGGGHTS runs' own, their
     deposits' (each sample once) and the rest (reductions, records, Snakemake
     between jobs) when everything ran one job at a time; wall_s None when no
     record carries time stamps."""
@@ -208,13 +208,13 @@ def end_to_end(records: list[dict]) -> dict:
                 deposits[r["sample_started_at"]] = float(r.get("sample_wall_time_s") or 0.0)
     if not timed:
         return {"first_start": None, "last_finish": None, "wall_s": None, "n_timed": 0, "n": len(records),
-                "runs_wall_s": None, "deposits_wall_s": None, "other_s": None}
+                "runs_wall_s": None, "n_deposits": 0, "deposits_wall_s": None, "other_s": None}
     a, b = min(starts), max(ends)
     wall = (b - a).total_seconds()
     dep = sum(deposits.values())
     return {"first_start": a.strftime("%Y-%m-%dT%H:%M:%SZ"), "last_finish": b.strftime("%Y-%m-%dT%H:%M:%SZ"),
             "wall_s": wall, "n_timed": timed, "n": len(records), "runs_wall_s": runs_s,
-            "deposits_wall_s": dep, "other_s": wall - runs_s - dep}
+            "n_deposits": len(deposits), "deposits_wall_s": dep, "other_s": wall - runs_s - dep}
 
 
 def cost_table(records: list[dict]) -> pd.DataFrame:

@@ -336,7 +336,7 @@ def answer(args, fr: float, fr_source: str):
             raise Refusal(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}") from None
         p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
     try:
-        other = _other_method(p, args)
+        other = _other_method(p, args, fits)
     except DataIntegrityError as e:
         raise Refusal(f"error: {e}") from None
     if other is not None:
@@ -352,7 +352,7 @@ def answer(args, fr: float, fr_source: str):
             raise Refusal(f"error: cohesive choices table {args.choices}: {e}") from None
     elif args.alpha_c > 0 and choices_path is not None:
         band_note = _band_left_out(p, choices)
-    _check_domain(args, p, fits, table)
+    _check_domain(args, p, fits, table, path)
     return p, fits, table, band_note
 
 
@@ -365,7 +365,7 @@ def _obstacle_size(args, p: dict, fits, table) -> tuple[float, float]:
     return float(rows["obstacle_width_m"].dropna().iloc[0]), float(rows["obstacle_height_m"].dropna().iloc[0])
 
 
-def _check_domain(args, p: dict, fits, table) -> None:
+def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
     """The query's numbers against the atlas' domain (postproc.atlas.domain): Refusal
     naming every number outside, or, under --extrapolate, a warning and the interval
     widened; what could not be checked is said (p['domain'])."""
@@ -379,9 +379,7 @@ def _check_domain(args, p: dict, fits, table) -> None:
     except (KeyError, IndexError, ValueError):
         raise Refusal(f"error: the atlas gives no size for obstacle {args.obstacle}") from None
     # the domain of these fits: the table beside them (data/atlas/domain.csv for data/cd_atlas_fits.csv)
-    fits_path = find_atlas(args.atlas)
-    path = (fits_path.parent / "atlas" / "domain.csv" if args.domain == DEFAULT_DOMAIN and fits_path is not None
-            else find_atlas(args.domain))
+    path = fits_path.parent / "atlas" / "domain.csv" if args.domain == DEFAULT_DOMAIN else find_atlas(args.domain)
     dom = None
     if path is not None and path.is_file():
         try:
@@ -412,8 +410,7 @@ def _check_domain(args, p: dict, fits, table) -> None:
         if asked is not None and abs(asked / own - 1) > 0.01:
             outside.append({"number": name, "value": float(asked), "lo": own, "hi": own, "factor": asked / own})
             numbers[name] = float(asked)
-    unchecked = [k for k, why in (("h_over_d", "--h and --d"), ("l_o_over_d", "--d"),
-                                  ("h_o_over_h_e", "--h"), ("blockage", "--channel-width")) if k not in numbers]
+    unchecked = [k for k in ("h_over_d", "l_o_over_d", "h_o_over_h_e", "blockage") if k not in numbers]
     note = ("checked: " + (", ".join(f"{k} = {v:.3g}" for k, v in numbers.items()) or "nothing")
             + ("; not checked: " + ", ".join(unchecked) + " (give --h, --d, --channel-width)" if unchecked else ""))
     if no_table:
@@ -547,7 +544,7 @@ def _travel_note(p: dict) -> str | None:
             f"{t['factor_max']:.3g} times it at alpha_c {t['alpha_c_measured']:g} ({DEFAULT_PLATEAU})")
 
 
-def _other_method(p: dict, args) -> dict | None:
+def _other_method(p: dict, args, fits) -> dict | None:
     """The other method's Cd at this Fr when the overlap table has it (no --method asked,
     the atlas' own obstacle and S_o convention), with what each method stands for."""
     if args.method is not None or args.obstacle != "r44" or args.area != "min" or "/" in p["method"]:
@@ -570,7 +567,7 @@ def _other_method(p: dict, args) -> dict | None:
     # whether the atlas itself answers for the other method at this Fr (its ranges)
     try:
         from .atlas import predict
-        predict(read_published(find_atlas(args.atlas), "fits"), p["Fr"], p["alpha_c"], args.obstacle, method=other)
+        predict(fits, p["Fr"], p["alpha_c"], args.obstacle, method=other)
         v["in_atlas"] = True
     except ValueError:
         v["in_atlas"] = False

@@ -153,8 +153,6 @@ def read_table(path: str | Path, required: Sequence[str] = (), key: Sequence[str
 def data_version(root: str | Path) -> str:
     """One hash of every manifest's listed checksums under ``root`` ('none' without
     manifests): it changes whenever a published number does."""
-    entries = {}
-    for m in manifests_under(root):
-        for rel, e in _load(m)["files"].items():
-            entries[(m.parent / rel).resolve().relative_to(Path(root).resolve()).as_posix()] = e
+    base = Path(root).resolve()
+    entries = {path.relative_to(base).as_posix(): e for path, (_, e) in listed(root).items()}
     return _version_of(entries) if entries else "none"

@@ -105,6 +105,6 @@ def describe(outside: list[dict]) -> str:
 
 def widening(outside: list[dict]) -> float:
     """The factor on the interval's ln half-width under --extrapolate: 1 + 2 sum |ln(x / x_edge)|
-    over the numbers outside (a number twice its computed bound triples the ln half-width;
-    a rule of thumb, not an estimate: nothing was computed there)."""
+    over the numbers outside (a number twice its computed bound multiplies the ln half-width
+    by 2.4; a rule of thumb, not an estimate: nothing was computed there)."""
     return 1.0 + 2.0 * sum(abs(math.log(o["factor"])) for o in outside)

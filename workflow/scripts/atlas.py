@@ -120,7 +120,7 @@ def cmd_summary(a) -> int:
                     f"{e2e['n_timed']} of {e2e['n']} records that carry time stamps"
                     + ("" if e2e["n_timed"] == e2e["n"] else
                        "; the others ran earlier, so this is the wall time of this batch only") + ". "
-                    f"Of it: the LIGGGHTS runs {e2e['runs_wall_s']:.0f} s, their {sum(1 for _ in set(r.get('sample_started_at') for r in recs if r.get('sample_started_at')))} "
+                    f"Of it: the LIGGGHTS runs {e2e['runs_wall_s']:.0f} s, their {e2e['n_deposits']} "
                     f"deposits {e2e['deposits_wall_s']:.0f} s, the rest (reductions, records, Snakemake between jobs; "
                     f"exact when one job ran at a time) {e2e['other_s']:.0f} s.")
     parts = [
