@@ -67,7 +67,8 @@ atlas:
   # computed, not published (data/atlas/withheld.csv): none
   withhold: []
   reference_size:
-    # the reference value of every trimmed key (merged over this file's samples / scene_defaults)
+    # the reference value of every trimmed key (merged over this file's samples / scene_defaults);
+    # a deposit left untrimmed (the slow drag's bed) is the atlas' own: its check runs on it
     overrides:
       samples:
         cannon: {sample: {length: 0.50}}

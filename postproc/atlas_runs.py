@@ -217,13 +217,15 @@ def end_to_end(records: list[dict]) -> dict:
             "n_deposits": len(deposits), "deposits_wall_s": dep, "other_s": wall - runs_s - dep}
 
 
-def cost_table(records: list[dict]) -> pd.DataFrame:
+def cost_table(records: list[dict], counted_samples: frozenset = frozenset()) -> pd.DataFrame:
     """Wall time per method: runs, total and mean per run (s), and the
-    deposits (each counted once, by sample id)."""
+    deposits (each counted once, by sample id; none of ``counted_samples``, the
+    deposits another table already counts: shared, computed once)."""
     df = pd.DataFrame(records)
     rows = []
     for method, g in df.groupby("method"):
         samples = g.drop_duplicates("sample")
+        samples = samples[~samples["sample"].isin(counted_samples)]
         rows.append({"method": method, "runs": len(g), "points": g.groupby(["alpha_c", "Fr"]).ngroups,
                      "run_wall_s": float(g["wall_time_s"].sum()),
                      "mean_run_wall_s": float(g["wall_time_s"].mean()),

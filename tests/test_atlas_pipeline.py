@@ -122,6 +122,11 @@ def test_cost_table_counts_each_deposit_once():
     assert t.loc["cannon", "run_wall_s"] == 20.0 and t.loc["cannon", "deposits"] == 1
     assert t.loc["all", "run_wall_s"] == 50.0 and t.loc["all", "deposit_wall_s"] == 60.0
     assert t.loc["all", "wall_s_per_point"] == pytest.approx(110.0 / 3)
+    # the check's runs on the atlas' own deposit: that deposit counted in the atlas' table only
+    ref = R.cost_table([_record("atlasref_s", "slow_drag", 0.0, 0.6, 1, 9.1, wall=50.0, sample="s1")],
+                       counted_samples=frozenset({"s1", "c1"})).set_index("method")
+    assert ref.loc["slow_drag", "deposits"] == 0 and ref.loc["all", "deposit_wall_s"] == 0.0
+    assert ref.loc["all", "run_wall_s"] == 50.0
 
 
 # ---------------------------------------------------------------- the DAG
@@ -135,9 +140,11 @@ def test_atlas_dag_runs_every_point_and_the_reference_check(tmp_path):
     n_atlas = 4 * 2 * 2              # (2 slow drag + 2 cannon) x 2 alpha_c x 2 seeds
     n_ref = 4 * 2 * 2                # every point is a check point here
     assert c["scene_run"] == c["atlas_record"] == n_atlas + n_ref
-    # 2 seeds of: the atlas' cannon and slow drag (the reference's 45 cm bed, one for every
-    # alpha_c) deposits; the reference size's cannon and slow drag
-    assert c["sample"] == 2 * 2 + 2 * 2
+    # 2 seeds of: the atlas' cannon and slow drag deposits, the reference size's cannon
+    # (a longer sample); the slow drag's bed is not trimmed, so its check runs on the
+    # atlas' own deposits (no second identical deposit)
+    assert c["sample"] == 2 * 2 + 2
+    assert "samples/atlasref_slow_drag" not in out and "samples/atlasref_cannon" in out
     assert c["atlas_build"] == c["atlas_trims"] == c["atlas_summary"] == 1
 
 

@@ -24,15 +24,22 @@ AREC = f"{APUB}/atlas/runs"
 AREDUCTION = ACONF.get("reduction", {}).get("postproc", {})
 
 
-def _aregister(cfg, prefix):
-    """The runs of ``cfg`` added to the sweep's RUNS / SAMPLES as prefix + id."""
+def _aregister(cfg, prefix, shared_prefix=None):
+    """The runs of ``cfg`` added to the sweep's RUNS / SAMPLES as prefix + id. A sample
+    whose deposit is the one already registered as shared_prefix + id (same overrides:
+    the slow drag's bed is not trimmed) is that deposit, not a second identical one."""
     samples, runs = sweep.expand(cfg)
+    sample_ids = {}
     for sid, s in samples.items():
-        SAMPLES[prefix + sid] = s
+        if shared_prefix is not None and SAMPLES.get(shared_prefix + sid) == s:
+            sample_ids[sid] = shared_prefix + sid
+        else:
+            sample_ids[sid] = prefix + sid
+            SAMPLES[prefix + sid] = s
     ids = []
     for rid, r in runs.items():
         # the atlas' reduction, or a sweep.by_alpha_c entry's merged over it
-        RUNS[prefix + rid] = dict(r, sample=prefix + r["sample"], reduction=r.get("reduction", AREDUCTION))
+        RUNS[prefix + rid] = dict(r, sample=sample_ids[r["sample"]], reduction=r.get("reduction", AREDUCTION))
         ids.append(prefix + rid)
     return sorted(ids), runs
 
@@ -47,7 +54,7 @@ _aref_cfg["sweep"]["by_alpha_c"] = [
     dict(e, alpha_c=[a for a in e["alpha_c"] if a in _aref_cfg["sweep"]["alpha_c"]])
     for e in ACONF["sweep"].get("by_alpha_c", [])
     if any(a in _aref_cfg["sweep"]["alpha_c"] for a in e["alpha_c"])]
-AREF_IDS, _AREF_RUNS = _aregister(_aref_cfg, "atlasref_")
+AREF_IDS, _AREF_RUNS = _aregister(_aref_cfg, "atlasref_", shared_prefix="atlas_")
 _missing = sorted(set(_AREF_RUNS) - set(_ARUNS))
 if _missing:
     raise ValueError(f"{ACONFIG_FILE}: atlas.reference_size.check points not in the atlas sweep: {_missing}")

@@ -106,8 +106,11 @@ def cmd_summary(a) -> int:
     fits = pd.read_csv(a.atlas_dir / "cd_atlas_fits.csv")
     interp = pd.read_csv(a.atlas_dir / "atlas" / "interpolation_check.csv")
     trims = pd.read_csv(a.trims)
-    cost = R.cost_table([r for r in recs if not r["run"].startswith("atlasref_")])
-    ref_cost = R.cost_table([r for r in recs if r["run"].startswith("atlasref_")])
+    main_recs = [r for r in recs if not r["run"].startswith("atlasref_")]
+    cost = R.cost_table(main_recs)
+    # the check's runs on the atlas' own deposits (the untrimmed slow-drag bed) add no deposit
+    ref_cost = R.cost_table([r for r in recs if r["run"].startswith("atlasref_")],
+                            counted_samples=frozenset(r["sample"] for r in main_recs))
     ratios = cohesion_ratios(atlas, cfg["atlas"]["fit_ranges"])
     commits = sorted({r["commit"] for r in recs})
     e2e = R.end_to_end(recs)
