@@ -107,10 +107,10 @@ def domain_measures(summary: dict) -> dict:
 def atlas_frame(records: list[dict]) -> pd.DataFrame:
     """The per-run table of the atlas (postproc.atlas.runs_frame) from records.
     A slow drag has no measured flow to speak of (the bed is at rest away from
-    the obstacle): its ``Fr_measured`` is left empty, not the bed's creep."""
+    the obstacle): its ``Fr_measured`` and ``Cd_measured`` are left empty, not the bed's creep."""
     from .atlas import runs_frame
     df = runs_frame(records)
-    df.loc[df["method"] == "slow_drag", "Fr_measured"] = np.nan
+    df.loc[df["method"] == "slow_drag", ["Fr_measured", "Cd_measured"]] = np.nan
     return df
 
 

@@ -45,6 +45,7 @@ DEFAULT_DOMAIN = "data/atlas/domain.csv"
 #: each published table the look-up reads: (required columns, key: one row per value)
 TABLES = {
     "fits": (("obstacle", "alpha_c", "range", "method", "Fr_lo", "Fr_hi", "a", "b"), ("obstacle", "alpha_c", "range")),
+    "points": (("obstacle", "method", "alpha_c", "Fr", "n_seeds", "Cd", "Cd_sd"), ("obstacle", "method", "alpha_c", "Fr")),
     "obstacles": (("obstacle", "alpha_c", "Fr", "Cd"), ("obstacle", "alpha_c", "Fr")),
     "choices": (("choice", "method", "Fr", "alpha_c"), ("choice", "method", "Fr", "alpha_c")),
     "overlap": (("method", "Fr", "alpha_c", "Cd"), ("method", "Fr", "alpha_c")),
@@ -145,6 +146,15 @@ def build_parser():
                          "slow drag's 3 cm bed on the 4 cm obstacle); the force is the same")
     cd.add_argument("--atlas", default=DEFAULT_ATLAS,
                     help=f"fits CSV (default {DEFAULT_ATLAS}, here or in the repository)")
+    cd.add_argument("--flow", choices=("imposed", "measured"), default="imposed",
+                    help="whose Fr and Cd: imposed (default: the flow the scene imposes, the atlas' labels, "
+                         "both methods), or measured, the flow measured at D_c upstream of the obstacle (the "
+                         "study's convention; the cannon's only: Cd_measured against Fr_measured)")
+    cd.add_argument("--between", choices=("points", "fits"), default="points",
+                    help="where Cd between computed points comes from: points (default), the interpolant "
+                         "through the computed seed means (data/cd_atlas.csv beside the fits: exact at a "
+                         "computed point; postproc.atlas.interpolant), or fits, the power laws Cd = a Fr^-b "
+                         "(the published summary)")
     cd.add_argument("--json", action="store_true", help="print one JSON object")
     cd.add_argument("--level", type=_number("level", 0, 1), default=0.95,
                     help="prediction-interval level (default 0.95)")
@@ -183,6 +193,16 @@ def build_parser():
 
 
 def main(argv=None) -> int:
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        # the reader left (cd ... | head): no traceback; stdout to nowhere so that its flush at exit is quiet
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+
+
+def _main(argv=None) -> int:
     ap, cd = build_parser()
     args = ap.parse_args(argv)
 
@@ -297,16 +317,44 @@ def answer(args, fr: float, fr_source: str):
         raise Refusal(f"error: cohesive choices table {args.choices} not found (looked in the current "
                       "directory and in the repository root): --model-band needs it; make it with "
                       "`snakemake cohesive_choices` (`make cohesive-choices`)")
+    measured = args.flow == "measured"
+    method = args.method
+    if measured:
+        if args.method == "slow_drag":
+            raise Refusal("out of the atlas' domain: --flow measured: the slow drag has no upstream flow to "
+                          "measure (the obstacle moves through a bed at rest): its Fr and Cd are the imposed ones")
+        if args.obstacle != "r44":
+            raise Refusal(f"out of the atlas' domain: --flow measured with obstacle = {args.obstacle!r}: the "
+                          "parametric studies' shape ratios are of the imposed flow; ask it with --flow imposed")
+        # the measured flow's fits beside the imposed ones (data/cd_atlas_fits_measured.csv)
+        mpath = path.resolve().parent / "cd_atlas_fits_measured.csv"
+        if not mpath.is_file():
+            raise Refusal(f"error: --flow measured needs {mpath.name} beside {args.atlas} (make atlas writes it)")
+        method = "cannon"
     try:
-        fits = read_published(path, "fits")
+        fits = read_published(mpath if measured else path, "fits")
         choices = read_published(choices_path, "choices") if choices_path is not None else None
     except DataIntegrityError as e:
         raise Refusal(f"error: {e}") from None
+    # the computed points beside the fits (data/cd_atlas.csv for data/cd_atlas_fits.csv)
+    points, between_note = None, None
+    if args.between == "points":
+        ppath = path.resolve().parent / "cd_atlas.csv"
+        if ppath.is_file():
+            try:
+                points = read_published(ppath, "points")
+            except DataIntegrityError as e:
+                raise Refusal(f"error: {e}") from None
+            if measured:
+                points = _measured_points(points, ppath)
+        else:
+            between_note = (f"no table of the computed points (cd_atlas.csv) beside {args.atlas}: "
+                            "Cd from the power laws (as --between fits)")
     table = None
     try:
         if args.obstacle in set(fits["obstacle"].astype(str)):
             p = predict(fits, fr, args.alpha_c, args.obstacle, level=args.level,
-                        extra_rel_sd=args.extra_rel_sd, method=args.method)
+                        extra_rel_sd=args.extra_rel_sd, method=method, points=points)
         else:
             tpath = find_atlas(args.obstacles)
             if tpath is None:
@@ -318,7 +366,7 @@ def answer(args, fr: float, fr_source: str):
                                   "cannon only; the slow drag takes no ratio it did not measure")
             table = read_published(tpath, "obstacles")
             p = predict_obstacle(fits, table, fr, args.alpha_c, args.obstacle, level=args.level,
-                                 extra_rel_sd=args.extra_rel_sd)
+                                 extra_rel_sd=args.extra_rel_sd, points=points)
     except OutOfDomain as e:
         raise Refusal(f"out of the atlas' domain: {e}") from None
     except DataIntegrityError as e:
@@ -327,7 +375,10 @@ def answer(args, fr: float, fr_source: str):
         # a table that passed its checks but not the look-up's (a hand-made one): no traceback
         raise Refusal(f"error: atlas fits file {args.atlas}: {e}") from None
     p["Fr_source"] = fr_source
+    p["flow"] = args.flow
     p["area"] = args.area
+    if between_note:
+        p["between_note"] = between_note
     p["data_version"] = data_version(path.resolve().parent) if path.resolve().parent.name == "data" else "unversioned"
     if args.area != "min":
         try:
@@ -336,7 +387,7 @@ def answer(args, fr: float, fr_source: str):
             raise Refusal(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}") from None
         p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
     try:
-        other = _other_method(p, args, fits)
+        other = None if measured else _other_method(p, args, fits)
     except DataIntegrityError as e:
         raise Refusal(f"error: {e}") from None
     if other is not None:
@@ -354,6 +405,19 @@ def answer(args, fr: float, fr_source: str):
         band_note = _band_left_out(p, choices)
     _check_domain(args, p, fits, table, path)
     return p, fits, table, band_note
+
+
+def _measured_points(points, path):
+    """The atlas' points of the flow measured at D_c: Fr_measured, Cd_measured and its
+    sd as Fr, Cd, Cd_sd (the cannon's rows; a slow drag has none)."""
+    need = ("Fr_measured", "Cd_measured", "Cd_measured_sd")
+    missing = [c for c in need if c not in points.columns]
+    if missing:
+        raise Refusal(f"error: {path}: no column {', '.join(missing)}: --flow measured needs the atlas "
+                      "rebuilt (make atlas)")
+    out = points.drop(columns=["Fr", "Cd", "Cd_sd"]).rename(
+        columns={"Fr_measured": "Fr", "Cd_measured": "Cd", "Cd_measured_sd": "Cd_sd"})
+    return out[out["Cd"].notna() & out["Fr"].notna()].reset_index(drop=True)
 
 
 def _obstacle_size(args, p: dict, fits, table) -> tuple[float, float]:
@@ -474,8 +538,8 @@ def _print_cd(args, p, fits, table, band_note, want_force, fr_source) -> int:
         return 0
     pct = f"{100 * args.level:g} %"
     print(f"Cd = {p['Cd']:.4g}   ({pct} prediction interval {p['lo']:.4g} .. {p['hi']:.4g})")
-    print(f"  at {p['obstacle']}, alpha_c = {p['alpha_c']:g}, Fr = {p['Fr']:.4g} ({fr_source}), "
-          f"method {p['method']}; data version {p['data_version']}")
+    print(f"  at {p['obstacle']}, alpha_c = {p['alpha_c']:g}, Fr = {p['Fr']:.4g} ({fr_source}) of the "
+          f"{p['flow']} flow, method {p['method']}; data version {p['data_version']}")
     if args.area != "min":
         print(f"  S_o = l_o max(h_o, h_e): Cd of the atlas' l_o min(h_o, h_e) times {p['area_factor']:.4g}")
     if args.model_band and p["model_band_rel"] == 0:
@@ -490,12 +554,16 @@ def _print_cd(args, p, fits, table, band_note, want_force, fr_source) -> int:
         print(f"  band rule: {p['model_band_rule']}")
     elif band_note:
         print(f"  {band_note}")
+    summary = " (the power law that summarises the points; not the answer's source)" \
+        if p.get("between") == "points" else ""
     for u in p["fits_used"]:
-        print(f"  fit: range {u['range']} ({u['method']}, {u['Fr_lo']:g} <= Fr <= "
+        print(f"  fit{summary}: range {u['range']} ({u['method']}, {u['Fr_lo']:g} <= Fr <= "
               f"{u['Fr_hi']:g}) at alpha_c {u['alpha_c']:g}: Cd = {u['a']:.4g} {power_law_text(u['b'])}"
               f"  (n = {u['n']}, weight {u['weight']:.3g}, evaluated at Fr {u['at_Fr']:.4g})")
     print(f"  local power law used: Cd = {p['a']:.4g} {power_law_text(p['b'])}")
     print(f"  interpolation: {p['interpolation']}")
+    if p.get("between_note"):
+        print(f"  note: {p['between_note']}")
     if p.get("extrapolated"):
         print(f"  WARNING: {p['extrapolated']}")
     if p.get("domain"):

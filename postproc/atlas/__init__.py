@@ -16,6 +16,8 @@ Modules
              interpolation rules (Fr gaps, alpha_c), and the force
 ``check``    the alpha_c interpolation's left-one-out check and its error
              added to the fits
+``interpolant`` Cd between the computed points (the look-up's default): PCHIP
+             through the seed means, exact at them, its left-one-out check
 ``plot``     the atlas figure
 ``obstacles`` another obstacle's Cd: the atlas' times its shape ratio from the
              parametric studies (data/cd_obstacles.csv)
@@ -33,6 +35,7 @@ from .table import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES,
                     aggregate, fit_atlas, runs_frame)
 from .predict import area_convention_factor, force, lagrange_weights, parse_area_rule, predict
 from .check import interpolation_check, with_alpha_interpolation_error
+from .interpolant import fit_misses, loo_check, loo_summary, predict_points
 from .plot import plot_atlas
 from .domain import check_query, domain_table, query_numbers, widening
 from .obstacles import predict_obstacle, shape_ratio
@@ -46,4 +49,5 @@ __all__ = [
     "with_alpha_interpolation_error", "plot_atlas", "predict_obstacle", "shape_ratio",
     "CHOICES_COLUMNS", "BAND_COLUMNS", "ATLAS_BAND_COLUMNS", "band_table", "band_at", "with_model_band",
     "band_for_prediction", "widen_interval", "domain_table", "query_numbers", "check_query", "widening",
+    "predict_points", "loo_check", "loo_summary", "fit_misses",
 ]

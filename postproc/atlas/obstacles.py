@@ -80,14 +80,16 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
 
 
 def predict_obstacle(fits: pd.DataFrame, table: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str,
-                     level: float = 0.95, extra_rel_sd: float = 0.0, reference: str = "r44") -> dict:
+                     level: float = 0.95, extra_rel_sd: float = 0.0, reference: str = "r44",
+                     points: pd.DataFrame | None = None) -> dict:
     """Cd at (Fr, alpha_c) for an obstacle of the parametric studies, with its
     interval (see the module docstring); the keys of :func:`predict` plus
     ``shape_ratio``, ``shape_ratio_sd_ln``, ``shape_ratio_Fr``, ``Fr_assumption``
     (None where the ratio was measured at this Fr) and ``geometry`` (the
-    obstacle's row of the table: width, height, shape, S_o rule)."""
+    obstacle's row of the table: width, height, shape, S_o rule). ``points``: as
+    :func:`predict`'s (the reference obstacle's computed points)."""
     sr = shape_ratio(table, obstacle, float(alpha_c), reference)
-    p = predict(fits, Fr, alpha_c, reference, level=level, extra_rel_sd=extra_rel_sd)
+    p = predict(fits, Fr, alpha_c, reference, level=level, extra_rel_sd=extra_rel_sd, points=points)
     half = math.log(p["hi"] / p["Cd"])
     q = stats.t.ppf(0.5 + level / 2, sr["dof"]) * sr["sd_ln"] if math.isfinite(sr["sd_ln"]) else math.inf
     half_o = math.hypot(half, q)

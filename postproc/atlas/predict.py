@@ -151,8 +151,63 @@ def _predict_at_alpha(sub: pd.DataFrame, Fr: float, level: float, extra_rel_sd: 
     return out
 
 
+def _summary_fits(fits: pd.DataFrame, obstacle: str, method: str, Fr: float, alpha_weights) -> list[dict]:
+    """The power laws that summarise the computed points a points answer comes from: at each
+    alpha_c of ``alpha_weights`` ((alpha_c, weight) pairs), the range holding Fr (on a shared
+    bound the one with the higher Fr_lo), or in a gap between two ranges both, weighted by the
+    position in ln Fr. Empty when the fits have no range of this method."""
+    out = []
+    for a, wa in alpha_weights:
+        sub = fits[(fits["obstacle"].astype(str) == obstacle) & (fits["method"] == method)
+                   & np.isclose(fits["alpha_c"].to_numpy(float), a, rtol=0, atol=_EPS)]
+        if sub.empty:
+            continue
+        inside = sub[(sub["Fr_lo"] - _EPS <= Fr) & (Fr <= sub["Fr_hi"] + _EPS)]
+        if len(inside):
+            picks = [(inside.loc[inside["Fr_lo"].idxmax()], 1.0)]
+        else:
+            left, right = sub[sub["Fr_hi"] < Fr], sub[sub["Fr_lo"] > Fr]
+            if left.empty or right.empty:
+                continue
+            left, right = left.sort_values("Fr_hi").iloc[-1], right.sort_values("Fr_lo").iloc[0]
+            w = (math.log(Fr) - math.log(left["Fr_hi"])) / (math.log(right["Fr_lo"]) - math.log(left["Fr_hi"]))
+            picks = [(left, 1 - w), (right, w)]
+        for row, w in picks:
+            out.append({"range": row["range"], "method": row["method"], "alpha_c": float(a),
+                        "Fr_lo": float(row["Fr_lo"]), "Fr_hi": float(row["Fr_hi"]), "a": float(row["a"]),
+                        "b": float(row["b"]), "n": int(row["n"]), "dof": int(row["dof"]), "at_Fr": Fr,
+                        "weight": float(wa * w)})
+    return out
+
+
+def _predict_from_points(points: pd.DataFrame, fits: pd.DataFrame, Fr: float, alpha_c: float,
+                         obstacle: str, level: float, extra_rel_sd: float, method: str | None) -> dict:
+    """:func:`predict`'s answer from the computed points (postproc.atlas.interpolant)."""
+    from .interpolant import predict_points
+    pp = predict_points(points, Fr, alpha_c, obstacle, level=level, extra_rel_sd=extra_rel_sd, method=method)
+    nodes = pp["alpha_nodes"]
+    if len(nodes) == 1:
+        weights = [(nodes[0], 1.0)]
+    else:
+        arr = np.asarray(nodes)
+        i = int(np.clip(np.searchsorted(arr, alpha_c, side="right") - 1, 0, arr.size - 2))
+        u = (alpha_c - arr[i]) / (arr[i + 1] - arr[i])
+        weights = [(float(arr[i]), 1 - u), (float(arr[i + 1]), u)]
+    used = _summary_fits(fits, obstacle, pp["method"], Fr, weights)
+    b = pp["local_b"]
+    return {
+        "Cd": pp["Cd"], "lo": pp["lo"], "hi": pp["hi"], "Fr": Fr, "alpha_c": alpha_c,
+        "obstacle": obstacle, "level": level, "extra_rel_sd": extra_rel_sd,
+        "fit_range": "..".join(dict.fromkeys(u["range"] for u in used)), "method": pp["method"],
+        "a": pp["Cd"] * Fr ** b, "b": b, "between": "points", "Fr_nodes": pp["Fr_nodes"],
+        "alpha_nodes": nodes, "sd_loo": pp["sd_loo"],
+        "interpolation": pp["interpolation"], "fits_used": used,
+    }
+
+
 def predict(fits: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str = "r44",
-            level: float = 0.95, extra_rel_sd: float = 0.0, method: str | None = None) -> dict:
+            level: float = 0.95, extra_rel_sd: float = 0.0, method: str | None = None,
+            points: pd.DataFrame | None = None) -> dict:
     """Cd at (Fr, alpha_c, obstacle) with a prediction interval at ``level``.
 
     ``fits`` is :func:`fit_atlas`'s table (or its CSV read back). See the module
@@ -162,10 +217,16 @@ def predict(fits: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str = "r44"
     the cannon from Fr = 1.6 on). Raises :class:`OutOfDomain` (naming the
     quantity, value and domain) instead of extrapolating.
 
+    ``points``: the atlas table of computed points (data/cd_atlas.csv). Given, the
+    value and interval come from them (:mod:`postproc.atlas.interpolant`: exact at a
+    computed point, continuous in Fr and alpha_c) and ``fits_used`` names the power
+    laws that summarise them; None: from the power laws themselves.
+
     Returns a dict: ``Cd, lo, hi, Fr, alpha_c, obstacle, level, fit_range``
     (range name, or names joined by '..' across a gap), ``method``, ``a, b`` (the
     local power law Cd = a Fr^-b of the value returned: the fit itself, or its
-    interpolation), ``interpolation`` (text), ``fits_used`` (each fit with its weight).
+    interpolation), ``between`` ("points" or "fits"), ``interpolation`` (text),
+    ``fits_used`` (each fit with its weight).
     """
     if not 0 < level < 1:
         raise ValueError(f"level must be in (0, 1), got {level}")
@@ -175,6 +236,10 @@ def predict(fits: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str = "r44"
     if missing:
         raise ValueError(f"not an atlas fits table: column(s) {', '.join(missing)} missing")
     Fr, alpha_c = float(Fr), float(alpha_c)
+    if points is not None:
+        if not (math.isfinite(Fr) and Fr > 0):
+            raise OutOfDomain(f"Fr = {Fr} is outside the atlas' domain: Fr must be > 0")
+        return _predict_from_points(points, fits, Fr, alpha_c, str(obstacle), level, extra_rel_sd, method)
     obst = fits[fits["obstacle"].astype(str) == str(obstacle)]
     if obst.empty:
         known = ", ".join(sorted(map(str, fits["obstacle"].unique())))
@@ -237,7 +302,7 @@ def predict(fits: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str = "r44"
         "Fr": Fr, "alpha_c": alpha_c, "obstacle": str(obstacle), "level": level,
         "extra_rel_sd": extra_rel_sd, "fit_range": "..".join(names),
         "method": "/".join(methods), "a": math.exp(p["ln_a"]), "b": float(p["b"]),
-        "interpolation": text, "fits_used": p["used"],
+        "between": "fits", "interpolation": text, "fits_used": p["used"],
     }
 
 

@@ -37,7 +37,7 @@ __all__ = [
 #: Columns of the per-run table (one row per LIGGGHTS run).
 RUN_COLUMNS = (
     "run", "method", "obstacle", "alpha_c", "seed", "Fr", "Fr_measured", "Cd",
-    "Cd_block_sem", "F_palier_N", "h_m", "U_m_s", "Phi", "S_o_m2", "area_rule",
+    "Cd_measured", "Cd_block_sem", "F_palier_N", "h_m", "U_m_s", "Phi", "S_o_m2", "area_rule",
     "width_correction", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3",
     "deck_sha256", "liggghts_version", "plugin_version", "commit",
     "Cd_S_min", "Cd_S_max", "n_grains_bed",
@@ -52,6 +52,7 @@ ATLAS_COLUMNS = (
     "Cd_sem", "Cd_block_sem", "F_palier_N", "F_palier_sd_N", "h_m", "U_m_s", "Phi",
     "S_o_m2", "area_rule", "width_correction", "commit", "liggghts_version",
     "plugin_version", "deck_sha256", "runs", "Cd_S_min", "Cd_S_max", "n_grains_bed",
+    "Fr_measured_sd", "Cd_measured", "Cd_measured_sd",
 )
 #: Columns of :func:`fit_atlas`, in order.
 FIT_COLUMNS = (
@@ -115,7 +116,7 @@ def _checked(runs) -> pd.DataFrame:
     dup = df["run"][df["run"].duplicated()]
     if len(dup):
         raise ValueError(f"per-run table: run id {dup.iloc[0]!r} appears more than once")
-    for c in ("alpha_c", "Fr", "Cd", "Cd_block_sem", "Fr_measured", "F_palier_N", "h_m",
+    for c in ("alpha_c", "Fr", "Cd", "Cd_block_sem", "Fr_measured", "Cd_measured", "F_palier_N", "h_m",
               "U_m_s", "Phi", "S_o_m2", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3",
               "Cd_S_min", "Cd_S_max", "n_grains_bed"):
         df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
@@ -168,6 +169,12 @@ def _single_or_joined(values):
 
 
 # ------------------------------------------------------------------------ aggregate
+def _sd_all(col: pd.Series) -> float:
+    """The seeds' sd (ddof 1) of a column, NaN unless every seed has a value."""
+    v = col.to_numpy(float)
+    return float(np.std(v, ddof=1)) if v.size > 1 and np.all(np.isfinite(v)) else float("nan")
+
+
 def aggregate(runs) -> pd.DataFrame:
     """The atlas: one row per (obstacle, method, alpha_c, Fr), seed statistics.
 
@@ -211,6 +218,9 @@ def aggregate(runs) -> pd.DataFrame:
             # Cd under each S_o convention (NaN where a record predates them)
             "Cd_S_min": g["Cd_S_min"].mean(skipna=False), "Cd_S_max": g["Cd_S_max"].mean(skipna=False),
             "n_grains_bed": g["n_grains_bed"].mean(skipna=False),
+            # the flow measured at D_c (the study's Fr and Cd; the cannon only): every seed's or none
+            "Fr_measured_sd": _sd_all(g["Fr_measured"]),
+            "Cd_measured": g["Cd_measured"].mean(skipna=False), "Cd_measured_sd": _sd_all(g["Cd_measured"]),
         })
     out = pd.DataFrame(rows, columns=list(ATLAS_COLUMNS))
     return out.sort_values(["obstacle", "alpha_c", "Fr", "method"]).reset_index(drop=True)
@@ -267,7 +277,11 @@ def _fit_row(fr: np.ndarray, cd: np.ndarray) -> dict:
     return row
 
 
-def fit_atlas(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES) -> pd.DataFrame:
+#: The flows a Cd and its Fr can be of: the imposed one (the sweep's label) or the one measured at D_c.
+FLOWS = {"imposed": ("Fr", "Cd"), "measured": ("Fr_measured", "Cd_measured")}
+
+
+def fit_atlas(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES, flow: str = "imposed") -> pd.DataFrame:
     """Fits Cd = a Fr^-b per (obstacle, alpha_c, Fr range) on the per-seed points.
 
     ``ranges``: dicts ``{"name", "method", "Fr_lo", "Fr_hi"}``; a range takes the
@@ -276,7 +290,15 @@ def fit_atlas(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES) -> pd.DataFrame
     Also records obstacle_width_m, obstacle_height_m and area_rule of the runs
     (what :func:`force` needs to turn a Cd back into a force), and the range's
     mean thickness h_e_m (what the other S_o convention needs).
+
+    ``flow``: "imposed" (Cd and Fr of the imposed flow, the atlas' own) or
+    "measured" (``Cd_measured`` against ``Fr_measured``, the flow at D_c: a run
+    belongs to the range of its imposed Fr, and a run without them, a slow drag,
+    is left out; Fr_lo, Fr_hi, Fr_min and Fr_max are then of the measured Fr).
     """
+    if flow not in FLOWS:
+        raise ValueError(f"flow = {flow!r}: allowed {', '.join(FLOWS)}")
+    x_col, y_col = FLOWS[flow]
     df = _checked(runs)
     rng = _check_ranges(ranges)
     rows = []
@@ -289,7 +311,11 @@ def fit_atlas(runs, ranges: Sequence[dict] = STUDY_ATLAS_RANGES) -> pd.DataFrame
                  & (g["Fr"] <= r["Fr_hi"] + _EPS))
             row = {"obstacle": obst, "alpha_c": float(alpha), "range": r["name"],
                    "method": r["method"], "Fr_lo": r["Fr_lo"], "Fr_hi": r["Fr_hi"]}
-            row.update(_fit_row(g.loc[m, "Fr"].to_numpy(float), g.loc[m, "Cd"].to_numpy(float)))
+            m &= np.isfinite(g[x_col]) & np.isfinite(g[y_col])
+            row.update(_fit_row(g.loc[m, x_col].to_numpy(float), g.loc[m, y_col].to_numpy(float)))
+            if flow == "measured" and row["n"]:
+                # the range as measured: the measured Fr of its runs
+                row["Fr_lo"], row["Fr_hi"] = row["Fr_min"], row["Fr_max"]
             # the flow (or bed) thickness of the range's runs: what turns its Cd into
             # the other S_o convention (postproc.atlas.predict.area_convention_factor)
             row.update(geom, alpha_interp_sd_log=float("nan"),

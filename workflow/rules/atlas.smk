@@ -106,9 +106,11 @@ rule atlas_build:
     output:
         table=f"{APUB}/cd_atlas.csv",
         fits=f"{APUB}/cd_atlas_fits.csv",
+        fits_measured=f"{APUB}/cd_atlas_fits_measured.csv",
         png=f"{APUB}/cd_atlas.png",
         svg=f"{APUB}/cd_atlas.svg",
         interpolation=f"{APUB}/atlas/interpolation_check.csv",
+        interpolant=f"{APUB}/atlas/interpolant_check.csv",
         withheld=f"{APUB}/atlas/withheld.csv",
         domain=f"{APUB}/atlas/domain.csv",
         manifest=f"{APUB}/atlas/manifest.json",
@@ -144,6 +146,7 @@ rule atlas_summary:
         table=f"{APUB}/cd_atlas.csv",
         fits=f"{APUB}/cd_atlas_fits.csv",
         interpolation=f"{APUB}/atlas/interpolation_check.csv",
+        interpolant=f"{APUB}/atlas/interpolant_check.csv",
         trims=f"{APUB}/atlas/trims.csv",
     output:
         f"{APUB}/atlas/summary.md",

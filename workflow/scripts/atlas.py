@@ -63,13 +63,18 @@ def cmd_build(a) -> int:
     fits = A.with_alpha_interpolation_error(A.fit_atlas(runs, ranges), check)
     with_choices_band(atlas, a.choices).to_csv(out / "cd_atlas.csv", index=False)
     fits.to_csv(out / "cd_atlas_fits.csv", index=False)
+    # the study's convention: Cd and Fr of the flow measured at D_c (the cannon's; cd --flow measured)
+    A.fit_atlas(runs, ranges, flow="measured").to_csv(out / "cd_atlas_fits_measured.csv", index=False)
     check.to_csv(out / "atlas" / "interpolation_check.csv", index=False)
+    A.loo_check(atlas).to_csv(out / "atlas" / "interpolant_check.csv", index=False)
     published = set(runs["run"])
     A.domain_table([r for r in records if r["run"] in published]).to_csv(out / "atlas" / "domain.csv", index=False)
     A.plot_atlas(atlas, fits, out / "cd_atlas.png", out / "cd_atlas.svg")
     # the tables the look-up reads, with their checksums (postproc.data_manifest)
     data_manifest.write(out / "atlas" / data_manifest.MANIFEST_NAME,
-                        [out / "cd_atlas.csv", out / "cd_atlas_fits.csv", out / "atlas" / "interpolation_check.csv",
+                        [out / "cd_atlas.csv", out / "cd_atlas_fits.csv", out / "cd_atlas_fits_measured.csv",
+                         out / "atlas" / "interpolation_check.csv",
+                         out / "atlas" / "interpolant_check.csv",
                          out / "atlas" / "withheld.csv", out / "atlas" / "domain.csv"], made_by="atlas_build (make atlas)", commit=R.git_commit())
     return 0
 
@@ -143,7 +148,17 @@ def cmd_summary(a) -> int:
                              "r2", "resid_sd_log"]], floatfmt=".4g"), "",
         "## Cohesion: Cd(alpha_c) / Cd(0) per range", "",
         markdown_table(ratios, floatfmt=".3f"), "",
-        "## The alpha_c interpolation, left out and predicted from its neighbours", "",
+        "## The look-up between computed points: the interpolant, left one out", "",
+        "Each inner computed point predicted by the interpolant (PCHIP of ln Cd in ln Fr, then in "
+        "alpha_c; postproc.atlas.interpolant) from the others (atlas/interpolant_check.csv); "
+        "sd_loo_ln is the interpolation term of the look-up's interval. At a computed point "
+        "the interpolant is that point's seed mean.", "",
+        markdown_table(A.loo_summary(pd.read_csv(a.atlas_dir / "atlas" / "interpolant_check.csv")),
+                       floatfmt=".4g"), "",
+        "The power laws (the published summary) at the computed points they fit, |a Fr^-b / Cd - 1| "
+        "over every alpha_c:", "",
+        markdown_table(A.fit_misses(atlas, fits), floatfmt=".4g"), "",
+        "## The power laws' alpha_c interpolation, left out and predicted from its neighbours", "",
         markdown_table(interp[["alpha_c", "alpha_below", "alpha_above", "method", "Fr", "Cd_computed",
                                "Cd_pred", "lo", "hi", "rel_err", "inside"]], floatfmt=".4g"), "",
     ]
