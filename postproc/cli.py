@@ -174,9 +174,11 @@ def build_parser():
     cd.add_argument("--phi", type=_number("Phi", 0, 0.74, hi_open=False),
                     help="mean solid fraction")
     cd.add_argument("--width", type=_number("width", 0, unit=" m"),
-                    help="obstacle width (m; default the atlas obstacle's)")
+                    help="obstacle width l_o (m; default the obstacle's own): for the atlas' obstacle, another "
+                         "width is the parametric width study's obstacle of that width, or one between two "
+                         "computed widths (postproc.atlas.sizes); refused outside the study")
     cd.add_argument("--height", type=_number("height", 0, unit=" m"),
-                    help="obstacle height (m; default the atlas obstacle's)")
+                    help="obstacle height h_o (m), as --width along the height study")
     cd.add_argument("--rho", type=_number("rho", 0, unit=" kg/m^3"), default=2500.0,
                     help="grain density (kg/m^3, default 2500)")
     cd.add_argument("--d", type=_number("d", 0, unit=" m"), default=None,
@@ -292,8 +294,6 @@ def _cmd_cd(args, parser) -> int:
     want_force = all(v is not None for v in flow)
     if args.phi is not None and not want_force:
         parser.error("the force needs --h, --U and --phi together")
-    if (args.width is not None or args.height is not None) and not want_force:
-        parser.error("--width/--height are used for the force only: give --h, --U and --phi")
     try:
         p, fits, table, band_note = answer(args, fr, fr_source)
     except Refusal as e:
@@ -350,23 +350,28 @@ def answer(args, fr: float, fr_source: str):
         else:
             between_note = (f"no table of the computed points (cd_atlas.csv) beside {args.atlas}: "
                             "Cd from the power laws (as --between fits)")
-    table = None
+    table, obstacle, size_note = None, args.obstacle, None
     try:
-        if args.obstacle in set(fits["obstacle"].astype(str)):
-            p = predict(fits, fr, args.alpha_c, args.obstacle, level=args.level,
+        sized = _sized_obstacle(args, fits, measured)
+        if sized is not None:
+            obstacle, table, size_note = sized["obstacle"], sized["table"], sized["text"]
+        if obstacle in set(fits["obstacle"].astype(str)):
+            p = predict(fits, fr, args.alpha_c, obstacle, level=args.level,
                         extra_rel_sd=args.extra_rel_sd, method=method, points=points)
         else:
             tpath = find_atlas(args.obstacles)
-            if tpath is None:
+            if tpath is None and table is None:
                 known = ", ".join(sorted(map(str, fits["obstacle"].unique())))
-                raise OutOfDomain(f"obstacle = {args.obstacle!r} is not in the atlas (computed: {known}) "
+                raise OutOfDomain(f"obstacle = {obstacle!r} is not in the atlas (computed: {known}) "
                                   f"and the parametric studies' table {args.obstacles} is not there")
             if args.method == "slow_drag":
-                raise OutOfDomain(f"obstacle = {args.obstacle!r}: its shape ratio was measured by the "
+                raise OutOfDomain(f"obstacle = {obstacle!r}: its shape ratio was measured by the "
                                   "cannon only; the slow drag takes no ratio it did not measure")
-            table = read_published(tpath, "obstacles")
-            p = predict_obstacle(fits, table, fr, args.alpha_c, args.obstacle, level=args.level,
+            table = read_published(tpath, "obstacles") if table is None else table
+            p = predict_obstacle(fits, table, fr, args.alpha_c, obstacle, level=args.level,
                                  extra_rel_sd=args.extra_rel_sd, points=points)
+        if size_note:
+            p["size_note"] = size_note
     except OutOfDomain as e:
         raise Refusal(f"out of the atlas' domain: {e}") from None
     except DataIntegrityError as e:
@@ -405,6 +410,37 @@ def answer(args, fr: float, fr_source: str):
         band_note = _band_left_out(p, choices)
     _check_domain(args, p, fits, table, path)
     return p, fits, table, band_note
+
+
+def _sized_obstacle(args, fits, measured: bool) -> dict | None:
+    """For the atlas' own obstacle asked with another --width / --height: the computed
+    obstacle of that size, or one made between two computed sizes of the width or
+    height study (postproc.atlas.sizes), never r44's Cd on another area; None when the
+    sizes are r44's (or not given), or under --extrapolate when no study holds them (the
+    domain check then widens r44's answer). OutOfDomain otherwise."""
+    if args.obstacle != "r44" or (args.width is None and args.height is None):
+        return None
+    from .atlas import OutOfDomain
+    from .atlas.sizes import SIZE_MATCH_REL, obstacle_for_size
+    own = fits[fits["obstacle"].astype(str) == "r44"]
+    w0, h0 = float(own["obstacle_width_m"].dropna().iloc[0]), float(own["obstacle_height_m"].dropna().iloc[0])
+    w = args.width if args.width is not None else w0
+    h = args.height if args.height is not None else h0
+    if abs(w / w0 - 1) <= SIZE_MATCH_REL and abs(h / h0 - 1) <= SIZE_MATCH_REL:
+        return None
+    if measured:
+        raise OutOfDomain(f"--flow measured with l_o = {w:g} m, h_o = {h:g} m: the parametric studies' obstacles "
+                          "are of the imposed flow; ask it with --flow imposed")
+    tpath = find_atlas(args.obstacles)
+    if tpath is None:
+        raise OutOfDomain(f"l_o = {w:g} m, h_o = {h:g} m is not r44's size ({w0:g} x {h0:g} m) and the "
+                          f"parametric studies' table {args.obstacles} is not there")
+    try:
+        return obstacle_for_size(read_published(tpath, "obstacles"), w, h)
+    except OutOfDomain:
+        if args.extrapolate:
+            return None
+        raise
 
 
 def _measured_points(points, path):
@@ -564,6 +600,8 @@ def _print_cd(args, p, fits, table, band_note, want_force, fr_source) -> int:
     print(f"  interpolation: {p['interpolation']}")
     if p.get("between_note"):
         print(f"  note: {p['between_note']}")
+    if p.get("size_note"):
+        print(f"  size: {p['size_note']}")
     if p.get("extrapolated"):
         print(f"  WARNING: {p['extrapolated']}")
     if p.get("domain"):

@@ -86,7 +86,7 @@ def drag_coefficient(Fr: float | None = None, alpha_c: float = 0.0, *, U_m_s: fl
     ap, cd = build_parser()
     known = {a.dest for a in cd._actions}
     bad = sorted(set(options) - known - {"help"})
-    if bad or {"h", "U", "phi", "width", "height", "json"} & set(options):
+    if bad or {"h", "U", "phi", "json"} & set(options):
         raise TypeError(f"drag_coefficient: unknown option(s) {', '.join(bad) or 'of the force'} "
                         "(the force: postproc.atlas.force on the answer's prediction)")
 
