@@ -10,7 +10,7 @@ NP           ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run report test verify bench atlas parametric cohesive-choices slow-drag-plateau slow-drag-bed bench-dry-run progress clean
+.PHONY: setup apt venv plugin run report test test-fast test-tiers verify bench atlas parametric cohesive-choices slow-drag-plateau slow-drag-bed bench-dry-run progress clean
 
 setup: apt venv plugin
 
@@ -131,6 +131,14 @@ verify: setup
 test: setup
 	$(PY) -m pyflakes $$(git ls-files '*.py' 2>/dev/null || find . -name '*.py' -not -path './.venv/*')
 	$(PY) -m pytest tests -q
+
+# the unit tier only (no LIGGGHTS, no Snakemake subprocess; tests/tiers.json): minutes
+test-fast: setup
+	GRANULAR_TIER=unit $(PY) -m pytest tests -q -m unit
+
+# the whole suite, recording each test's tier into tests/tiers.json (commit it)
+test-tiers: setup
+	GRANULAR_RECORD_TIERS=1 $(PY) -m pytest tests -q
 
 bench: setup
 	$(PY) workflow/scripts/bench_all.py $(if $(QUICK),--quick)

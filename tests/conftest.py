@@ -2,12 +2,87 @@
 project's packages are installed into the venv (pyproject.toml), and the
 workflow's command-line scripts are loaded from their files by ``load_script``."""
 import importlib.util
+import json
+import os
+import subprocess
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPTS = ROOT / "workflow" / "scripts"
+
+# ----------------------------------------------------------------- test tiers
+# Each test's tier, by what it starts: "unit" (no LIGGGHTS, no Snakemake subprocess),
+# "liggghts" (a LIGGGHTS run) or "pipeline" (a Snakemake subprocess), recorded per
+# test function in tests/tiers.json by a full run with GRANULAR_RECORD_TIERS=1
+# (make test-tiers) and registered as markers (pyproject.toml): make test-fast is
+# pytest -m unit. A test not in the file yet is "unclassified" (in make test, not in
+# make test-fast). A LIGGGHTS start is seen in any child process: bin/liggghts runs
+# $LIGGGHTS_EXE, here a shim that notes the start in a probe file; a Snakemake
+# subprocess by its command line. Under GRANULAR_TIER=unit a test that starts
+# either fails: the fast tier stays what it says.
+TIERS_FILE = ROOT / "tests" / "tiers.json"
+TIER_ORDER = ("unit", "liggghts", "pipeline")
+_started: dict[str, set] = {}
+_current = {"test": None}
+_popen_init = subprocess.Popen.__init__
+
+
+def _watching_init(self, args, *a, **kw):
+    words = [os.path.basename(str(x)) for x in (args if isinstance(args, (list, tuple)) else [args])]
+    if "snakemake" in " ".join(words) and _current["test"]:
+        _started[_current["test"]].add("pipeline")
+    _popen_init(self, args, *a, **kw)
+
+
+def pytest_configure(config):
+    import shutil
+    import tempfile
+    subprocess.Popen.__init__ = _watching_init
+    real = os.environ.get("LIGGGHTS_EXE") or shutil.which("liggghts") or "/usr/bin/liggghts"
+    d = Path(tempfile.mkdtemp(prefix="tier_probe_"))
+    probe = d / "starts"
+    probe.touch()
+    shim = d / "liggghts"
+    shim.write_text(f'#!/bin/sh\necho x >> "{probe}"\nexec "{real}" "$@"\n')
+    shim.chmod(0o755)
+    os.environ["LIGGGHTS_EXE"] = str(shim)
+    config._tier_probe = probe
+
+
+def _function_id(nodeid: str) -> str:
+    return nodeid.split("[", 1)[0]
+
+
+def pytest_collection_modifyitems(config, items):
+    tiers = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
+    for item in items:
+        item.add_marker(getattr(pytest.mark, tiers.get(_function_id(item.nodeid), "unclassified")))
+
+
+@pytest.fixture(autouse=True)
+def _tier_watch(request):
+    test = _current["test"] = _function_id(request.node.nodeid)
+    kinds = _started.setdefault(test, set())
+    probe = request.config._tier_probe
+    before = probe.stat().st_size
+    yield
+    _current["test"] = None
+    if probe.stat().st_size > before:
+        kinds.add("liggghts")
+    if os.environ.get("GRANULAR_TIER") == "unit" and kinds:
+        pytest.fail(f"{test} starts {', '.join(sorted(kinds))} but is in the unit tier: "
+                    "regenerate tests/tiers.json (make test-tiers)")
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if not os.environ.get("GRANULAR_RECORD_TIERS") or not _started:
+        return
+    old = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
+    for test, kinds in _started.items():
+        old[test] = max(kinds, key=TIER_ORDER.index) if kinds else "unit"
+    TIERS_FILE.write_text(json.dumps(dict(sorted(old.items())), indent=0) + "\n")
 
 
 def load_script(name: str):
