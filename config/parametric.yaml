@@ -42,6 +42,14 @@ reduction:
 
 parametric:
   publish: data                    # data/cd_obstacles.csv, data/obstacles/ (plots, summary.md, runs/)
+  # the shape ratio across Fr (issue 32): the screens, the width and height extremes, the
+  # 30/60/90 deg wedges at both frictions and the strongest arc, also at the cannon's
+  # Fr 2.5 and 7.2, dry and alpha_c 1 (192 runs, about 70 min on 2 cores)
+  across_Fr:
+    Fr: [2.5, 7.2]
+    alpha_c: [0.0, 1.0]
+    obstacles: [r33, r44, r38, r48, c4, w2, wide, h2, tall, wedge30_mu0, wedge60_mu0, wedge90_mu0,
+                wedge30_mu36, wedge60_mu36, wedge90_mu36, arc1]
   flow_thickness_m: 0.04           # h_e of h_o / h_e: the injected thickness h_i
   studies:
     - name: screens

@@ -506,6 +506,8 @@ def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
             row[f"{k}_min"] = row[f"{k}_max"] = v
     numbers = query_numbers(h_m=args.h, d_m=args.d, width_m=l_o, height_m=h_o, channel_width_m=args.channel_width)
     outside = check_query(row, numbers)
+    if p.get("ratio_outside"):
+        outside.append(p["ratio_outside"])             # another obstacle's shape ratio, outside its measured Fr
     for name, asked, own in (("l_o_m", args.width, l_o), ("h_o_m", args.height, h_o)):
         if asked is not None and abs(asked / own - 1) > 0.01:
             outside.append({"number": name, "value": float(asked), "lo": own, "hi": own, "factor": asked / own})

@@ -198,3 +198,18 @@ def width_scaling(runs: pd.DataFrame, obstacles: list[str]) -> pd.DataFrame:
             f = power_fit(g["width_m"].to_numpy(), np.asarray(y, float))
             rows.append({"alpha_c": alpha, "quantity": name, **f})
     return pd.DataFrame(rows)
+
+
+def ratio_table(table: pd.DataFrame, reference: str = "r44") -> pd.DataFrame:
+    """Each obstacle's shape ratio Cd / Cd_reference at every (alpha_c, Fr) both were
+    computed at: columns obstacle, alpha_c, Fr, ratio, ratio_sd_ln (of the two seed
+    means), n_seeds (the fewer), the look-up's ratios (postproc.atlas.obstacles)."""
+    import math
+    from .atlas.obstacles import _ratio_nodes
+    rows = []
+    for obst in sorted(set(table["obstacle"].astype(str)) - {reference}):
+        for a in sorted(set(table.loc[table["obstacle"].astype(str) == obst, "alpha_c"].astype(float))):
+            for fr, y, var, n in _ratio_nodes(table, obst, a, reference):
+                rows.append({"obstacle": obst, "alpha_c": a, "Fr": fr, "ratio": math.exp(y),
+                             "ratio_sd_ln": math.sqrt(var) if math.isfinite(var) else float("nan"), "n_seeds": n})
+    return pd.DataFrame(rows, columns=["obstacle", "alpha_c", "Fr", "ratio", "ratio_sd_ln", "n_seeds"])

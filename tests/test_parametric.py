@@ -222,8 +222,10 @@ def test_another_obstacle_s_cd_is_the_atlas_times_its_shape_ratio(tmp_path):
     # between computed alpha_c: ln ratio linear
     q = predict_obstacle(fits, table, 4.8, 0.25, "wedge60_mu0")
     assert q["shape_ratio"] == pytest.approx(math.sqrt((1.2 / 1.8) * (1.5 / 2.1)), rel=1e-9)
-    # another Fr: the ratio is an assumption, said so
-    assert "assumed independent of Fr" in predict_obstacle(fits, table, 3.0, 0.0, "wedge60_mu0")["Fr_assumption"]
+    # another Fr than measured: the nearest measured ratio, said so, and the Fr flagged outside (cd refuses it)
+    o = predict_obstacle(fits, table, 3.0, 0.0, "wedge60_mu0")
+    assert "measured at Fr 4.8 only" in o["Fr_assumption"] and o["shape_ratio"] == pytest.approx(1.2 / 1.8)
+    assert o["ratio_outside"] == {"number": "Fr_ratio", "value": 3.0, "lo": 4.8, "hi": 4.8, "factor": 3.0 / 4.8}
     with pytest.raises(OutOfDomain, match=r"'wedge45' is in neither .* \(computed: c4, r44, wedge60_mu0\)"):
         predict_obstacle(fits, table, 4.8, 0.0, "wedge45")
     with pytest.raises(OutOfDomain, match="alpha_c = 1.5 is outside"):
@@ -255,8 +257,67 @@ def test_cd_command_model_band_for_a_studies_obstacle(tmp_path, capsys):
     assert main(["cd", "--Fr", "4.8", "--alpha-c", "0.5", "--obstacle", "wedge60_mu0",
                  "--obstacles", str(path), "--choices", str(choices), "--model-band", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    p = predict_obstacle(pd.read_csv(ROOT / "data" / "cd_atlas_fits.csv"), table, 4.8, 0.5, "wedge60_mu0")
+    p = predict_obstacle(pd.read_csv(ROOT / "data" / "cd_atlas_fits.csv"), table, 4.8, 0.5, "wedge60_mu0",
+                         points=pd.read_csv(ROOT / "data" / "cd_atlas.csv"))
     assert out["model_band_rel"] == pytest.approx(0.09) and out["model_band_choice"] == "rolling"
     assert "any obstacle (here wedge60_mu0)" in out["model_band_rule"]
     assert out["hi"] == pytest.approx(p["hi"] * 1.09, rel=1e-12)
     assert out["lo"] == pytest.approx(p["lo"] / 1.09, rel=1e-12)
+
+
+def _ratio_table(frs=(2.5, 4.8, 7.2)):
+    """r44 and wedge60_mu0 at several Fr: the wedge's ratio 0.5 (Fr / 4.8)^0.3 x (1 + alpha_c)."""
+    rows = []
+    for fr in frs:
+        for a in (0.0, 1.0):
+            for name, cd in (("r44", 2.0 * (fr / 4.8) ** -0.6 * (1 + a)),
+                             ("wedge60_mu0", 2.0 * (fr / 4.8) ** -0.6 * 0.5 * (fr / 4.8) ** 0.3 * (1 + a) ** 2)):
+                rows.append({"obstacle": name, "studies": "wedge", "alpha_c": a, "Fr": fr, "n_seeds": 3,
+                             "shape": "flat" if name == "r44" else "wedge", "width_m": 0.04, "height_m": 0.04,
+                             "Cd": cd, "Cd_sd": 0.02 * cd, "area_rule": "S_o = l_o * min(h_o, h_e)"})
+    return pd.DataFrame(rows)
+
+
+def test_the_shape_ratio_across_Fr():
+    from postproc.atlas import shape_ratio
+    from postproc.atlas.obstacles import ratio_fr_check
+    t = _ratio_table()
+    truth = lambda fr, a: 0.5 * (fr / 4.8) ** 0.3 * (1 + a)                  # noqa: E731
+    for fr in (2.5, 4.8, 7.2):                                              # measured: that one, no rule error
+        r = shape_ratio(t, "wedge60_mu0", 1.0, Fr=fr)
+        assert r["ratio"] == pytest.approx(truth(fr, 1.0)) and r["outside"] is None
+        assert r["sd_ln"] == pytest.approx(math.sqrt(2 * 0.02 ** 2 / 3))
+    # between measured Fr: ln ratio linear in ln Fr (exact on this power law), the rule's
+    # left-one-out error (0 here: a power law) in quadrature
+    assert ratio_fr_check(t)["ln_err"].abs().max() < 1e-12
+    r = shape_ratio(t, "wedge60_mu0", 0.5, Fr=3.5)
+    assert r["ratio"] == pytest.approx(math.sqrt(truth(3.5, 0.0) * truth(3.5, 1.0)), rel=1e-9)
+    assert "between the measured Fr 2.5 and 4.8" in r["text"] and r["outside"] is None
+    # outside: the nearest measured one, flagged
+    r = shape_ratio(t, "wedge60_mu0", 0.0, Fr=1.0)
+    assert r["outside"] == (2.5, 7.2) and r["Fr_measured"] == 2.5 and r["ratio"] == pytest.approx(truth(2.5, 0.0))
+    # a ratio that is not a power law of Fr: its left-one-out error enters between the measured Fr
+    bent = t.copy()
+    m = (bent["obstacle"] == "wedge60_mu0") & (bent["Fr"] == 4.8)
+    bent.loc[m, ["Cd", "Cd_sd"]] *= 1.1
+    sd = float(np.sqrt(np.mean(ratio_fr_check(bent)["ln_err"] ** 2)))
+    assert sd > 0.05
+    u = math.log(3.5 / 2.5) / math.log(4.8 / 2.5)
+    r = shape_ratio(bent, "wedge60_mu0", 0.0, Fr=3.5)
+    assert r["sd_ln"] ** 2 == pytest.approx(2 * 0.02 ** 2 / 3 + (sd * 4 * u * (1 - u)) ** 2, rel=1e-9)
+
+
+def test_cd_refuses_a_shape_ratio_outside_its_measured_Fr(tmp_path, capsys):
+    from postproc.cli import main
+    path = tmp_path / "cd_obstacles.csv"
+    _ratio_table().to_csv(path, index=False)
+    base = ["cd", "--alpha-c", "0", "--obstacle", "wedge60_mu0", "--obstacles", str(path), "--json"]
+    assert main([*base, "--Fr", "3.5"]) == 0                                # between measured Fr: answered
+    assert json.loads(capsys.readouterr().out)["ratio_outside"] is None
+    assert main([*base, "--Fr", "9.4"]) == 2
+    err = capsys.readouterr().err
+    assert "Fr_ratio = 9.4" in err and "outside the computed 2.5 .. 7.2" in err
+    assert main([*base, "--Fr", "1.0"]) == 2                                # the slow drag's Fr: no ratio measured
+    capsys.readouterr()
+    assert main([*base, "--Fr", "9.4", "--extrapolate"]) == 0
+    assert "EXTRAPOLATED" in json.loads(capsys.readouterr().out)["extrapolated"]

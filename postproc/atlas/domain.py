@@ -33,6 +33,8 @@ NUMBERS = {
 #: the obstacle's own size, checked when a query gives another (never r44's Cd on another area)
 GEOMETRY = {"l_o_m": "the obstacle's width in m, not the computed obstacle's",
             "h_o_m": "the obstacle's height in m, not the computed obstacle's"}
+#: the parametric studies' own number: the Fr their shape ratios were measured at
+RATIO = {"Fr_ratio": "the Fr of another obstacle's shape ratio, measured by the parametric studies"}
 
 #: a number within this relative distance of a computed bound is inside: the study's 5 mm beads
 #: are d = 4.93 mm here (h/d 8.1 for h = 4 cm); how Cd moves with the grain scale is not computed yet
@@ -98,7 +100,7 @@ def check_query(domain_row, numbers: dict) -> list[dict]:
 
 def describe(outside: list[dict]) -> str:
     """One sentence per number outside: its name, value and the computed range."""
-    names = {**NUMBERS, **GEOMETRY}
+    names = {**NUMBERS, **GEOMETRY, **RATIO}
     return "; ".join(f"{o['number']} = {o['value']:.3g} ({names[o['number']]}) is outside the computed "
                      f"{o['lo']:.3g} .. {o['hi']:.3g}" for o in outside)
 

@@ -2,13 +2,20 @@
 reference obstacle times the obstacle's shape ratio measured in the parametric
 studies (data/cd_obstacles.csv).
 
-ratio(alpha_c) = Cd_obstacle / Cd_reference, both seed means of the studies at
-the same Fr (the cannon reference set, Fr 4.8) and alpha_c; between two
-computed alpha_c, ln ratio is linear in alpha_c. Its sd in ln is that of the
-two seed means, sqrt(sd_o^2 / (n_o Cd_o^2) + sd_r^2 / (n_r Cd_r^2)), added in
-quadrature (with the t quantile of the fewer seeds) to the atlas' own
-interval in ln Cd. At another Fr than the studies' the ratio is *assumed*
-independent of Fr (the studies measured it at one Fr only): the answer says so.
+ratio(Fr, alpha_c) = Cd_obstacle / Cd_reference, both seed means of the studies
+at the same Fr and alpha_c. Its sd in ln is that of the two seed means,
+sqrt(sd_o^2 / (n_o Cd_o^2) + sd_r^2 / (n_r Cd_r^2)), added in quadrature (with
+the t quantile of the fewer seeds) to the atlas' own interval in ln Cd.
+
+* alpha_c: between two computed alpha_c, ln ratio is linear in alpha_c.
+* Fr: at a measured Fr (within :data:`FR_MATCH_REL`), that one; between two
+  measured Fr, ln ratio linear in ln Fr, with, in quadrature, the rule's own
+  error ``sd_loo 4u(1 - u)`` (sd_loo: the rms ln error of the same rule on the
+  studies, each inner measured Fr of every obstacle left out and predicted from
+  its neighbours; :func:`ratio_fr_check`); outside the measured Fr (the slow
+  drag's among them) there is no ratio: :func:`predict_obstacle` answers with
+  the nearest measured one and says the Fr is outside (``ratio_outside``), which
+  the look-up refuses, or widens under --extrapolate.
 """
 from __future__ import annotations
 
@@ -21,7 +28,7 @@ from scipy import stats
 from .predict import predict
 from .table import OutOfDomain
 
-__all__ = ["predict_obstacle", "shape_ratio"]
+__all__ = ["predict_obstacle", "shape_ratio", "ratio_fr_check"]
 
 _EPS = 1e-9
 #: |Fr / Fr_studies - 1| within this: the ratio is used where it was measured
@@ -32,10 +39,77 @@ def _fmt(v: float) -> str:
     return f"{v:g}"
 
 
-def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: str = "r44") -> dict:
-    """{ratio, sd_ln, dof, Fr, alpha_nodes, text}: the obstacle's Cd over the
-    reference's at alpha_c (ln-linear between computed alpha_c); OutOfDomain
-    when the table has no such obstacle or alpha_c outside its computed ones."""
+def _ratio_nodes(table: pd.DataFrame, obstacle: str, alpha: float, reference: str) -> list[tuple]:
+    """[(Fr, ln ratio, var ln, n)] of the obstacle against the reference at one computed
+    alpha_c, at every Fr both were computed at, sorted by Fr."""
+    o = table[(table["obstacle"].astype(str) == obstacle)
+              & np.isclose(table["alpha_c"].astype(float), alpha, atol=_EPS, rtol=0)]
+    r = table[(table["obstacle"].astype(str) == reference)
+              & np.isclose(table["alpha_c"].astype(float), alpha, atol=_EPS, rtol=0)]
+    out = []
+    for ro in o.itertuples():
+        match = r[np.isclose(r["Fr"].astype(float), float(ro.Fr), rtol=1e-9, atol=0)]
+        if match.empty:
+            continue
+        rr = match.iloc[0]
+        var = 0.0
+        for n, sd, cd in ((ro.n_seeds, ro.Cd_sd, ro.Cd), (rr["n_seeds"], rr["Cd_sd"], rr["Cd"])):
+            n, sd, cd = int(n), float(sd), float(cd)
+            var += (sd / cd) ** 2 / n if n > 1 and math.isfinite(sd) else math.nan
+        out.append((float(ro.Fr), math.log(float(ro.Cd) / float(rr["Cd"])), var,
+                    min(int(ro.n_seeds), int(rr["n_seeds"]))))
+    return sorted(out)
+
+
+def ratio_fr_check(table: pd.DataFrame, reference: str = "r44") -> pd.DataFrame:
+    """Each inner measured Fr of every obstacle's ratio left out and predicted from its
+    two neighbours (ln ratio linear in ln Fr), at every alpha_c: columns obstacle,
+    alpha_c, Fr, ratio, ratio_pred, ln_err (empty while no ratio is measured at 3 Fr)."""
+    rows = []
+    for obst in sorted(set(table["obstacle"].astype(str)) - {reference}):
+        for a in sorted(set(table.loc[table["obstacle"].astype(str) == obst, "alpha_c"].astype(float))):
+            nodes = _ratio_nodes(table, obst, a, reference)
+            for k in range(1, len(nodes) - 1):
+                (f0, y0, _, _), (f, y, _, _), (f1, y1, _, _) = nodes[k - 1], nodes[k], nodes[k + 1]
+                w = math.log(f / f0) / math.log(f1 / f0)
+                yp = (1 - w) * y0 + w * y1
+                rows.append({"obstacle": obst, "alpha_c": a, "Fr": f, "ratio": math.exp(y),
+                             "ratio_pred": math.exp(yp), "ln_err": yp - y})
+    return pd.DataFrame(rows, columns=["obstacle", "alpha_c", "Fr", "ratio", "ratio_pred", "ln_err"])
+
+
+def _ratio_at_Fr(nodes: list[tuple], Fr: float | None, sd_loo: float) -> dict:
+    """ln ratio, var, n, the Fr it stands for and the rule's text at Fr from one
+    alpha_c's nodes; ``outside`` (lo, hi) of the measured Fr when Fr is not in them."""
+    frs = [n[0] for n in nodes]
+    if Fr is None:
+        Fr = frs[0]
+    near = min(nodes, key=lambda n: abs(math.log(Fr / n[0])))
+    if abs(Fr / near[0] - 1) <= FR_MATCH_REL:
+        return {"y": near[1], "var": near[2], "n": near[3], "Fr": near[0], "outside": None,
+                "text": f"measured at Fr {_fmt(near[0])}"}
+    if len(nodes) >= 2 and frs[0] < Fr < frs[-1]:
+        k = max(i for i, f in enumerate(frs) if f < Fr)
+        (f0, y0, v0, n0), (f1, y1, v1, n1) = nodes[k], nodes[k + 1]
+        u = math.log(Fr / f0) / math.log(f1 / f0)
+        sd = (1 - u) * math.sqrt(v0) + u * math.sqrt(v1)
+        interp = sd_loo * 4 * u * (1 - u) if math.isfinite(sd_loo) else 0.0
+        return {"y": (1 - u) * y0 + u * y1, "var": sd ** 2 + interp ** 2, "n": min(n0, n1), "Fr": Fr,
+                "outside": None,
+                "text": (f"ln ratio linear in ln Fr between the measured Fr {_fmt(f0)} and {_fmt(f1)} (u {u:.3g}; "
+                         f"the rule's error left one out {sd_loo:.3g} in ln x 4u(1-u))")}
+    return {"y": near[1], "var": near[2], "n": near[3], "Fr": near[0], "outside": (frs[0], frs[-1]),
+            "text": f"measured at Fr {', '.join(_fmt(f) for f in frs)} only: the nearest, {_fmt(near[0])}"}
+
+
+def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: str = "r44",
+                Fr: float | None = None) -> dict:
+    """{ratio, sd_ln, dof, Fr, Fr_measured, outside, alpha_nodes, text}: the obstacle's Cd
+    over the reference's at (Fr, alpha_c) by the module docstring's rules (Fr None: at
+    the lowest measured Fr). ``Fr`` is the Fr the ratio stands for, ``Fr_measured`` the
+    Fr it was measured at, ``outside`` the measured (lo, hi) when Fr is outside them
+    (the nearest measured ratio then). OutOfDomain when the table has no such obstacle
+    or alpha_c is outside its computed ones."""
     known = sorted(map(str, table["obstacle"].unique()))
     rows = table[table["obstacle"].astype(str) == obstacle]
     if rows.empty:
@@ -49,34 +123,35 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
         raise OutOfDomain(f"alpha_c = {_fmt(alpha_c)} is outside the parametric studies' domain for "
                           f"{obstacle}: {_fmt(alphas[0])} <= alpha_c <= {_fmt(alphas[-1])} "
                           f"(computed: {', '.join(_fmt(a) for a in alphas)})")
+    check = ratio_fr_check(table, reference)
+    sd_loo = float(np.sqrt(np.mean(check["ln_err"] ** 2))) if len(check) else math.nan
 
     def node(a):
-        o = rows[np.isclose(rows["alpha_c"].astype(float), a, atol=_EPS, rtol=0)].iloc[0]
-        r = ref[np.isclose(ref["alpha_c"].astype(float), a, atol=_EPS, rtol=0)].iloc[0]
-        if not math.isclose(float(o["Fr"]), float(r["Fr"]), rel_tol=1e-9):
-            raise OutOfDomain(f"{obstacle} and {reference} were computed at different Fr "
-                              f"({o['Fr']:g}, {r['Fr']:g}) at alpha_c {a:g}")
-        var = 0.0
-        for x in (o, r):
-            n, sd, cd = int(x["n_seeds"]), float(x["Cd_sd"]), float(x["Cd"])
-            var += (sd / cd) ** 2 / n if n > 1 and math.isfinite(sd) else math.nan
-        return math.log(float(o["Cd"]) / float(r["Cd"])), var, min(int(o["n_seeds"]), int(r["n_seeds"])), \
-            float(o["Fr"])
+        nodes = _ratio_nodes(table, obstacle, a, reference)
+        if not nodes:
+            raise OutOfDomain(f"{obstacle} and {reference} were computed at no common Fr at alpha_c {_fmt(a)}")
+        return _ratio_at_Fr(nodes, Fr, sd_loo)
 
     exact = alphas[np.abs(alphas - alpha_c) <= _EPS]
     if exact.size:
-        y, var, n, fr = node(exact[0])
-        nodes, text = [float(exact[0])], f"computed at alpha_c {_fmt(exact[0])}"
+        r = node(exact[0])
+        y, var, n = r["y"], r["var"], r["n"]
+        nodes, text = [float(exact[0])], f"computed at alpha_c {_fmt(exact[0])}; {r['text']}"
     else:
         lo, hi = alphas[alphas < alpha_c].max(), alphas[alphas > alpha_c].min()
-        (y0, v0, n0, fr), (y1, v1, n1, _) = node(lo), node(hi)
+        r, r1 = node(lo), node(hi)
         w = (alpha_c - lo) / (hi - lo)
-        y = (1 - w) * y0 + w * y1
-        var = ((1 - w) * math.sqrt(v0) + w * math.sqrt(v1)) ** 2     # fully correlated, as the atlas' rule
-        n, nodes = min(n0, n1), [float(lo), float(hi)]
-        text = f"ln ratio linear in alpha_c between the computed {_fmt(lo)} and {_fmt(hi)} (weight {w:.3g})"
+        y = (1 - w) * r["y"] + w * r1["y"]
+        var = ((1 - w) * math.sqrt(r["var"]) + w * math.sqrt(r1["var"])) ** 2     # fully correlated, as the atlas' rule
+        n, nodes = min(r["n"], r1["n"]), [float(lo), float(hi)]
+        if r1["outside"] and not r["outside"]:
+            r = r1
+        text = (f"ln ratio linear in alpha_c between the computed {_fmt(lo)} and {_fmt(hi)} (weight {w:.3g}); "
+                f"{r['text']}")
+    fr_used = r["Fr"] if r["outside"] is None else float(Fr if Fr is not None else r["Fr"])
     return {"ratio": math.exp(y), "sd_ln": math.sqrt(var) if math.isfinite(var) else math.nan,
-            "dof": max(n - 1, 1), "Fr": fr, "alpha_nodes": nodes, "text": text}
+            "dof": max(n - 1, 1), "Fr": fr_used, "Fr_measured": r["Fr"], "outside": r["outside"],
+            "alpha_nodes": nodes, "text": text}
 
 
 def predict_obstacle(fits: pd.DataFrame, table: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str,
@@ -84,28 +159,38 @@ def predict_obstacle(fits: pd.DataFrame, table: pd.DataFrame, Fr: float, alpha_c
                      points: pd.DataFrame | None = None) -> dict:
     """Cd at (Fr, alpha_c) for an obstacle of the parametric studies, with its
     interval (see the module docstring); the keys of :func:`predict` plus
-    ``shape_ratio``, ``shape_ratio_sd_ln``, ``shape_ratio_Fr``, ``Fr_assumption``
-    (None where the ratio was measured at this Fr) and ``geometry`` (the
-    obstacle's row of the table: width, height, shape, S_o rule). ``points``: as
+    ``shape_ratio``, ``shape_ratio_sd_ln``, ``shape_ratio_Fr`` (the Fr it stands for:
+    measured, or between two measured), ``Fr_assumption`` and ``ratio_outside`` (None
+    inside the measured Fr; outside, the nearest measured ratio is used, the note says
+    so and ``ratio_outside`` is the domain number {number: "Fr_ratio", value, lo, hi,
+    factor} that the look-up refuses, or widens under --extrapolate) and ``geometry``
+    (the obstacle's row of the table: width, height, shape, S_o rule). ``points``: as
     :func:`predict`'s (the reference obstacle's computed points)."""
-    sr = shape_ratio(table, obstacle, float(alpha_c), reference)
+    sr = shape_ratio(table, obstacle, float(alpha_c), reference, Fr=float(Fr))
     p = predict(fits, Fr, alpha_c, reference, level=level, extra_rel_sd=extra_rel_sd, points=points)
     half = math.log(p["hi"] / p["Cd"])
     q = stats.t.ppf(0.5 + level / 2, sr["dof"]) * sr["sd_ln"] if math.isfinite(sr["sd_ln"]) else math.inf
     half_o = math.hypot(half, q)
     cd = p["Cd"] * sr["ratio"]
-    assumption = None
-    if abs(float(Fr) / sr["Fr"] - 1) > FR_MATCH_REL:
-        assumption = (f"the shape ratio was measured at Fr {sr['Fr']:g} only and is assumed independent of "
-                      f"Fr here (Fr {float(Fr):.4g}): not a measured value")
+    assumption, outside = None, None
+    if sr["outside"] is not None:
+        lo, hi = sr["outside"]
+        edge = lo if float(Fr) < lo else hi
+        where = f"Fr {_fmt(lo)}" if lo == hi else f"{_fmt(lo)} <= Fr <= {_fmt(hi)}"
+        assumption = (f"the shape ratio was measured at {where} only: the one at Fr "
+                      f"{sr['Fr_measured']:g} is used at Fr {float(Fr):.4g}, not a measured value")
+        # a number outside the computed domain, for the look-up's domain check (refused or widened)
+        outside = {"number": "Fr_ratio", "value": float(Fr), "lo": lo, "hi": hi,
+                   "factor": float(Fr) / edge}
     row = table[table["obstacle"].astype(str) == obstacle].iloc[0]
     geom = {k: (None if pd.isna(row.get(k)) else row.get(k)) for k in
             ("shape", "width_m", "height_m", "apex_deg", "curvature", "friction_deg", "area_rule")}
     out = dict(p)
     out.update({"Cd": cd, "lo": cd * math.exp(-half_o), "hi": cd * math.exp(half_o), "obstacle": obstacle,
                 "a": p["a"] * sr["ratio"], "shape_ratio": sr["ratio"], "shape_ratio_sd_ln": sr["sd_ln"],
-                "shape_ratio_Fr": sr["Fr"], "Fr_assumption": assumption, "geometry": geom,
+                "shape_ratio_Fr": sr["Fr_measured"], "Fr_assumption": assumption, "ratio_outside": outside,
+                "geometry": geom,
                 "interpolation": (f"{reference}'s atlas Cd x the shape ratio {sr['ratio']:.4g} "
-                                  f"(parametric studies, Fr {sr['Fr']:g}, {sr['text']}; its sd "
+                                  f"(parametric studies, {sr['text']}; its sd "
                                   f"{sr['sd_ln']:.3g} in ln added in quadrature); {p['interpolation']}")})
     return out

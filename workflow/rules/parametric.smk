@@ -39,6 +39,29 @@ for _rid, _r in _pruns.items():
     RUNS["param_" + _rid] = dict(_r, sample="param_" + _r["sample"], reduction=_r.get("reduction", PREDUCTION),
                                  ranks=_pranks)
     PARAM_IDS.append("param_" + _rid)
+# the shape ratios across Fr (parametric.across_Fr): the named obstacles at more cannon Fr,
+# registered as the studies' runs (their ids carry the Fr)
+_pacross = PCONF["parametric"].get("across_Fr")
+if _pacross:
+    _punknown = sorted(set(_pacross["obstacles"]) - set(PMEMBERS))
+    if _punknown:
+        raise ValueError(f"{PCONFIG_FILE}: parametric.across_Fr.obstacles {_punknown} are in no study "
+                         f"(obstacles: {', '.join(sorted(PMEMBERS))})")
+    _pcfg_fr = dict(_pcfg, sweep=dict(_pcfg["sweep"], Fr_by_method={"cannon": _pacross["Fr"]},
+                                      alpha_c=_pacross["alpha_c"],
+                                      obstacles=[o for o in _pcfg["sweep"]["obstacles"]
+                                                 if o["name"] in _pacross["obstacles"]]))
+    param_check.check_config(_pcfg_fr, PCONFIG_FILE)
+    _fsamples, _fruns = sweep.expand(_pcfg_fr)
+    param_check.check_sweep(_pcfg_fr, _fsamples, _fruns, PCONFIG_FILE + " (parametric.across_Fr)")
+    for _sid, _s in _fsamples.items():
+        SAMPLES.setdefault("param_" + _sid, dict(_s, ranks=_pranks))
+    for _rid, _r in _fruns.items():
+        if "param_" + _rid in RUNS:
+            continue                     # the studies' own Fr, listed again: one run
+        RUNS["param_" + _rid] = dict(_r, sample="param_" + _r["sample"], reduction=_r.get("reduction", PREDUCTION),
+                                     ranks=_pranks)
+        PARAM_IDS.append("param_" + _rid)
 PARAM_IDS.sort()
 
 PKEYS, PTODO, PTODO_RE = runs_to_record(PARAM_IDS, PREC, "parametric_force")
@@ -96,6 +119,7 @@ rule parametric_build:
         summary=f"{PPUB}/obstacles/summary.md",
         screens=f"{PPUB}/obstacles/screens_vs_experiments.csv",
         width=f"{PPUB}/obstacles/width_scaling.csv",
+        ratios=f"{PPUB}/obstacles/ratio_vs_Fr.csv",
         manifest=f"{PPUB}/obstacles/manifest.json",
         plots=[f"{PPUB}/obstacles/cd_{st['name']}.png" for st in PSTUDIES],
     params:

@@ -17,6 +17,27 @@ properties:
     exclusiveMinimum: 0
     default: 0.04
     description: 'h_e (m) of the ratio h_o / h_e: the injected flow thickness (cannon.h_i of the reference set)'
+  across_Fr:
+    type: object
+    additionalProperties: false
+    required: [Fr, alpha_c, obstacles]
+    description: "the shape ratios across Fr: these obstacles (names of the studies', r44 included) also at these cannon Fr and alpha_c, same seeds; cd --obstacle interpolates the ratio in ln Fr within the measured Fr and refuses outside (postproc.atlas.obstacles)"
+    properties:
+      Fr:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        description: the cannon Fr besides the studies' own (sweep.Fr_by_method.cannon)
+      alpha_c:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+        description: the adhesion ratios of these runs
+      obstacles:
+        type: array
+        minItems: 1
+        items: {type: string}
+        description: obstacle names of the studies (their parameters are the studies')
   studies:
     type: array
     minItems: 1

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -43,8 +44,17 @@ def cmd_build(a) -> int:
     sub.mkdir(parents=True, exist_ok=True)
     with replacing(out / "cd_obstacles.csv") as tmp:
         table.to_csv(tmp, index=False)
-    data_manifest.write(sub / data_manifest.MANIFEST_NAME, [out / "cd_obstacles.csv"],
+    ratios = S.ratio_table(table)
+    with replacing(sub / "ratio_vs_Fr.csv") as tmp:
+        ratios.to_csv(tmp, index=False)
+    data_manifest.write(sub / data_manifest.MANIFEST_NAME, [out / "cd_obstacles.csv", sub / "ratio_vs_Fr.csv"],
                         made_by="parametric_build (make parametric)", commit=R.git_commit())
+    # the studies' sections and plots: at their own Fr (the cannon reference set); the other Fr
+    # (parametric.across_Fr) in the ratio section below
+    study_fr = float(conf["sweep"]["Fr_by_method"]["cannon"][0])
+    all_fr = table
+    table = table[np.isclose(table["Fr"].astype(float), study_fr, rtol=1e-9, atol=0)]
+    runs_all, runs = runs, runs[np.isclose(runs["Fr"].astype(float), study_fr, rtol=1e-9, atol=0)]
     lines = ["# The obstacle's parametric studies (cd_obstacles.csv)", "",
              f"Built from {len(runs)} run records by `snakemake parametric` (config {a.config}); "
              f"cannon reference set, Fr {', '.join(f'{v:g}' for v in sorted(runs['Fr'].unique()))}, "
@@ -88,9 +98,24 @@ def cmd_build(a) -> int:
                       "Exponent p of y = c l_o^p (least squares on the per-seed points, 95 % interval).", "",
                       markdown_table(ws, ["alpha_c", "quantity", "p", "p_lo", "p_hi", "r2", "n"]), "",
                       "![domain](domain_vs_width.png)", ""]
-    cost = runs["wall_time_s"].sum()
-    lines += ["## Cost", "", f"{len(runs)} runs, {cost:.0f} s of run wall time in all "
-              f"({cost / 3600:.2f} h; mean {runs['wall_time_s'].mean():.0f} s a run; deposits not included).", ""]
+    other = sorted(set(all_fr["Fr"].astype(float)) - {study_fr})
+    if other:
+        from postproc.atlas.obstacles import ratio_fr_check
+        wide = ratios.pivot_table(index=["obstacle", "alpha_c"], columns="Fr", values="ratio").reset_index()
+        wide.columns = [c if isinstance(c, str) else f"ratio_Fr{c:g}" for c in wide.columns]
+        loo = ratio_fr_check(all_fr)
+        lines += [f"## The shape ratios across Fr (Fr {', '.join(f'{v:g}' for v in sorted([study_fr, *other]))})", "",
+                  "Cd / Cd(r44) at each Fr both were computed at (ratio_vs_Fr.csv); `cd --obstacle` interpolates "
+                  "ln ratio in ln Fr between them and refuses outside.", "",
+                  markdown_table(wide, list(wide.columns)), ""]
+        if len(loo):
+            sd = float(np.sqrt(np.mean(loo["ln_err"] ** 2)))
+            lines += [f"Each inner Fr left out and predicted from its neighbours: rms ln error {sd:.3g}, "
+                      f"max |error| {float(np.abs(np.expm1(loo['ln_err'])).max()):.3g} over {len(loo)} ratios "
+                      "(the look-up's interpolation term).", ""]
+    cost = runs_all["wall_time_s"].sum()
+    lines += ["## Cost", "", f"{len(runs_all)} runs, {cost:.0f} s of run wall time in all "
+              f"({cost / 3600:.2f} h; mean {runs_all['wall_time_s'].mean():.0f} s a run; deposits not included).", ""]
     with replacing(sub / "summary.md") as tmp:
         Path(tmp).write_text("\n".join(lines))
     return 0
