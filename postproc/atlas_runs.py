@@ -109,6 +109,7 @@ def atlas_frame(records: list[dict]) -> pd.DataFrame:
     A slow drag has no measured flow to speak of (the bed is at rest away from
     the obstacle): its ``Fr_measured`` and ``Cd_measured`` are left empty, not the bed's creep."""
     from .atlas import runs_frame
+    records = [dict(r, plateau_duration_s=(r.get("plateau") or {}).get("duration_s")) for r in records]
     df = runs_frame(records)
     df.loc[df["method"] == "slow_drag", ["Fr_measured", "Cd_measured"]] = np.nan
     return df

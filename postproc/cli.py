@@ -372,6 +372,10 @@ def answer(args, fr: float, fr_source: str):
                                  extra_rel_sd=args.extra_rel_sd, points=points)
         if size_note:
             p["size_note"] = size_note
+        if points is not None:
+            note = _plateau_note(p, points)
+            if note:
+                p["plateau_note"] = note
     except OutOfDomain as e:
         raise Refusal(f"out of the atlas' domain: {e}") from None
     except DataIntegrityError as e:
@@ -441,6 +445,21 @@ def _sized_obstacle(args, fits, measured: bool) -> dict | None:
         if args.extrapolate:
             return None
         raise
+
+
+def _plateau_note(p: dict, points) -> str | None:
+    """What the flags of the computed points the answer rests on say (a plateau of few
+    smoothing windows: postproc.atlas.flag_short_plateaus), None when none is flagged."""
+    if "flag" not in points.columns or "Fr_nodes" not in p:
+        return None
+    import numpy as np
+    rows = points[(points["method"] == p["method"]) & (points["obstacle"].astype(str) == "r44")
+                  & points["alpha_c"].astype(float).apply(lambda a: any(abs(a - b) < 1e-9 for b in p["alpha_nodes"]))
+                  & np.isin(points["Fr"].astype(float).round(9), np.round(p["Fr_nodes"], 9))]
+    flagged = rows[rows["flag"].fillna("").astype(str) != ""]
+    if flagged.empty:
+        return None
+    return "; ".join(f"the computed point Fr {r.Fr:g}, alpha_c {r.alpha_c:g}: {r.flag}" for r in flagged.itertuples())
 
 
 def _measured_points(points, path):
@@ -604,6 +623,8 @@ def _print_cd(args, p, fits, table, band_note, want_force, fr_source) -> int:
         print(f"  note: {p['between_note']}")
     if p.get("size_note"):
         print(f"  size: {p['size_note']}")
+    if p.get("plateau_note"):
+        print(f"  note: {p['plateau_note']}")
     if p.get("extrapolated"):
         print(f"  WARNING: {p['extrapolated']}")
     if p.get("domain"):

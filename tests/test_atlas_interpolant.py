@@ -269,3 +269,27 @@ def test_cli_flow_measured(capsys, tmp_path):
     rc, err = _cd(capsys, "--Fr", "3", "--alpha-c", "0", "--flow", "measured", "--obstacle", "w2",
                   "--atlas", str(fits))
     assert rc == 2 and "shape ratios are of the imposed flow" in err
+
+
+# ------------------------------------------------------- short plateaus (item 5)
+def test_a_plateau_of_few_smoothing_windows_is_flagged_and_the_answer_says_so(capsys, tmp_path):
+    from postproc.atlas import aggregate, fit_atlas, flag_short_plateaus
+    runs = _runs_both_flows()
+    # the cannon's plateau shortens with Fr: 0.5 s / Fr, the shortest seed 10 % shorter
+    runs["plateau_duration_s"] = [0.5 / r.Fr * (0.9 if r.seed == 1 else 1.0) for r in runs.itertuples()]
+    atlas = flag_short_plateaus(aggregate(runs), 0.025)
+    row = atlas[(atlas["method"] == "cannon") & (atlas["Fr"] == 7.2) & (atlas["alpha_c"] == 0.0)].iloc[0]
+    assert row["plateau_windows"] == pytest.approx(0.45 / 7.2 / 0.025)        # 2.5: flagged
+    assert "plateau 2.5 smoothing windows of 0.025 s (< 3)" in row["flag"]
+    low = atlas[(atlas["method"] == "cannon") & (atlas["Fr"] == 1.6)].iloc[0]
+    assert low["flag"] == "" and low["plateau_windows"] > 3
+    with pytest.raises(ValueError, match="dt_s must be > 0"):
+        flag_short_plateaus(aggregate(runs), 0.0)
+    d = tmp_path / "pub"
+    d.mkdir()
+    atlas.to_csv(d / "cd_atlas.csv", index=False)
+    fit_atlas(runs).to_csv(d / "cd_atlas_fits.csv", index=False)
+    rc, p = _cd(capsys, "--Fr", "7.2", "--alpha-c", "0", "--atlas", str(d / "cd_atlas_fits.csv"))
+    assert rc == 0 and "Fr 7.2, alpha_c 0: plateau 2.5 smoothing windows" in p["plateau_note"]
+    rc, q = _cd(capsys, "--Fr", "2.0", "--alpha-c", "0", "--atlas", str(d / "cd_atlas_fits.csv"))
+    assert rc == 0 and "plateau_note" not in q

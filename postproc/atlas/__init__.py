@@ -30,9 +30,9 @@ Modules
 Every name is importable from ``postproc.atlas`` itself.
 """
 
-from .table import (ATLAS_COLUMNS, FIT_COLUMNS, PUBLISHED_REFERENCES,
+from .table import (ATLAS_COLUMNS, FIT_COLUMNS, PLATEAU_FLAG_COLUMNS, PUBLISHED_REFERENCES,
                     REQUIRED_RUN_COLUMNS, RUN_COLUMNS, STUDY_ATLAS_RANGES, OutOfDomain,
-                    aggregate, fit_atlas, runs_frame)
+                    aggregate, fit_atlas, flag_short_plateaus, runs_frame)
 from .predict import area_convention_factor, force, lagrange_weights, parse_area_rule, predict
 from .check import interpolation_check, with_alpha_interpolation_error
 from .interpolant import fit_misses, loo_check, loo_summary, predict_points
@@ -49,5 +49,5 @@ __all__ = [
     "with_alpha_interpolation_error", "plot_atlas", "predict_obstacle", "shape_ratio",
     "CHOICES_COLUMNS", "BAND_COLUMNS", "ATLAS_BAND_COLUMNS", "band_table", "band_at", "with_model_band",
     "band_for_prediction", "widen_interval", "domain_table", "query_numbers", "check_query", "widening",
-    "predict_points", "loo_check", "loo_summary", "fit_misses",
+    "predict_points", "loo_check", "loo_summary", "fit_misses", "flag_short_plateaus", "PLATEAU_FLAG_COLUMNS",
 ]

@@ -40,7 +40,7 @@ RUN_COLUMNS = (
     "Cd_measured", "Cd_block_sem", "F_palier_N", "h_m", "U_m_s", "Phi", "S_o_m2", "area_rule",
     "width_correction", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3",
     "deck_sha256", "liggghts_version", "plugin_version", "commit",
-    "Cd_S_min", "Cd_S_max", "n_grains_bed",
+    "Cd_S_min", "Cd_S_max", "n_grains_bed", "plateau_duration_s",
 )
 #: Those without which a row cannot be placed in the atlas.
 REQUIRED_RUN_COLUMNS = ("run", "method", "obstacle", "alpha_c", "seed", "Fr", "Cd")
@@ -52,8 +52,12 @@ ATLAS_COLUMNS = (
     "Cd_sem", "Cd_block_sem", "F_palier_N", "F_palier_sd_N", "h_m", "U_m_s", "Phi",
     "S_o_m2", "area_rule", "width_correction", "commit", "liggghts_version",
     "plugin_version", "deck_sha256", "runs", "Cd_S_min", "Cd_S_max", "n_grains_bed",
-    "Fr_measured_sd", "Cd_measured", "Cd_measured_sd",
+    "Fr_measured_sd", "Cd_measured", "Cd_measured_sd", "plateau_duration_min_s",
 )
+#: The columns :func:`flag_short_plateaus` adds.
+PLATEAU_FLAG_COLUMNS = ("plateau_windows", "flag")
+#: A plateau shorter than this many smoothing windows is flagged (issue 32).
+MIN_PLATEAU_WINDOWS = 3
 #: Columns of :func:`fit_atlas`, in order.
 FIT_COLUMNS = (
     "obstacle", "alpha_c", "range", "method", "Fr_lo", "Fr_hi", "Fr_min", "Fr_max", "n",
@@ -118,7 +122,7 @@ def _checked(runs) -> pd.DataFrame:
         raise ValueError(f"per-run table: run id {dup.iloc[0]!r} appears more than once")
     for c in ("alpha_c", "Fr", "Cd", "Cd_block_sem", "Fr_measured", "Cd_measured", "F_palier_N", "h_m",
               "U_m_s", "Phi", "S_o_m2", "obstacle_width_m", "obstacle_height_m", "rho_kg_m3",
-              "Cd_S_min", "Cd_S_max", "n_grains_bed"):
+              "Cd_S_min", "Cd_S_max", "n_grains_bed", "plateau_duration_s"):
         df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
     _fill_area_conventions(df)
     for _, r in df.iterrows():
@@ -221,9 +225,27 @@ def aggregate(runs) -> pd.DataFrame:
             # the flow measured at D_c (the study's Fr and Cd; the cannon only): every seed's or none
             "Fr_measured_sd": _sd_all(g["Fr_measured"]),
             "Cd_measured": g["Cd_measured"].mean(skipna=False), "Cd_measured_sd": _sd_all(g["Cd_measured"]),
+            # the shortest seed's plateau (NaN where a record predates the field)
+            "plateau_duration_min_s": g["plateau_duration_s"].min(skipna=False),
         })
     out = pd.DataFrame(rows, columns=list(ATLAS_COLUMNS))
     return out.sort_values(["obstacle", "alpha_c", "Fr", "method"]).reset_index(drop=True)
+
+
+def flag_short_plateaus(atlas: pd.DataFrame, dt_s: float, min_windows: float = MIN_PLATEAU_WINDOWS) -> pd.DataFrame:
+    """The atlas with :data:`PLATEAU_FLAG_COLUMNS`: ``plateau_windows``, the shortest
+    seed's plateau in smoothing windows (dt_s, the reduction's moving average), and
+    ``flag``, why the point is less sure than its seed scatter says ('' when not):
+    a plateau under ``min_windows`` windows holds too few independent force values
+    for its mean and block error (the cannon's at high Fr: the feed passes in tens
+    of ms)."""
+    if not dt_s > 0:
+        raise ValueError(f"dt_s must be > 0, got {dt_s}")
+    out = atlas.copy()
+    out["plateau_windows"] = out["plateau_duration_min_s"].astype(float) / dt_s
+    out["flag"] = [f"plateau {w:.3g} smoothing windows of {dt_s:g} s (< {min_windows:g}) in its shortest seed"
+                   if np.isfinite(w) and w < min_windows else "" for w in out["plateau_windows"]]
+    return out
 
 
 # ------------------------------------------------------------------------------ fits

@@ -117,12 +117,13 @@ rule atlas_build:
     params:
         ranges=as_json(ACONF["atlas"]["fit_ranges"]),
         withhold=as_json(ACONF["atlas"].get("withhold", [])),
+        dt_s=float(AREDUCTION.get("dt_s", 0.025)),
         choices=lambda w: [t for p in _achoices() for t in ("--choices", p)],  # each token quoted
     log:
         f"{RESULTS}/logs/atlas_build.log",
     shell:
         "{PY:q} workflow/scripts/atlas.py build {APUB:q} {input.records:q} --ranges {params.ranges:q} "
-        "--withhold {params.withhold:q} {params.choices:q} > {log:q} 2>&1"
+        "--withhold {params.withhold:q} --dt-s {params.dt_s:q} {params.choices:q} > {log:q} 2>&1"
 
 
 rule atlas_trims:

@@ -58,7 +58,7 @@ def cmd_build(a) -> int:
     (out / "atlas").mkdir(parents=True, exist_ok=True)
     runs, withheld = R.withhold(runs, json.loads(a.withhold))
     withheld.to_csv(out / "atlas" / "withheld.csv", index=False)
-    atlas = A.aggregate(runs)
+    atlas = A.flag_short_plateaus(A.aggregate(runs), a.dt_s)
     check = A.interpolation_check(runs, ranges)
     fits = A.with_alpha_interpolation_error(A.fit_atlas(runs, ranges), check)
     with_choices_band(atlas, a.choices).to_csv(out / "cd_atlas.csv", index=False)
@@ -180,6 +180,8 @@ def main(argv=None) -> int:
     b.add_argument("records", nargs="+", type=Path)
     b.add_argument("--ranges", required=True)
     b.add_argument("--withhold", default="[]", help="JSON: atlas.withhold rules")
+    b.add_argument("--dt-s", dest="dt_s", type=float, default=0.025,
+                   help="the reduction's smoothing window (s): plateaus shorter than 3 of them are flagged")
     b.add_argument("--choices", type=Path, default=None,
                    help="the cohesive choices table (data/cohesive_choices.csv): when it exists, "
                         "cd_atlas.csv gets the model-choice band columns")
