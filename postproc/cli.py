@@ -93,14 +93,21 @@ def _number(name: str, lo: float, hi: float = math.inf, lo_open: bool = True,
 
 def find_atlas(path: str, root: Path | None = None) -> Path | None:
     """``path`` as given (relative to the current directory), else, when relative,
-    under the repository root (the parent of the postproc package); None if neither."""
+    under the repository root (the parent of the postproc package), else under the
+    installed copy of the published tables (``<prefix>/share/granular-cd``: a plain
+    ``pip install`` of the project, pyproject.toml's data-files); None if none."""
     p = Path(path)
     if p.is_file():
         return p
     if not p.is_absolute():
-        q = (root or Path(__file__).resolve().parent.parent) / p
-        if q.is_file():
-            return q
+        here = Path(__file__).resolve()
+        # <prefix>/lib/pythonX.Y/site-packages/postproc/cli.py -> <prefix>
+        bases = [root or here.parent.parent, here.parents[4] / "share" / "granular-cd",
+                 Path(sys.prefix) / "share" / "granular-cd"]
+        for base in bases:
+            q = base / p
+            if q.is_file():
+                return q
     return None
 
 

@@ -43,7 +43,7 @@ TOLERANCE_REL = 0.05
 
 def _scene_of(record: dict) -> dict:
     """The run's scene parameters: the deck defaults with its overrides."""
-    from decks.scenes import default_params
+    from decks.params import default_params      # the parameter tree only: no scene, no LIGGGHTS
     from decks.sweep import deep_merge
     return deep_merge(default_params(record["method"]), record.get("overrides") or {})
 
