@@ -403,7 +403,7 @@ def answer(args, fr: float, fr_source: str):
             raise Refusal(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}") from None
         p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
     try:
-        other = None if measured else _other_method(p, args, fits)
+        other = None if measured or p["obstacle"] != "r44" else _other_method(p, args, fits)
     except DataIntegrityError as e:
         raise Refusal(f"error: {e}") from None
     if other is not None:
