@@ -102,8 +102,9 @@ def find_atlas(path: str, root: Path | None = None) -> Path | None:
     if not p.is_absolute():
         here = Path(__file__).resolve()
         # <prefix>/lib/pythonX.Y/site-packages/postproc/cli.py -> <prefix>
-        bases = [root or here.parent.parent, here.parents[4] / "share" / "granular-cd",
-                 Path(sys.prefix) / "share" / "granular-cd"]
+        bases = [root or here.parent.parent, Path(sys.prefix) / "share" / "granular-cd"]
+        if len(here.parents) > 4:
+            bases.insert(1, here.parents[4] / "share" / "granular-cd")
         for base in bases:
             q = base / p
             if q.is_file():
@@ -448,10 +449,11 @@ def _sized_obstacle(args, fits, measured: bool) -> dict | None:
                           f"parametric studies' table {args.obstacles} is not there")
     try:
         return obstacle_for_size(read_published(tpath, "obstacles"), w, h)
-    except OutOfDomain:
+    except OutOfDomain as e:
         if args.extrapolate:
             return None
-        raise
+        raise OutOfDomain(f"{e}; --extrapolate answers anyway with r44's Cd on this size, with a warning and "
+                          "a widened interval") from None
 
 
 def _plateau_note(p: dict, points) -> str | None:

@@ -45,7 +45,7 @@ def test_the_widening_rule():
     (["--Fr", 4.8, "--h", 0.01], ["h_o_over_h_e = 4"]),                                 # two grains deep
     (["--Fr", 3, "--h", 0.04, "--d", 0.0005], ["h_over_d = 80", "l_o_over_d = 80"]),    # fine grains
     (["--Fr", 3, "--channel-width", 2.0], ["blockage = 0.02"]),
-    (["--Fr", 4.8, "--h", 0.04, "--U", 3, "--phi", 0.5, "--width", 0.1], ["l_o_m = 0.1"]),
+    (["--Fr", 4.8, "--h", 0.04, "--U", 3, "--phi", 0.5, "--width", 0.2], ["l_o = 0.2 m is outside the width study"]),
     (["--Fr", 4.8, "--obstacle", "w2", "--h", 0.04, "--U", 3, "--phi", 0.5, "--width", 0.1], ["l_o_m = 0.1"]),
 ])
 def test_a_query_outside_is_refused_naming_each_number(args, names):

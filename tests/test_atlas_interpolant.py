@@ -293,3 +293,28 @@ def test_a_plateau_of_few_smoothing_windows_is_flagged_and_the_answer_says_so(ca
     assert rc == 0 and "Fr 7.2, alpha_c 0: plateau 2.5 smoothing windows" in p["plateau_note"]
     rc, q = _cd(capsys, "--Fr", "2.0", "--alpha-c", "0", "--atlas", str(d / "cd_atlas_fits.csv"))
     assert rc == 0 and "plateau_note" not in q
+
+
+def test_the_interval_covers_a_new_run_at_its_level():
+    """Monte Carlo: seed means of a smooth truth with 3 seeds of 3 % scatter a point; a new run
+    at a computed point and halfway between two falls in the 95 % interval about 95 % of the time."""
+    rng = np.random.default_rng(7)
+    frs = np.array(CANNON)
+    hits = {"at": 0, "between": 0}
+    n_trials, sd = 300, 0.03
+    mid = math.sqrt(2.5 * 3.4)
+    for _ in range(n_trials):
+        rows = []
+        for fr in frs:
+            seeds = _law("cannon", fr, 0.0) * np.exp(rng.normal(0, sd, 3))
+            rows.append({"obstacle": "r44", "method": "cannon", "alpha_c": 0.0, "Fr": fr, "n_seeds": 3,
+                         "Cd": float(np.exp(np.mean(np.log(seeds)))), "Cd_sd": float(np.std(seeds, ddof=1))})
+        pts = pd.DataFrame(rows)
+        cs = curves(pts)
+        ck = loo_check(cs)
+        for key, fr in (("at", 3.4), ("between", mid)):
+            p = predict_points(cs, fr, 0.0, check=ck)
+            new = _law("cannon", fr, 0.0) * math.exp(rng.normal(0, sd))
+            hits[key] += p["lo"] <= new <= p["hi"]
+    assert 0.90 <= hits["at"] / n_trials <= 0.99
+    assert 0.90 <= hits["between"] / n_trials <= 1.0          # the left-one-out term is conservative

@@ -221,8 +221,9 @@ def _committed():
 def test_committed_atlas_has_its_columns_and_no_nan():
     atlas, fits = _committed()
     # the model-choice band's columns when built with the cohesive choices table
-    assert list(atlas.columns) in (list(A.ATLAS_COLUMNS),
-                                   list(A.ATLAS_COLUMNS) + list(A.ATLAS_BAND_COLUMNS))
+    # and the plateau flags (postproc.atlas.flag_short_plateaus)
+    own = list(A.ATLAS_COLUMNS) + list(A.PLATEAU_FLAG_COLUMNS)
+    assert list(atlas.columns) in (own, own + list(A.ATLAS_BAND_COLUMNS))
     assert list(fits.columns) == list(A.FIT_COLUMNS)
     for c in ("Cd", "Cd_sd", "Cd_sem", "Fr", "alpha_c", "n_seeds", "F_palier_N", "S_o_m2", "h_m", "U_m_s", "Phi"):
         assert atlas[c].notna().all(), c

@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parent.parent
 @pytest.mark.parametrize("argv,kw", [
     (["--Fr", "2.5", "--alpha-c", "0.5"], dict(Fr=2.5, alpha_c=0.5)),
     (["--Fr", "0.6", "--alpha-c", "1", "--area", "max"], dict(Fr=0.6, alpha_c=1.0, area="max")),
-    (["--U", "2.0", "--h", "0.04", "--alpha-c", "0", "--obstacle", "w2"], dict(U_m_s=2.0, h_m=0.04, obstacle="w2")),
+    (["--U", "3.0", "--h", "0.04", "--alpha-c", "0", "--obstacle", "w2"], dict(U_m_s=3.0, h_m=0.04, obstacle="w2")),
     (["--Fr", "1.6", "--alpha-c", "1", "--method", "slow_drag", "--model-band"],
      dict(Fr=1.6, alpha_c=1.0, method="slow_drag", model_band=True)),
 ])
@@ -49,3 +49,41 @@ def test_the_installed_command_answers_from_any_directory(tmp_path):
                        cwd=tmp_path, timeout=120)
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("Cd = ") and "data version" in p.stdout
+
+
+def _shipped_files():
+    import tomllib
+    doc = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    return {f for files in doc["tool"]["setuptools"]["data-files"].values() for f in files}
+
+
+def test_the_shipped_tables_are_the_manifests_and_what_they_list():
+    want = set()
+    for m in (ROOT / "data").rglob("manifest.json"):
+        want.add(m.relative_to(ROOT).as_posix())
+        for rel in json.loads(m.read_text())["files"]:
+            want.add((m.parent / rel).resolve().relative_to(ROOT).as_posix())
+    assert _shipped_files() == want
+    doc = __import__("tomllib").loads((ROOT / "pyproject.toml").read_text())
+    for target, files in doc["tool"]["setuptools"]["data-files"].items():
+        assert all(f"share/granular-cd/{Path(f).parent.as_posix()}" == target for f in files), target
+
+
+def test_a_plain_pip_install_answers_from_its_shipped_tables(tmp_path):
+    prefix = tmp_path / "prefix"
+    p = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation",
+                        "--prefix", str(prefix), str(ROOT)], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    site = next(prefix.glob("lib/python*/site-packages"))
+    assert (prefix / "share" / "granular-cd" / "data" / "cd_atlas_fits.csv").is_file()
+    env = dict(__import__("os").environ, PYTHONPATH=str(site))
+    run = tmp_path / "elsewhere"
+    run.mkdir()
+    q = subprocess.run([sys.executable, "-c", "import postproc.cli as c, sys; print(c.__file__); "
+                        "sys.exit(c.main(['cd', '--Fr', '4.8', '--alpha-c', '0', '--json']))"],
+                       capture_output=True, text=True, cwd=run, env=env, timeout=120)
+    assert q.returncode == 0, q.stderr
+    first, rest = q.stdout.split("\n", 1)
+    assert first.startswith(str(site))                      # the installed copy, not the checkout
+    ans = json.loads(rest)
+    assert ans["data_version"] == drag_coefficient(Fr=4.8).data_version and ans["Cd"] > 0

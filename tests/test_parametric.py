@@ -34,7 +34,10 @@ def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies(
     assert members["r44"] == ["screens", "width", "height", "arc"]
     n_obst = len(members)
     assert n_obst == 30
+    across = cfg["parametric"]["across_Fr"]
+    assert set(across["obstacles"]) <= set(members) and len(across["obstacles"]) == 16
     n = n_obst * 3 * 3           # x alpha_c 0, 0.5, 1 x 3 seeds
+    n += 16 * len(across["Fr"]) * len(across["alpha_c"]) * 3    # the ratios across Fr
     # published elsewhere (no committed record there): every run of the studies
     cfg["parametric"]["publish"] = str(tmp_path / "pub")
     path = tmp_path / "parametric.yaml"
@@ -58,8 +61,10 @@ def test_a_batch_is_the_selected_studies_and_alpha_c(tmp_path):
     rc, out = snakemake_dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
                    'parametric_select={"studies": ["wedge"], "alpha_c": [1.0]}')
     assert rc == 0, out
-    assert job_counts(out)["scene_run"] == 12 * 3             # 12 wedge-study obstacles x 3 seeds
-    assert "param_cannon_wedge30_mu36_a1_Fr4p8_s2" in out and "_a0_" not in out
+    # 12 wedge-study obstacles x 3 seeds, and the 6 of them across Fr (2.5, 7.2) x 3 seeds
+    assert job_counts(out)["scene_run"] == 12 * 3 + 6 * 2 * 3
+    assert "param_cannon_wedge30_mu36_a1_Fr4p8_s2" in out and "param_cannon_wedge30_mu36_a1_Fr7p2_s2" in out
+    assert "_a0_" not in out
     rc, out = snakemake_dry("parametric_batch", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}",
                    'parametric_select={"studies": ["widht"]}')
     assert rc != 0 and "parametric_select.studies: ['widht'] not in" in out
@@ -69,6 +74,7 @@ def test_a_committed_record_of_the_current_key_is_not_run_again(tmp_path):
     cfg = _config()
     cfg["parametric"]["publish"] = str(tmp_path / "pub")
     cfg["parametric"]["studies"] = [st for st in cfg["parametric"]["studies"] if st["name"] == "arc"]
+    cfg["parametric"].pop("across_Fr")           # the key rule alone (the across-Fr runs: above)
     path = tmp_path / "parametric.yaml"
     path.write_text(yaml.safe_dump(cfg))
     one = dict(cfg, sweep=dict(cfg["sweep"], obstacles=cfg["parametric"]["studies"][0]["obstacles"]))
@@ -85,6 +91,16 @@ def test_a_committed_record_of_the_current_key_is_not_run_again(tmp_path):
     assert f"runs/param_{rid}/provenance.json" not in out
     rc, out = snakemake_dry(*args, "parametric_force=true")
     assert job_counts(out)["scene_run"] == 5 * 9
+
+
+def test_an_across_Fr_obstacle_must_be_a_studies_one(tmp_path):
+    cfg = _config()
+    cfg["parametric"]["publish"] = str(tmp_path / "pub")
+    cfg["parametric"]["across_Fr"]["obstacles"] = ["r44", "wedge45"]
+    path = tmp_path / "parametric.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    rc, out = snakemake_dry("parametric", "--config", f"parametric_config={path}", f"results={tmp_path / 'res'}")
+    assert rc != 0 and "parametric.across_Fr.obstacles ['wedge45'] are in no study" in out
 
 
 def test_one_name_one_obstacle_across_studies():

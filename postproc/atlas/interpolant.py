@@ -253,7 +253,9 @@ def _choose_method(cs: dict, obstacle: str, Fr: float, method: str | None) -> st
     inside = {m: s for m, s in spans.items() if s[0] * (1 - _EPS) <= Fr <= s[1] * (1 + _EPS)}
     if not inside:
         dom = "; ".join(f"{m}: {_fmt(s[0])} <= Fr <= {_fmt(s[1])}" for m, s in sorted(spans.items()))
-        raise OutOfDomain(f"Fr = {_fmt(Fr)} is outside the atlas' domain (its computed points) for {obstacle}: {dom}")
+        lo, hi = min(s[0] for s in spans.values()), max(s[1] for s in spans.values())
+        raise OutOfDomain(f"Fr = {_fmt(Fr)} is outside the atlas' domain (its computed points) for {obstacle}: "
+                          f"{_fmt(lo)} <= Fr <= {_fmt(hi)} ({dom})")
     return max(inside, key=lambda m: inside[m][0])
 
 
@@ -322,7 +324,7 @@ def predict_points(points: pd.DataFrame, Fr: float, alpha_c: float, obstacle: st
         ia, _ = _position(alphas, alpha_c)
         a_nodes = [float(a) for a in alphas]
         a_text = (f"ln Cd PCHIP in alpha_c through the computed {', '.join(_fmt(a) for a in alphas)}, "
-                  f"between {_fmt(alphas[ia])} and {_fmt(alphas[ia + 1])} (u = {u_alpha:.3g}; interpolation "
+                  f"between the computed {_fmt(alphas[ia])} and {_fmt(alphas[ia + 1])} (u = {u_alpha:.3g}; interpolation "
                   f"error: left-one-out sd {sd_al:.3g} in ln Cd x 4u(1-u); the two values' half-widths mixed linearly)")
     return {"Cd": math.exp(y), "lo": math.exp(y - half), "hi": math.exp(y + half), "y": y, "half": half,
             "method": m, "alpha_nodes": a_nodes, "Fr_nodes": fr_nodes, "local_b": float(b),
