@@ -71,7 +71,7 @@ def test_the_shipped_tables_are_the_manifests_and_what_they_list():
 
 def test_a_plain_pip_install_answers_from_its_shipped_tables(tmp_path):
     prefix = tmp_path / "prefix"
-    p = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation",
+    p = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
                         "--prefix", str(prefix), str(ROOT)], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
     site = next(prefix.glob("lib/python*/site-packages"))
