@@ -24,16 +24,42 @@ SCRIPTS = ROOT / "workflow" / "scripts"
 # either fails: the fast tier stays what it says.
 TIERS_FILE = ROOT / "tests" / "tiers.json"
 TIER_ORDER = ("unit", "liggghts", "pipeline")
-_started: dict[str, set] = {}
+_started: dict[str, set] = {}          # test -> what it started itself
+_fixture_started: dict[str, set] = {}  # fixture -> what its setup started (a module fixture's sweep)
+_fixtures_of: dict[str, set] = {}      # test -> the fixtures it uses (its tier includes theirs)
 _current = {"test": None}
+_active_fixtures: list[str] = []
 _popen_init = subprocess.Popen.__init__
 
 
 def _watching_init(self, args, *a, **kw):
     words = [os.path.basename(str(x)) for x in (args if isinstance(args, (list, tuple)) else [args])]
-    if "snakemake" in " ".join(words) and _current["test"]:
-        _started[_current["test"]].add("pipeline")
+    if "snakemake" in " ".join(words):
+        if _active_fixtures:
+            _fixture_started.setdefault(_active_fixtures[-1], set()).add("pipeline")
+        elif _current["test"]:
+            _started[_current["test"]].add("pipeline")
     _popen_init(self, args, *a, **kw)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_fixture_setup(fixturedef, request):
+    probe = request.config._tier_probe
+    before = probe.stat().st_size
+    _active_fixtures.append(fixturedef.argname)
+    try:
+        yield
+    finally:
+        _active_fixtures.pop()
+        if probe.stat().st_size > before:
+            _fixture_started.setdefault(fixturedef.argname, set()).add("liggghts")
+
+
+def _kinds(test: str) -> set:
+    out = set(_started.get(test, ()))
+    for f in _fixtures_of.get(test, ()):
+        out |= _fixture_started.get(f, set())
+    return out
 
 
 def pytest_configure(config):
@@ -64,23 +90,26 @@ def pytest_collection_modifyitems(config, items):
 @pytest.fixture(autouse=True)
 def _tier_watch(request):
     test = _current["test"] = _function_id(request.node.nodeid)
-    kinds = _started.setdefault(test, set())
+    own = _started.setdefault(test, set())
+    _fixtures_of.setdefault(test, set()).update(request.node.fixturenames)
     probe = request.config._tier_probe
     before = probe.stat().st_size
     yield
     _current["test"] = None
     if probe.stat().st_size > before:
-        kinds.add("liggghts")
+        own.add("liggghts")
+    kinds = _kinds(test)
     if os.environ.get("GRANULAR_TIER") == "unit" and kinds:
-        pytest.fail(f"{test} starts {', '.join(sorted(kinds))} but is in the unit tier: "
-                    "regenerate tests/tiers.json (make test-tiers)")
+        pytest.fail(f"{test} starts {', '.join(sorted(kinds))} (itself or through its fixtures) but is in the "
+                    "unit tier: regenerate tests/tiers.json (make test-tiers)")
 
 
 def pytest_sessionfinish(session, exitstatus):
     if not os.environ.get("GRANULAR_RECORD_TIERS") or not _started:
         return
     old = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
-    for test, kinds in _started.items():
+    for test in _started:
+        kinds = _kinds(test)
         old[test] = max(kinds, key=TIER_ORDER.index) if kinds else "unit"
     TIERS_FILE.write_text(json.dumps(dict(sorted(old.items())), indent=0) + "\n")
 

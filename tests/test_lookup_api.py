@@ -71,9 +71,11 @@ def test_the_shipped_tables_are_the_manifests_and_what_they_list():
 
 def test_a_plain_pip_install_answers_from_its_shipped_tables(tmp_path):
     prefix = tmp_path / "prefix"
-    p = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
+    # --ignore-installed: pip must not uninstall the venv's own (editable) install of the project
+    p = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--ignore-installed",
                         "--prefix", str(prefix), str(ROOT)], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
+    assert (Path(sys.executable).parent / "granular-cd").is_file()      # the venv's own install kept
     site = next(prefix.glob("lib/python*/site-packages"))
     assert (prefix / "share" / "granular-cd" / "data" / "cd_atlas_fits.csv").is_file()
     env = dict(__import__("os").environ, PYTHONPATH=str(site))
