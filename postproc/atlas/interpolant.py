@@ -46,6 +46,7 @@ import pandas as pd
 from scipy import stats
 from scipy.interpolate import PchipInterpolator
 
+from .predict import _fmt
 from .table import _EPS, OutOfDomain
 
 __all__ = ["POINT_COLUMNS", "Curve", "curves", "value_at", "loo_check", "loo_sd", "loo_summary",
@@ -53,10 +54,6 @@ __all__ = ["POINT_COLUMNS", "Curve", "curves", "value_at", "loo_check", "loo_sd"
 
 #: The columns of the atlas table the interpolant reads.
 POINT_COLUMNS = ("obstacle", "method", "alpha_c", "Fr", "n_seeds", "Cd", "Cd_sd")
-
-
-def _fmt(v: float) -> str:
-    return f"{v:g}"
 
 
 @dataclass(frozen=True)

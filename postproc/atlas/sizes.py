@@ -24,6 +24,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from .predict import _fmt
 from .table import OutOfDomain
 
 __all__ = ["SIZE_MATCH_REL", "STUDIES", "obstacle_for_size", "series", "series_loo"]
@@ -32,10 +33,6 @@ __all__ = ["SIZE_MATCH_REL", "STUDIES", "obstacle_for_size", "series", "series_l
 SIZE_MATCH_REL = 0.01
 #: study -> (the size it varies, the size kept at the reference's)
 STUDIES = {"width": ("width_m", "height_m"), "height": ("height_m", "width_m")}
-
-
-def _fmt(v: float) -> str:
-    return f"{v:g}"
 
 
 def _same(a: float, b: float) -> bool:
