@@ -11,20 +11,20 @@
 # snakemake --cores 2 materials             (config/materials.yaml: the material studies, data/cd_materials.csv)
 import os
 from snakemake.utils import min_version, validate
-from decks import config_yaml, param_check
+from pipeline import config_yaml, param_check
 
 min_version("8.0")
 
 # the config files read strictly first: a key given twice, a YAML 1.1 boolean
 # (off, yes) or an exponent number read as text (1e-3) is refused with its file
-# and line (decks/config_yaml.py); Snakemake's own reading keeps them silently
+# and line (pipeline/config_yaml.py); Snakemake's own reading keeps them silently
 config_yaml.check_files([os.path.join(workflow.basedir, "config", "config.yaml"),
                          *map(str, workflow.overwrite_configfiles)], "config files")
 configfile: "config/config.yaml"
 # Every input checked before the first job (config/README.md): the config's keys
 # against its schema, each unknown one with the nearest known keys, then the
 # schema's types and ranges (Snakemake fills in its defaults); the scene keys and
-# values against the scenes' own (decks/param_check.py, from common.smk on).
+# values against the scenes' own (pipeline/param_check.py, from common.smk on).
 CONFIG_SCHEMA = "workflow/schemas/config.schema.yaml"
 # the config files in the order they are merged (config/config.yaml first, then --configfile)
 CONFIG_NAME = "config (" + " + ".join(sorted((str(f) for f in workflow.configfiles), key=lambda f: f in

@@ -3,7 +3,7 @@
 # cohesive_runs) for both so the two curves compare.  About 6 minutes on 2 cores
 # (5 min 54 s measured: a deposit and six cannons of 0.45 m of sample).
 # Keys and values checked before any job starts (config/README.md):
-# workflow/schemas/config.schema.yaml, then the scenes' own (decks/param_check.py).
+# workflow/schemas/config.schema.yaml, then the scenes' own (pipeline/param_check.py).
 results: results
 ranks: 2                      # MPI ranks per LIGGGHTS run (mpirun -np)
 gravity: 9.81

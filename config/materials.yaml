@@ -4,7 +4,7 @@
 # material parameter at a time over the values of parameters.yaml
 # parametric_ranges, 3 seeds. The grain scale (R_m) also at Fr 2.5 and 7.2.
 # What each parameter changes (the grains, the obstacle, the walls, the deposit):
-# decks/material_sweep.py and docs/decisions/0033-material-studies.md.
+# decks/material_parameters.py and docs/decisions/0033-material-studies.md.
 # The base is the obstacle studies' (config/parametric.yaml): the cohesive-run
 # stiffness (E_n / 10) for every alpha_c, the atlas' cannon trims, dumps every
 # 0.01 s. Every finished run is recorded under data/materials/runs/ (commit

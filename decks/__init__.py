@@ -9,8 +9,13 @@
 - :mod:`decks.obstacles`  obstacles: screens, placement, meshes and force variables
 - :mod:`decks.render`     Jinja2 templates in ``decks/templates`` -> deck text
 - :mod:`decks.run`        run a deck with ``bin/liggghts`` (optionally mpirun)
-- :mod:`decks.sweep`, :mod:`decks.param_check`, :mod:`decks.verification`: the
-  sweep as data, the config checks, the contact-law verification decks
+- :mod:`decks.procs`      a run's process tree, and killing all of it
+- :mod:`decks.run_size`   a run's size (grains x steps) and what it writes, from its parameters
+- :mod:`decks.material_parameters` the material parameters a study can vary, and their ranges
+- :mod:`decks.verification` the contact laws' verification decks
+
+The DEM layer knows nothing of sweeps, configs or records (those are
+:mod:`pipeline`'s) and imports neither :mod:`postproc` nor :mod:`pipeline`.
 """
 from .materials import Materials, material_lines
 from .timestep import critical_time_step

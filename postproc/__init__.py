@@ -31,10 +31,13 @@ cohesion      a measurable cohesion: the adhesive law's largest pull, Mohr-Coulo
 validation    the validation runs' reductions, checks against the reference, tables (a package)
 
 Command line: ``python -m postproc summary RUN_DIR`` (see :mod:`postproc.cli`).
+
+The analysis never starts LIGGGHTS and knows no sweep or config: it imports
+:mod:`decks` (parameters, scenes' geometry) but never :mod:`pipeline`.
 """
 
 # The package's names, imported on first use (PEP 562): the workflow imports
-# postproc's light modules (postproc.options, postproc.atlas_runs) while it
+# postproc's light modules (postproc.options) while it
 # builds its DAG, and must not load pandas and scipy for it.
 _EXPORTS = {
     "errors": ("DumpFormatError", "ForceFileError", "ReductionParameterError", "PostprocError", "TruncatedSnapshotWarning"),

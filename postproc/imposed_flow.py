@@ -7,7 +7,7 @@ from pathlib import Path
 
 import yaml
 
-from decks.scenes import sample_path
+from decks.samples import sample_path
 
 from .dimensionless import drag_coefficient, froude, reference_area
 

@@ -2,12 +2,12 @@
 
 One row of :func:`material_table` per (study, value, alpha_c, Fr): the seed
 mean of Cd with its between-seed sd, the plateau force and pressure
-F / S_o, every material parameter as the run had it (decks.material_sweep:
+F / S_o, every material parameter as the run had it (decks.material_parameters:
 k_n, e_n, grain-obstacle friction, density, R_m, read from the run's own
 overrides, so the base's row shows the base's values), the grain-scale numbers
 h/d and l_o/d (d = 2 R_m, h the injected thickness), the numerics the run used
 (time step, steps, mean grain count) and its cost, also relative to the
-reference run of the same point (:data:`decks.material_sweep.REFERENCE`).
+reference run of the same point (:data:`decks.material_parameters.REFERENCE`).
 
 Definitions as the atlas': Cd = F / (0.5 rho Phi U^2 S_o) of the imposed flow
 (the cannon's V_i, h_i, Phi_i with the run's grain density), S_o from the rule
@@ -20,7 +20,7 @@ from typing import Iterable
 
 import pandas as pd
 
-from decks.material_sweep import PARAMETERS, REFERENCE, MaterialRun, run_parameters
+from decks.material_parameters import PARAMETERS, REFERENCE, run_parameters
 
 from .obstacle_study import _joined, _sd  # the studies' seed sd and provenance join, one definition
 
@@ -44,9 +44,11 @@ def _num(v):
     return math.nan if v is None else float(v)
 
 
-def runs_frame(records: Iterable[dict], members: dict[str, list[MaterialRun]], flow_thickness_m: float,
+def runs_frame(records: Iterable[dict], members: dict[str, list], flow_thickness_m: float,
                obstacle_width_m: float = 0.04) -> pd.DataFrame:
-    """One row per (record, study it belongs to): a reference run is one row per study."""
+    """One row per (record, study it belongs to): a reference run is one row per study.
+    ``members[run]``: what the run stands for (its study, parameter, value and base
+    run: the workflow's ``MaterialRun``s)."""
     rows = []
     for r in records:
         if r["run"] not in members:

@@ -28,9 +28,8 @@ from typing import Iterable
 import numpy as np
 import pandas as pd
 
-from decks.sweep import study_members  # noqa: F401 (re-exported; the workflow needs it without pandas)
 
-__all__ = ["TABLE_COLUMNS", "study_members", "runs_frame", "obstacle_table", "screens_vs_experiments",
+__all__ = ["TABLE_COLUMNS", "runs_frame", "obstacle_table", "screens_vs_experiments",
            "width_scaling", "power_fit"]
 
 #: Columns of cd_obstacles.csv, in order.

@@ -190,10 +190,10 @@ def reduction_digest(obj) -> str:
 
 def check_reduction_pin(name: str, obj) -> None:
     """A reduction's output against its pin in tests/data/reduction_pins.json, made at
-    postproc.record_keys.REDUCTION_VERSION. A changed figure fails here: a change meant
+    pipeline.record_keys.REDUCTION_VERSION. A changed figure fails here: a change meant
     to move the numbers bumps REDUCTION_VERSION (every record key changes, the records
     are rerun) and the pins with it (GRANULAR_UPDATE_PINS=1 pytest ... rewrites them)."""
-    from postproc.record_keys import REDUCTION_VERSION
+    from pipeline.record_keys import REDUCTION_VERSION
     path = Path(__file__).parent / "data" / "reduction_pins.json"
     pins = json.loads(path.read_text()) if path.is_file() else {}
     got = reduction_digest(obj)
@@ -205,5 +205,5 @@ def check_reduction_pin(name: str, obj) -> None:
     assert want is not None, (f"no pin for {name!r} at REDUCTION_VERSION {REDUCTION_VERSION} in {path}: "
                               f"GRANULAR_UPDATE_PINS=1 writes it")
     assert got == want, (f"the reduction's {name!r} changed ({got} != {want}) at REDUCTION_VERSION "
-                         f"{REDUCTION_VERSION}: bump postproc.record_keys.REDUCTION_VERSION (its records "
+                         f"{REDUCTION_VERSION}: bump pipeline.record_keys.REDUCTION_VERSION (its records "
                          f"are then rerun) and the pins (GRANULAR_UPDATE_PINS=1), or undo the change")

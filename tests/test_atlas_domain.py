@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from postproc import atlas_runs as R
+from pipeline import atlas_runs as R
 from postproc.atlas import domain as D
 
 ROOT = Path(__file__).resolve().parent.parent

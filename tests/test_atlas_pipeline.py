@@ -12,9 +12,9 @@ import pytest
 import yaml
 
 from conftest import job_counts, snakemake_dry
-from decks import sweep
+from pipeline import sweep
 from postproc import atlas as A
-from postproc import atlas_runs as R
+from pipeline import atlas_runs as R
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data"
@@ -67,7 +67,7 @@ def test_the_code_fingerprint_changes_with_the_plugin_templates_defaults_and_red
     """A record made by other code (the plugin's source, its scene's or the deposit's
     template, the shared template, the scenes' defaults, the reduction's version) has
     another key: it is rerun. Another scene's template, or a new one, leaves it."""
-    from postproc import record_keys as K
+    from pipeline import record_keys as K
     code = ("contact_models/normal_model_walton.h", "contact_models/walton_plugin.cpp", "contact_models/VERSION",
             "decks/templates/cannon.j2", "decks/templates/deposit.j2", "decks/templates/scene_common.j2",
             "decks/defaults.yaml")

@@ -1,10 +1,10 @@
-"""decks/cluster.py: a run's size from its parameters alone, and the wall
+"""decks/run_size.py and pipeline/cluster.py: a run's size from its parameters alone, and the wall
 time and memory it asks a scheduler for (docs/decisions/0027)."""
 import math
 
 import pytest
 
-from decks import cluster
+from pipeline import cluster
 from decks.scenes import default_params, merge, scene_time_step
 
 

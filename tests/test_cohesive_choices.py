@@ -11,10 +11,10 @@ import pytest
 import yaml
 
 from conftest import job_counts, load_script, snakemake_dry
-from decks import choice_sweep as C
-from decks import sweep
+from pipeline import choice_sweep as C
+from pipeline import sweep
 from decks.params import ParameterError
-from postproc import atlas_runs as R
+from pipeline import atlas_runs as R
 from postproc import choice_effects as E
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -100,7 +100,7 @@ def test_the_target_shares_the_atlas_deposits_and_skips_committed_records(tmp_pa
     assert rc == 0, out
     c = job_counts(out)
     # + the 18 defaults rerun, + the atlas' own runs of those points whose committed record
-    # is not of the current key (made by other code: postproc.record_keys.code_fingerprint)
+    # is not of the current key (made by other code: pipeline.record_keys.code_fingerprint)
     bsamples, bruns = sweep.expand(base)
     bred = base["reduction"]["postproc"]
     atlas_stale = 0

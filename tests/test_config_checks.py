@@ -1,6 +1,6 @@
 """Every input checked before the first job: the configs' schemas
 (workflow/schemas/) and the scenes' own parameter sets and checks
-(decks/param_check.py), through Snakemake's dry run (no LIGGGHTS run)."""
+(pipeline/param_check.py), through Snakemake's dry run (no LIGGGHTS run)."""
 import copy
 import json
 import subprocess
@@ -11,9 +11,9 @@ import pytest
 import yaml
 from snakemake.utils import update_config, validate
 
-from decks import param_check, sweep
-from postproc import atlas_runs
-from postproc.validation import specs
+from pipeline import param_check, sweep
+from pipeline import atlas_runs
+from pipeline.validation import specs
 
 ROOT = Path(__file__).resolve().parent.parent
 SCHEMAS = ROOT / "workflow" / "schemas"
@@ -307,7 +307,7 @@ def test_check_sweep_passes_the_scenes_checks_of_a_good_sweep_and_refuses_a_bad_
 @pytest.mark.parametrize("old, new, value", [("cohesive_parameters", "cohesive_stiffness", True),
                                              ("cohesive_E_divisor", "cohesive_stiffness_divisor", 3.0)])
 def test_a_renamed_key_is_refused_pointing_to_its_new_name(old, new, value):
-    from decks.config_errors import ConfigError
+    from pipeline.config_errors import ConfigError
     cfg = yaml.safe_load((ROOT / "config" / "atlas.yaml").read_text())
     cfg["sweep"].pop(new, None)
     cfg["sweep"][old] = value

@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from decks import config_paths, config_yaml, results_lock, sweep
-from decks.config_errors import ConfigError
+from pipeline import config_paths, config_yaml, results_lock, sweep
+from pipeline.config_errors import ConfigError
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -88,7 +88,7 @@ def test_a_value_given_twice_is_refused(tmp_path):
     rc, out = dry_run("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
     assert rc != 0 and "has non-unique elements" in out and "instance['sweep']['Fr_by_method']['cannon']" in out
     # and the sweep's own check everywhere, naming both places (2.0 and 2 are one value)
-    from decks.param_check import config_problems
+    from pipeline.param_check import config_problems
     problems = config_problems({"sweep": {"Fr": [2.4, 3.0, 2.4], "alpha_c": [0.0, 0.5, 0], "seeds": [1, 2, 1],
                                           "obstacles": [{"name": "r44", "screen": "r44"}]}})
     assert "sweep.Fr[2] = 2.4: the same value as sweep.Fr[0]: each point once (one run per value)" in problems
@@ -148,7 +148,7 @@ def test_every_shell_line_keeps_a_hostile_path_one_word(tmp_path, python):
 
 HOLD = """
 import sys, time
-from decks import results_lock
+from pipeline import results_lock
 results_lock.acquire(sys.argv[1], checkout="holder")
 print("held", flush=True)
 time.sleep(120)

@@ -9,9 +9,9 @@ hashed (sha256) for every sample and run of
 - ``config/config.yaml`` (the default sweep) and ``config/tiny.yaml`` merged
   over it, as the Snakefile merges a ``--configfile``;
 - ``config/validation.yaml`` (its runs as ``workflow/rules/validation.smk``
-  expands them: ``postproc.validation.specs.expand``, the sensitivity
+  expands them: ``pipeline.validation.specs.expand``, the sensitivity
   variants started from the full-size run's fill);
-- ``config/atlas.yaml`` (``workflow/rules/atlas.smk``: ``decks.sweep.expand``
+- ``config/atlas.yaml`` (``workflow/rules/atlas.smk``: ``pipeline.sweep.expand``
   of the atlas setting, ``atlas_*``, and of its reference size, ``atlasref_*``),
 
 and compared with ``tests/data/deck_hashes.json``. A parameter set the scenes
@@ -51,7 +51,8 @@ import numpy as np
 import pytest
 import yaml
 
-from decks import scenes, sweep
+from decks import scenes
+from pipeline import sweep
 from decks.materials import ParameterError
 from conftest import write_bcc_sample
 
@@ -64,7 +65,7 @@ CONFIGS = ("config", "tiny", "validation", "atlas")
 def _validation_specs():
     """The validation runs as data (validation.smk's expansion)."""
     try:
-        from postproc.validation import specs
+        from pipeline.validation import specs
         return specs
     except ImportError:       # before it moved out of workflow/scripts (issue 21)
         spec = importlib.util.spec_from_file_location(

@@ -327,7 +327,8 @@ def test_a_run_that_cannot_fit_on_its_disk_is_refused_before_it_starts(tmp_path,
     """The pre-flight check: the run's output bound against the free space,
     with a message naming the sizes (a disk that fills mid-run loses the log)."""
     import shutil
-    from decks import cluster, scenes
+    from decks import scenes
+    from pipeline import cluster
     from decks.scenes import runner
     from conftest import write_bcc_sample
     p = scenes.default_params("cannon")
@@ -376,7 +377,7 @@ def test_the_free_space_check_is_off_only_by_its_switch(tmp_path, monkeypatch, c
     from decks.scenes import runner
     Usage = type(shutil.disk_usage(tmp_path))
     monkeypatch.setattr(shutil, "disk_usage", lambda _: Usage(10**9, 10**9 - 10, 10))
-    monkeypatch.setattr("decks.cluster.output_bytes", lambda scene, params: 10**8)
+    monkeypatch.setattr("decks.run_size.output_bytes", lambda scene, params: 10**8)
     with pytest.raises(runner.DiskSpaceError, match="for this run"):
         runner.check_free_space("cannon", {}, tmp_path)
     monkeypatch.setenv(runner.SKIP_SPACE_CHECK_ENV, "1")

@@ -3,7 +3,7 @@ jobs, two Cd tables compared, a process tree killed (issue 20)."""
 from __future__ import annotations
 
 
-from postproc import faults as F
+from pipeline import faults as F
 
 LOG = """Select jobs to execute...
 Execute 1 jobs...
@@ -81,7 +81,7 @@ def test_states_and_changed(tmp_path):
 
 
 def test_the_report_names_no_path_of_this_machine():
-    from postproc.faults import markdown_report
+    from pipeline.faults import markdown_report
     meta = {"command": "faults.py --workdir /scratch/f", "date": "d", "machine": "m",
             "paths": {"/scratch/f": "$FAULTS_DIR", "/home/u/repo": "."}}
     cases = [{"title": "t", "ok": True, "rows": [("error", "/home/u/repo/.venv/bin/python /scratch/f/full/x")]}]
@@ -95,7 +95,7 @@ def test_the_resumed_runs_bias_test_sees_three_percent():
     smallest bias it sees is under 3 %); a 4 % bias is caught; a 4.5 % scatter over
     12 seeds cannot see 3 %, so it does not pass either; bitwise passes."""
     import math
-    from postproc.faultcases import resume_bias_stats
+    from pipeline.faultcases import resume_bias_stats
     ref = {f"r{i}": 2.0 for i in range(12)}
     wiggle = [0.01, -0.01, 0.012, -0.008, 0.0, 0.005, -0.005, 0.009, -0.011, 0.003, -0.002, -0.002]
     ok = resume_bias_stats(ref, {r: 2.0 * (1 + w) for r, w in zip(ref, wiggle)})

@@ -1,4 +1,4 @@
-"""The material studies (config/materials.yaml; decks.material_sweep,
+"""The material studies (config/materials.yaml; pipeline.material_sweep,
 postproc.material_study, workflow/rules/materials.smk): the runs each study
 asks for, what each parameter changes in the run and its deposit, the time
 step that follows, the refusals, and the table built from records."""
@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from conftest import job_counts, load_script, snakemake_dry
-from decks import material_sweep as M
+from pipeline import material_sweep as M
 from decks.params import ParameterError, default_params
 from decks.scenes.common import scene_time_step
 from postproc import material_study as S

@@ -12,10 +12,11 @@ import pytest
 import yaml
 
 from conftest import choice_row, job_counts, load_script, snakemake_dry
-from decks import param_check, sweep
-from decks.config_errors import ConfigError
-from postproc import atlas_runs as R
+from pipeline import param_check, sweep
+from pipeline.config_errors import ConfigError
+from pipeline import atlas_runs as R
 from postproc import obstacle_study as S
+from pipeline.sweep import study_members
 
 ROOT = Path(__file__).resolve().parent.parent
 REF = ROOT.parent / "shared" / "reference"
@@ -30,7 +31,7 @@ def _config():
 
 def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies(tmp_path):
     cfg = _config()
-    members = S.study_members(cfg["parametric"]["studies"])
+    members = study_members(cfg["parametric"]["studies"])
     assert members["r44"] == ["screens", "width", "height", "arc"]
     n_obst = len(members)
     assert n_obst == 30
@@ -47,7 +48,7 @@ def test_every_study_obstacle_is_one_set_of_runs_and_the_counts_are_the_studies(
     c = job_counts(out)
     assert c["scene_run"] == n and c.get("parametric_build") == 1
     # without force: only the runs without a committed record of the current key (a record
-    # made by other code is rerun: its key names the code, postproc.record_keys.code_fingerprint)
+    # made by other code is rerun: its key names the code, pipeline.record_keys.code_fingerprint)
     rc, out = snakemake_dry("parametric", "--config", "results=/tmp/_param_dag_unused")
     assert rc == 0, out
     kept = [f for f in (ROOT / "data" / "obstacles" / "runs").glob("*.json")
@@ -114,7 +115,7 @@ def test_one_name_one_obstacle_across_studies():
     studies = [{"name": "a", "obstacles": [{"name": "x", "width": 0.04}]},
                {"name": "b", "obstacles": [{"name": "x", "width": 0.05}]}]
     with pytest.raises(ValueError, match="obstacle 'x' is given as .* and, in study 'b'"):
-        S.study_members(studies)
+        study_members(studies)
 
 
 def test_an_obstacle_s_own_friction_sets_the_grain_obstacle_pair_only():

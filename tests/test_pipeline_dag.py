@@ -10,7 +10,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 
-from decks import sweep  # noqa: E402
+from pipeline import sweep  # noqa: E402
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from postproc.progress import duration, log_progress, run_state, thermo_blocks
+from pipeline.progress import duration, log_progress, run_state, thermo_blocks
 from conftest import load_script
 
 ROOT = Path(__file__).resolve().parent.parent

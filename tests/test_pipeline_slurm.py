@@ -7,7 +7,7 @@ One sweep of config/tiny.yaml cut to one Froude number (a deposit, a cannon
 run, its reduction, the table, fits and report; about a minute on 2 cores)
 runs with workflow/profiles/slurm, only its `ranks` set to 2 here. Asserted:
 what each job asked sbatch for (tasks = ranks, one CPU per task, one node,
-the wall time and memory decks/cluster.py gives for the run's size, the
+the wall time and memory pipeline/cluster.py gives for the run's size, the
 profile's defaults for a reduction), that LIGGGHTS ran under srun with
 `ranks` tasks inside its job, that the cheap rules ran where Snakemake ran,
 and that the sweep finished through them."""
@@ -21,7 +21,8 @@ import pytest
 import yaml
 
 import fake_slurm
-from decks import cluster, sweep
+from pipeline import cluster
+from pipeline import sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 PROFILE = ROOT / "workflow" / "profiles" / "slurm" / "config.yaml"

@@ -88,7 +88,7 @@ def test_bad_choice_is_refused_naming_the_key(choices, pattern):
 
 
 def test_config_check_knows_the_switches():
-    from decks import param_check
+    from pipeline import param_check
     known = param_check.known_params("cannon")
     assert param_check.unknown_keys({"materials": {"choices": {"state_classification": "overlap_rate"}}},
                                     known) == []

@@ -7,7 +7,8 @@ import pytest
 import yaml
 
 import meshes
-from decks import scenes, sweep
+from decks import scenes
+from pipeline import sweep
 from decks.obstacles import resolve_obstacle
 from decks.params import ParameterError
 from meshes import read_stl_triangles

@@ -21,7 +21,8 @@ import pytest
 import yaml
 
 from conftest import write_bcc_sample
-from decks import param_check, scenes, sweep
+from pipeline import param_check, sweep
+from decks import scenes
 from decks.run import run_deck
 
 COHESIVE = {"materials": {"E_n_divided_by": 10.0, "pairs": {"grain-grain": {"alpha_c": 1.0}}}}

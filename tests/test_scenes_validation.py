@@ -196,7 +196,7 @@ def test_feed_exclusion_off_renders_the_plain_deck(sample, tmp_path):
 
 
 # The regex edits of a rendered cannon deck that the stability runs used before
-# the scene took them as options (postproc/validation/instrument.py until issue 21):
+# the scene took them as options (pipeline/validation/instrument.py until issue 21):
 # the options must render exactly what they produced.
 def _old_ledger_lines(params, every):
     a = math.radians(float(params["flume"]["inclination_deg"]))

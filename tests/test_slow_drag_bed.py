@@ -10,8 +10,9 @@ import pytest
 import yaml
 
 from conftest import ROOT, write_bcc_sample
-from decks import scenes, sweep
-from decks.cluster import run_size
+from decks import scenes
+from pipeline import sweep
+from decks.run_size import run_size
 from decks.params import ParameterError
 from decks.samples import bcc_lattice, bed_in_box, mean_grain_volume_m3
 from decks.scenes.deposit import check_deposit
@@ -207,7 +208,7 @@ def test_cd_answers_by_method_and_area_convention(tmp_path, capsys):
 
 
 def test_a_slow_drag_record_has_no_numbers_that_do_not_apply():
-    from postproc.atlas_runs import run_record
+    from pipeline.atlas_runs import run_record
     summary = {"Cd": 12.0, "Cd_rel_sem": 0.01, "F_palier_N": 9.0, "h_m": 0.03, "U_m_s": 0.87, "Phi": 0.57,
                "measured": {"Fr": None, "Cd": None}, "imposed": {"Cd_S_min": 12.0, "Cd_S_max": 9.0},
                "bed": {"h_e_m": 0.03, "Phi": 0.57, "n_grains_bed": 25000},

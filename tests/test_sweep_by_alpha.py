@@ -8,7 +8,7 @@ import pytest
 import yaml
 from snakemake.utils import validate
 
-from decks import param_check, sweep
+from pipeline import param_check, sweep
 
 from conftest import ROOT
 

@@ -9,7 +9,8 @@ import yaml
 
 from conftest import load_script
 from postproc.validation import checks
-from postproc.validation import reductions, report, scatter, sensitivity, specs, table
+from postproc.validation import reductions, report, scatter, sensitivity, table
+from pipeline.validation import specs
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,4 +1,4 @@
-"""validate_run.py (postproc.validation.runner) on one short real cannon (a
+"""validate_run.py (pipeline.validation.runner) on one short real cannon (a
 lattice sample, no deposit):
 the energy ledger closes, nothing is lost, and both time-step guards stop
 an unsafe step with their messages.  About 20 s."""
@@ -11,7 +11,8 @@ import pytest
 
 from conftest import load_script
 from decks import scenes
-from postproc.validation import instrument, segments, stability, table
+from pipeline.validation import instrument, segments
+from postproc.validation import stability, table
 
 validate_run = load_script("validate_run")
 

@@ -119,13 +119,13 @@ FULL_DISK_BYTES = 1 << 20
 
 
 def check_free_space(scene: str, params: dict, outdir: Path) -> None:
-    """Refuse a run whose output (an upper bound: decks.cluster.output_bytes,
+    """Refuse a run whose output (an upper bound: decks.run_size.output_bytes,
     less what its folder already holds) does not fit on its disk, before it
     starts: a disk that fills mid-run loses the run's log (on that disk) and
     can cost the force rows a restart would need."""
     import shutil
 
-    from ..cluster import output_bytes
+    from ..run_size import output_bytes
     if os.environ.get(SKIP_SPACE_CHECK_ENV) == "1":
         print(f"run_scene: {SKIP_SPACE_CHECK_ENV}=1: the free-space check is off (fault injection)")
         return

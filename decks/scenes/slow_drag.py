@@ -17,7 +17,7 @@ the labelled Fr is the bed's; ``drag.speed`` sets it in m/s.
 ``bed_adhesion`` (decision 0030, issue 22): ``dry`` (the default) reads any
 bed, as made by the deposit (dry: its own materials; the run's adhesion acts
 from the drag on); ``settled`` says that the bed settled with the run's own
-adhesion and stiffness (decks.sweep.settled_bed_overrides gives each alpha_c
+adhesion and stiffness (pipeline.sweep.settled_bed_overrides gives each alpha_c
 its own deposit): the deck is refused unless the deposit's record
 (``params.yaml`` beside ``sample.data``) has the run's
 ``materials.pairs.grain-grain.alpha_c``, ``E_n_divided_by`` and
@@ -37,9 +37,13 @@ from ..datafile import read_sample, write_atoms_data
 from ..obstacles import check_obstacle_in_flume, resolve_obstacle, write_obstacle_meshes
 from ..params import ParameterError, lookup, number, positive, with_defaults
 from ..samples import bed_in_box, remove_overlaps, sample_file, sample_seen_from_run
-from ..sweep import SETTLED_BED_KEYS
 from ..timestep import scene_time_step
 from .common import common_deck_vars, step_count, write_deck
+
+#: the deposit keys a slow drag's bed takes from its run when ``bed_adhesion`` is
+#: ``settled`` (the run's adhesion and stiffness: its contact law, decision 0030)
+SETTLED_BED_KEYS = ("materials.pairs.grain-grain.alpha_c", "materials.E_n_divided_by",
+                    "materials.wall_E_n_divided_by")
 
 #: values of ``bed_adhesion``
 BED_ADHESIONS = ("dry", "settled")
@@ -69,7 +73,7 @@ def check_settled_bed(p: dict, sample: Path) -> dict:
         if not same:
             raise ParameterError(f"bed_adhesion = 'settled': the bed's deposit settled with {key} = {got!r}, "
                                  f"the run has {want!r} (a settled bed is deposited with the run's "
-                                 "adhesion and stiffness: decks.sweep.settled_bed_overrides)")
+                                 "adhesion and stiffness: pipeline.sweep.settled_bed_overrides)")
         out[key] = want
     return out
 

@@ -43,9 +43,8 @@ TOLERANCE_REL = 0.05
 
 def _scene_of(record: dict) -> dict:
     """The run's scene parameters: the deck defaults with its overrides."""
-    from decks.params import default_params      # the parameter tree only: no scene, no LIGGGHTS
-    from decks.sweep import deep_merge
-    return deep_merge(default_params(record["method"]), record.get("overrides") or {})
+    from decks.params import default_params, merge      # the parameter tree only: no scene, no LIGGGHTS
+    return merge(default_params(record["method"]), record.get("overrides") or {})
 
 
 def domain_table(records: list[dict]) -> pd.DataFrame:

@@ -1,12 +1,12 @@
 """The comparison of this project's runs with the reference study and the
 laboratory (docs/validation.md); the command lines are workflow/scripts/validate_*.py.
 
+The runs themselves (their specs, runner, ledger and deck instrumentation) are
+the workflow's: :mod:`pipeline.validation`.
+
 Modules
 -------
-specs        config/validation.yaml -> samples and runs (the rules' and the tables' data)
-runner       one validation run: render, run (CPU lock, resumable), reduce -> result
-segments     the wall-time ledger of a resumable run (wall_segments.json)
-instrument   the stability runs' options of the cannon deck (energy ledger, gravity on all, scaled step)
+variants     how a parameter set differs from another (dotted keys, the keys a variant changes)
 reductions   what a validation run's folder gives beyond reduce_run: stability checks,
              the cannon's kinematic plateau, the reservoir's discharge, loop statistics
 table        the validation table against the study and the lab

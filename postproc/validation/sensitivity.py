@@ -20,7 +20,7 @@ import yaml
 from postproc.validation.checks import centre_mass_flux, compare_row
 from postproc.tables import fmt, markdown_rows
 
-from .specs import changed_keys, flat_keys
+from .variants import changed_keys, flat_keys
 
 __all__ = ["flume_measures", "differs_from_base", "sensitivity_rows", "base_run", "pick_base",
            "sensitivity_markdown"]

@@ -15,13 +15,12 @@ import pandas as pd
 from postproc.validation.checks import cheapest_within, knob_errors
 from postproc.tables import fmt, markdown_rows
 
-from .specs import expand
-
 __all__ = ["collect", "resolved", "speed_table", "speed_markdown"]
 
 
-def collect(vc: dict, runs_dir: Path) -> list[dict]:
-    _, runs = expand(vc)
+def collect(runs: dict, runs_dir: Path) -> list[dict]:
+    """One row per speed-against-error run of ``runs`` (the validation's runs as
+    expanded by :func:`pipeline.validation.specs.expand`), from its result.json."""
     rows = []
     for rid, r in sorted(runs.items()):
         if r["group"] != "sve":

@@ -21,7 +21,7 @@ from postproc.validation.checks import centre_mass_flux, compare_row, profile_vs
 from postproc.granular import profile_layers
 from postproc.tables import fmt, fmt_pass, fmt_value, markdown_rows
 
-from .specs import changed_keys
+from .variants import changed_keys
 
 __all__ = ["load", "read_reference", "cannon_rows", "flume_rows", "layer_rows", "deviation_rows",
            "departure_label", "wall_time_text", "validation_table", "table_markdown"]

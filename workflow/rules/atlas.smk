@@ -5,7 +5,7 @@
 # under data/atlas/runs/ (committed), the products built from the records only.
 #   snakemake --cores 2 atlas          (make atlas)
 #   snakemake --cores 2 atlas --config atlas_force=true --forcerun sample scene_run   (rerun all)
-# A run whose committed record has the current key (postproc.atlas_runs.record_key:
+# A run whose committed record has the current key (pipeline.atlas_runs.record_key:
 # scene, overrides, deposit, reduction) is not run again: no rule can make its
 # record (atlas_record's wildcard is limited to the runs still to do).
 from snakemake.utils import validate as _avalidate

@@ -9,7 +9,7 @@
 #   snakemake --cores 2 cohesive_choices_batch --config 'cohesive_choices_select={"choices": ["tangential_k1"]}'
 # A run whose committed record has the current key is not run again.
 from snakemake.utils import validate as _cvalidate
-from decks import choice_sweep as _csweep  # noqa: E402
+from pipeline import choice_sweep as _csweep  # noqa: E402
 
 CCONFIG_FILE = config["cohesive_choices_config"]
 CCONF = config_yaml.load(CCONFIG_FILE, "target config")  # strict: file and line of a YAML mistake

@@ -1,21 +1,22 @@
-# The sweep, expanded from the config (decks/sweep.py), and the
+# The sweep, expanded from the config (pipeline/sweep.py), and the
 # helpers the rules share.
 import json
 import os
 import re
 import sys
 
-from decks import cluster, config_paths, param_check, results_lock, sweep
+from pipeline import cluster
+from pipeline import config_paths, param_check, results_lock, sweep
 from postproc.options import check_postproc
 
 # the schema (workflow/schemas/config.schema.yaml) has filled in the defaults
 RESULTS = config["results"]
-# a folder the pipeline can write, before any job (decks/config_paths.py): an empty
+# a folder the pipeline can write, before any job (pipeline/config_paths.py): an empty
 # path would send every sample and run to the filesystem's root
 config_paths.check_output_dirs({"results": RESULTS}, CONFIG_NAME)
 
 
-# One sweep per results folder, from any checkout or user (decks/results_lock.py):
+# One sweep per results folder, from any checkout or user (pipeline/results_lock.py):
 # taken before the first job, held by this Snakemake process until it ends
 # (cluster jobs run with --no-hooks and take none). A dry run takes nothing.
 onstart:
@@ -24,7 +25,7 @@ RANKS = int(config["ranks"])
 MPI_LAUNCHER = config["mpi_launcher"]   # or srun on SLURM
 # before any job starts: the scene keys of scene_defaults, samples and the
 # obstacles (the scenes' own), then every sample and run through the scenes'
-# own checks (decks/param_check.py); a ConfigError lists every problem
+# own checks (pipeline/param_check.py); a ConfigError lists every problem
 param_check.check_config(config, CONFIG_NAME)
 SAMPLES, RUNS = sweep.expand(config)
 param_check.check_sweep(config, SAMPLES, RUNS, CONFIG_NAME)
@@ -33,7 +34,7 @@ PY = sys.executable
 # (docs/decisions/0027-cluster-resources.md): `tasks` = RANKS MPI ranks of
 # `cpus_per_task` 1 (each rank is one single-threaded process), a wall time
 # (`runtime`, minutes, doubled on a retry) and `mem_mb` from the run's size
-# (decks/cluster.py). `threads` stays RANKS: the cores a run occupies, which is
+# (pipeline/cluster.py). `threads` stays RANKS: the cores a run occupies, which is
 # what a local `--cores N` schedules by. One rank runs without a launcher
 # (decks.run.command), so it is no MPI job (the SLURM plugin refuses mpi with 1 task).
 # A run or sample may carry its own `ranks` (a target's config: config/parametric.yaml).
@@ -90,11 +91,11 @@ def record_spec(w):
 def runs_to_record(ids, rec_dir, force_flag):
     """(keys, run ids to do, their wildcard regex) of the committed run records
     under ``rec_dir``: ``keys[run]`` is each run's record key
-    (postproc.atlas_runs.record_key: scene, overrides, deposit, reduction); a
+    (pipeline.atlas_runs.record_key: scene, overrides, deposit, reduction); a
     run is to do when its record is missing or has another key, or when the
     config flag ``force_flag`` is set (all). The regex matches none when there
     are none."""
-    from postproc.record_keys import committed_key, record_key
+    from pipeline.record_keys import committed_key, record_key
     keys = {rid: record_key(RUNS[rid], SAMPLES[RUNS[rid]["sample"]], RUNS[rid]["reduction"]) for rid in ids}
     force = str(config.get(force_flag, False)).lower() in ("1", "true", "yes")
     todo = sorted(r for r, k in keys.items() if force or committed_key(f"{rec_dir}/{r}.json") != k)

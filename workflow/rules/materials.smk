@@ -2,14 +2,14 @@
 # materials_config=FILE): normal stiffness, restitution, grain-obstacle friction,
 # grain density and mean radius, one at a time around the cannon's reference set.
 # Runs done by the sweep's rules (sample, scene_run, summarize_run) under the ids
-# mat_* (decks/material_sweep.py); each finished run recorded under
+# mat_* (pipeline/material_sweep.py); each finished run recorded under
 # data/materials/runs/ (committed, the atlas' record format); the products
 # (data/cd_materials.csv, data/materials/) built from the records only.
 #   snakemake --cores 2 materials                   (make materials)
 #   snakemake --cores 2 materials_batch --config 'materials_select={"studies": ["e_n"]}'
 # A run whose committed record has the current key is not run again.
 from snakemake.utils import validate as _mvalidate
-from decks import material_sweep as _msweep  # noqa: E402
+from pipeline import material_sweep as _msweep  # noqa: E402
 from decks.params import ParameterError as _MParameterError  # noqa: E402
 
 MCONFIG_FILE = config["materials_config"]

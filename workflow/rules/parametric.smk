@@ -10,7 +10,7 @@
 #   snakemake --cores 2 parametric_batch --config 'parametric_select={"Fr": [2.5, 7.2]}'   (the ratios across Fr)
 # A run whose committed record has the current key is not run again.
 from snakemake.utils import validate as _pvalidate
-from decks.sweep import study_members as _pstudy_members  # noqa: E402
+from pipeline.sweep import study_members as _pstudy_members  # noqa: E402
 
 PCONFIG_FILE = config["parametric_config"]
 PCONF = config_yaml.load(PCONFIG_FILE, "target config")  # strict: file and line of a YAML mistake

@@ -27,7 +27,7 @@ rule scene_run:
         "--sample {input.sample:q} --overrides {params.overrides:q} > {log:q} 2>&1"
 
 
-#: run ids of the sweep (decks.sweep.expand: <method>_<obstacle>_...) and of the
+#: run ids of the sweep (pipeline.sweep.expand: <method>_<obstacle>_...) and of the
 #: studies (their prefixes): a sweep run's reduction draws its report's plots, a
 #: study's run (a committed record, no report) skips them (2-3 s of matplotlib a run)
 SWEEP_RUN_RE = "(?:cannon|slow_drag)_[^/]+"

@@ -25,7 +25,7 @@ def _bexpand():
     """(run ids to record, {reference run: atlas record}, error or None): every bed's
     runs registered as bed_<bed>_<run>; the reference bed's taken from the atlas'
     records, each checked to have this sweep's key (else the error says why)."""
-    from postproc.record_keys import committed_key, record_key
+    from pipeline.record_keys import committed_key, record_key
     names = [b["name"] for b in SB["beds"]]
     if len(set(names)) != len(names) or SB["reference_bed"] not in names:
         return [], {}, (f"{SBCONFIG_FILE}: slow_drag_bed.beds: names must be unique and include "

@@ -2,16 +2,16 @@
 # Its own config: config/validation.yaml (or --config validation_config=FILE),
 # checked before any job starts (config/README.md): its keys (the nearest known
 # ones named), the schema's types and ranges (its defaults filled in), and the
-# scene keys of its overrides against the scenes' own (decks/param_check.py).
+# scene keys of its overrides against the scenes' own (pipeline/param_check.py).
 import os
 import shlex
 from pathlib import Path
 
 from snakemake.utils import validate as _vvalidate
 
-from decks import param_check as _vcheck
+from pipeline import param_check as _vcheck
 from postproc.options import check_postproc
-from postproc.validation import specs as vspecs
+from pipeline.validation import specs as vspecs
 
 VCONFIG_FILE = config["validation_config"]
 VCONF = config_yaml.load(VCONFIG_FILE, "validation config")  # strict: file and line of a YAML mistake
@@ -53,7 +53,7 @@ def vsize_sample(sample):
 
 
 def vsize_run(run):
-    """The run's size for the scheduler (decks/cluster.py), as the sweep's runs."""
+    """The run's size for the scheduler (pipeline/cluster.py), as the sweep's runs."""
     r = VRUNS[run]
     s = r.get("sample")
     dep = VSAMPLES[s]["overrides"] if s else None

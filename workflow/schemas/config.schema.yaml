@@ -7,7 +7,7 @@ description: >-
   Keys without a `default` are either required or mean something by their
   absence (their description says what). The values of scene_defaults and
   samples are scene parameters (decks/defaults.yaml), checked by
-  decks/param_check.py against the scenes' own parameter sets and ranges.
+  pipeline/param_check.py against the scenes' own parameter sets and ranges.
 type: object
 additionalProperties: false
 properties:
@@ -232,7 +232,7 @@ properties:
       cannon:
         type: object
         default: {}
-        description: "the cannon's deposit (e.g. sample: {length, width, thickness}); keys and ranges checked against the deposit scene (decks/param_check.py)"
+        description: "the cannon's deposit (e.g. sample: {length, width, thickness}); keys and ranges checked against the deposit scene (pipeline/param_check.py)"
       slow_drag:
         type: object
         default: {}
@@ -241,7 +241,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: overrides of the scene defaults (decks/defaults.yaml), per scene; keys and ranges checked against each scene (decks/param_check.py)
+    description: overrides of the scene defaults (decks/defaults.yaml), per scene; keys and ranges checked against each scene (pipeline/param_check.py)
     properties:
       common:
         type: object

@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: The materials section of config/materials.yaml (workflow/rules/materials.smk; decks/material_sweep.py; data/README.md)
+description: The materials section of config/materials.yaml (workflow/rules/materials.smk; pipeline/material_sweep.py; data/README.md)
 type: object
 additionalProperties: false
 required: [studies]
@@ -26,13 +26,13 @@ properties:
         parameter:
           type: string
           enum: [k_n_N_m, e_n, friction_obstacle_deg, density_kg_m3, R_m_mm]
-          description: 'the material parameter the study varies (decks.material_sweep.PARAMETERS: what each changes, its unit and range)'
+          description: 'the material parameter the study varies (pipeline.material_sweep.PARAMETERS: what each changes, its unit and range)'
         note: {type: string, description: what the study is, for the summary}
         values:
           type: array
           minItems: 1
           items: {type: number}
-          description: the parameter's values, in its unit (each once; its range is checked by decks.material_sweep)
+          description: the parameter's values, in its unit (each once; its range is checked by pipeline.material_sweep)
         Fr:
           type: array
           minItems: 1

@@ -2,11 +2,11 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   The validation runs' config (config/validation.yaml, or --config
   validation_config=FILE): workflow/rules/validation.smk,
-  postproc/validation/specs.py. Snakemake fills in every `default` (the
+  pipeline/validation/specs.py. Snakemake fills in every `default` (the
   value the code uses when the key is absent); keys without one are required
   or mean something by their absence (their description says what). The scene
   overrides (samples, overrides, base, reduced, full, sensitivity) are checked
-  against the scenes' parameter sets by decks/param_check.py.
+  against the scenes' parameter sets by pipeline/param_check.py.
 type: object
 additionalProperties: false
 properties:

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The atlas' command lines (workflow/rules/atlas.smk), over postproc.atlas
-and postproc.atlas_runs.
+and pipeline.atlas_runs.
 
     atlas.py record SUMMARY.json OUT.json --spec JSON --key KEY [--sample-provenance P]
     atlas.py build OUT_DIR RECORD.json ... --ranges JSON [--choices data/cohesive_choices.csv]
@@ -17,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 from postproc import atlas as A
-from postproc import atlas_runs as R
+from pipeline import atlas_runs as R
 from postproc import data_manifest
 from postproc.file_writes import write_text_atomic
 from postproc.tables import markdown_table

@@ -40,9 +40,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from postproc.benchmarks import MODELS
+from pipeline.benchmarks import MODELS
 from postproc.tables import fmt
-from postproc.cpulock import cpu_lock
+from pipeline.cpulock import cpu_lock
 
 ROOT = Path(__file__).resolve().parents[2]
 LOCK = "/tmp/cpu.lock"

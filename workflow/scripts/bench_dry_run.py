@@ -19,7 +19,7 @@ from pathlib import Path
 
 import yaml
 
-from postproc.record_keys import git_commit
+from pipeline.record_keys import git_commit
 
 ROOT = Path(__file__).resolve().parents[2]
 

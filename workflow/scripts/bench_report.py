@@ -14,7 +14,7 @@ import math
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-from postproc.benchmarks import MODELS, table_md
+from pipeline.benchmarks import MODELS, table_md
 
 NUM = ("size", "ranks", "grains", "steps", "neigh_builds")
 

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import yaml
 
-from decks.choice_sweep import DEFAULT_CHOICE
-from postproc import atlas_runs as R
+from pipeline.choice_sweep import DEFAULT_CHOICE
+from pipeline import atlas_runs as R
 from postproc import data_manifest
 from postproc import choice_effects as E
 from postproc.file_writes import replacing

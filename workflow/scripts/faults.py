@@ -5,7 +5,7 @@ reductions, then the same command again; a dump and a sample cut in half; a
 results folder on a disk that fills; a second sweep started beside the
 first. Each on config/tiny.yaml (restart files in the cannon's flow) in its
 own results folder under WORKDIR, from a copy of the checkout there
-(postproc/faultcases.py says why). Writes the figures to REPORT.
+(pipeline/faultcases.py says why). Writes the figures to REPORT.
 
     python workflow/scripts/faults.py [--workdir /tmp/faults] [--report results/faults.md]
 
@@ -20,7 +20,7 @@ import platform
 import sys
 from pathlib import Path
 
-from postproc import faultcases, faults
+from pipeline import faultcases, faults
 from postproc.file_writes import write_text_atomic
 
 ROOT = Path(__file__).resolve().parents[2]

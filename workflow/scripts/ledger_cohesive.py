@@ -40,7 +40,7 @@ from decks.materials import scene_materials
 from postproc.contact_energy import pair_stiffnesses, tangential_stiffness
 from postproc.dumpio import find_dump_files, iter_dump
 from postproc.tables import fmt, markdown_rows
-from postproc.validation.runner import run_validation
+from pipeline.validation.runner import run_validation
 
 R_M = 2.466e-3
 

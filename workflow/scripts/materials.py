@@ -14,8 +14,8 @@ from pathlib import Path
 
 import yaml
 
-from decks.material_sweep import PARAMETERS, expand_materials
-from postproc import atlas_runs as R
+from pipeline.material_sweep import PARAMETERS, expand_materials
+from pipeline import atlas_runs as R
 from postproc import data_manifest
 from postproc import material_study as M
 from postproc.file_writes import replacing
@@ -40,7 +40,7 @@ def cmd_build(a) -> int:
              f"Built from {len(records)} run records by `snakemake materials` (config {a.config}); "
              "the cannon's reference set (r44), one material parameter at a time; Cd of the imposed flow, "
              "S_o = l_o min(h_o, h_e); +- is the sd of the seeds; the base's row is marked. "
-             "What each parameter changes: decks/material_sweep.py, docs/decisions/0033-material-studies.md.", ""]
+             "What each parameter changes: pipeline/material_sweep.py, docs/decisions/0033-material-studies.md.", ""]
     cols = ["value", "alpha_c", "Fr", "n_seeds", "Cd", "Cd_sd", "pressure_Pa", "h_over_d", "l_o_over_d",
             "time_step_s", "grains_mean", "wall_time_s", "cost_vs_reference"]
     for st in studies:

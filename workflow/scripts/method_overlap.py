@@ -27,7 +27,7 @@ import pandas as pd
 import yaml
 
 from postproc import data_manifest
-from postproc.atlas_runs import git_commit
+from pipeline.atlas_runs import git_commit
 from postproc.file_writes import write_text_atomic
 from postproc.slow_drag import window_trend
 from postproc.slow_drag_frame import ahead_of_face_series

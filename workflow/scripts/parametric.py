@@ -19,10 +19,11 @@ import pandas as pd
 import yaml
 
 from decks.params import default_params
-from postproc import atlas_runs as R
+from pipeline import atlas_runs as R
 from postproc import data_manifest
 from postproc import obstacle_plots as P
 from postproc import obstacle_study as S
+from pipeline.sweep import study_members
 from postproc.file_writes import replacing
 from postproc.tables import markdown_table
 
@@ -35,7 +36,7 @@ def cmd_build(a) -> int:
     conf = yaml.safe_load(Path(a.config).read_text())
     par = conf["parametric"]
     studies = par["studies"]
-    members = S.study_members(studies)
+    members = study_members(studies)
     R_m = _grain_radius_m()
     runs = S.runs_frame(R.load_records(a.records), float(par.get("flow_thickness_m", 0.04)), R_m)
     table = S.obstacle_table(runs, members)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Progress of a sweep: which runs are done, and for each running one its
 simulated time against its end time and the wall time left, from LIGGGHTS'
-own timing (the ``cpu`` thermo column; postproc/progress.py); then the
+own timing (the ``cpu`` thermo column; pipeline/progress.py); then the
 sweep's finished / total.  Snakemake prints its own job count; this looks
 inside the running jobs.
 
@@ -19,8 +19,8 @@ from pathlib import Path
 
 import yaml
 
-from decks import sweep
-from postproc.progress import duration, run_state
+from pipeline import sweep
+from pipeline.progress import duration, run_state
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"

@@ -23,7 +23,7 @@ from decks.run import software_versions
 from decks.materials import ParameterError
 from decks.render import deck_hash
 from decks.scenes import default_params, run_scene
-from decks.sweep import deep_merge
+from pipeline.sweep import deep_merge
 from postproc.file_writes import write_text_atomic
 
 ROOT = Path(__file__).resolve().parents[2]

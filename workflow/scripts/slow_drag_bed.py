@@ -21,7 +21,7 @@ import pandas as pd
 
 from postproc import data_manifest
 from postproc.file_writes import write_text_atomic
-from postproc.record_keys import git_commit
+from pipeline.record_keys import git_commit
 from postproc.tables import markdown_table
 
 COLUMNS = ("n_grains_bed", "h_e_m", "h_o_over_h_e", "Fr", "alpha_c", "n_seeds", "Cd", "Cd_sd", "Cd_sem",

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""One validation run (a run of postproc.validation.specs) into a run folder,
-and its result.json (postproc.validation.runner says what each ``expect`` does).
+"""One validation run (a run of pipeline.validation.specs) into a run folder,
+and its result.json (pipeline.validation.runner says what each ``expect`` does).
 
     validate_run.py RUN_JSON OUTDIR [--sample PATH] [--np N] [--lock /tmp/cpu.lock]
                     [--postproc JSON] [--instrument] [--ledger-every 50] [--reduce-only]
@@ -14,7 +14,7 @@ import argparse
 import json
 from pathlib import Path
 
-from postproc.validation.runner import run_validation
+from pipeline.validation.runner import run_validation
 
 
 def main(argv=None) -> int:

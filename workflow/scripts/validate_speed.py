@@ -13,6 +13,7 @@ import yaml
 
 from postproc.validation.plots import plot_speed_vs_error
 from postproc.validation.speed import collect, speed_markdown, speed_table
+from pipeline.validation.specs import expand
 
 
 def main(argv=None) -> int:
@@ -24,7 +25,8 @@ def main(argv=None) -> int:
     ap.add_argument("--runs-dir", type=Path, required=True)
     a = ap.parse_args(argv)
     vc = yaml.safe_load(a.config.read_text())
-    rows = collect(vc, a.runs_dir)
+    _, runs = expand(vc)
+    rows = collect(runs, a.runs_dir)
     df, rows_e = speed_table(rows)
     a.out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(a.out, index=False)

@@ -6,7 +6,7 @@
 #   (below; the only place the number is set), one SLURM task of one CPU each
 #   (the rules' tasks and cpus_per_task), started with srun, its wall time
 #   (`runtime`, minutes) and memory (`mem_mb`) estimated by the rules from the
-#   run's grains x steps (decks/cluster.py), doubled wall time on the retry;
+#   run's grains x steps (pipeline/cluster.py), doubled wall time on the retry;
 # - a run's reduction (summarize_run) is one task of one CPU with the defaults
 #   below; the tables, fits and report run where Snakemake runs (localrules).
 executor: slurm

@@ -13,13 +13,8 @@ import hashlib
 import json
 import math
 
-from .params import default_params as _scene_defaults
-from .params import merge as _scene_merge
-
-#: the deposit keys a slow drag's bed takes from its run when ``bed_adhesion`` is
-#: ``settled`` (the run's adhesion and stiffness: its contact law, decision 0030)
-SETTLED_BED_KEYS = ("materials.pairs.grain-grain.alpha_c", "materials.E_n_divided_by",
-                    "materials.wall_E_n_divided_by")
+from decks.params import default_params as _scene_defaults
+from decks.params import merge as _scene_merge
 
 
 def deep_merge(base: dict, override: dict | None) -> dict:
@@ -86,7 +81,7 @@ def bed_adhesion(run_overrides: dict) -> str:
 
 def settled_bed_overrides(run_overrides: dict) -> dict:
     """The deposit overrides of a ``settled`` slow-drag bed: the run's grain-grain
-    alpha_c and stiffness divisors (:data:`SETTLED_BED_KEYS`, as the run has them
+    alpha_c and stiffness divisors (:data:`decks.scenes.slow_drag.SETTLED_BED_KEYS`, as the run has them
     over decks/defaults.yaml), so that each alpha_c (and divisor) has its own bed."""
     m = _scene_merge(_scene_defaults("slow_drag"), run_overrides)["materials"]
     wall = m.get("wall_E_n_divided_by")

@@ -1,4 +1,4 @@
-"""One validation run (a run of :mod:`postproc.validation.specs`) into its run
+"""One validation run (a run of :mod:`pipeline.validation.specs`) into its run
 folder, and its result (``result.json``: workflow/scripts/validate_run.py).
 
 - ``expect: ok``: render the scene (decks.scenes), optionally instrumented
@@ -34,15 +34,15 @@ import yaml
 from decks import scenes
 from decks.materials import ParameterError
 from decks.run import LiggghtsError, run_deck
-from postproc.cpulock import cpu_lock
+from pipeline.cpulock import cpu_lock
 from postproc.dumpio import read_force_series
 from postproc.forces import hydrograph
 from postproc.imposed_flow import imposed_flow, imposed_values
 from postproc.run import reduce_run
 
-from .instrument import instrument_options
-from .reductions import leaks_from_dumps, loop_stats, physical_plateau, reservoir_discharge, stability_checks
-from .segments import SEGMENTS_FILE, close_killed_segment, close_segment, open_segment
+from pipeline.validation.instrument import instrument_options
+from postproc.validation.reductions import leaks_from_dumps, loop_stats, physical_plateau, reservoir_discharge, stability_checks
+from pipeline.validation.segments import SEGMENTS_FILE, close_killed_segment, close_segment, open_segment
 
 __all__ = ["run_validation", "SUMMARY_KEYS", "STATION_KEYS"]
 

@@ -21,7 +21,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import faults as F
+from pipeline import faults as F
 
 #: the cases besides the reference and the lock (``--only``)
 ALL_CASES = ("deposit", "flow", "reduction", "corrupt", "full", "full_mid_run", "full_reduction", "crash",
@@ -355,7 +355,7 @@ def case_disk_full(env: Env, ref: Path) -> dict:
             "notes": ["A real filesystem that fills (tmpfs, as root), not a simulation; the writers' "
                       "ENOSPC and EACCES are also unit-tested by patching (tests/test_faults_files.py). "
                       "A run is refused before it starts when its output (an upper bound: "
-                      "decks.cluster.output_bytes) does not fit in the free space "
+                      "decks.run_size.output_bytes) does not fit in the free space "
                       "(decks.scenes.runner.check_free_space): its message reaches its log while the disk "
                       "still has room, and no run is cut short by a full disk."]}
 

@@ -16,7 +16,7 @@ named by its dotted key in the config, with its value, e.g.::
     scene_defaults.cannon.materials.pairs.grain-grain.e_n = 1.5, allowed <= 1
 
 The Snakefile calls :func:`check_keys` (the schema's own keys, with the
-nearest known ones; :mod:`decks.schema_keys`) before Snakemake's schema validation, and
+nearest known ones; :mod:`pipeline.schema_keys`) before Snakemake's schema validation, and
 workflow/rules/common.smk :func:`check_config` before the sweep is expanded
 and :func:`check_sweep` after; workflow/rules/validation.smk calls
 :func:`check_validation`.  Each raises :class:`ConfigError` listing every
@@ -34,15 +34,15 @@ from pathlib import Path
 import yaml
 
 import meshes
-from . import scenes
+from decks import scenes
 # the problems' wording, and the schema-key check: modules of their own,
 # importable from here as before (the Snakefile calls param_check.check_keys)
-from .config_errors import ConfigError, _hint, _raise, _short, _unique
-from .datafile import write_atoms_data
-from .params import DEFAULTS_FILE, ParameterError, default_params, lookup, merge
-from .schema_keys import check_keys
-from .scenes.common import common_deck_vars
-from .sweep import SETTLED_BED_KEYS
+from pipeline.config_errors import ConfigError, _hint, _raise, _short, _unique
+from decks.datafile import write_atoms_data
+from decks.params import DEFAULTS_FILE, ParameterError, default_params, lookup, merge
+from pipeline.schema_keys import check_keys
+from decks.scenes.common import common_deck_vars
+from decks.scenes.slow_drag import SETTLED_BED_KEYS
 
 __all__ = ["ConfigError", "unknown_keys", "check_keys", "config_problems", "check_config",
            "sweep_problems", "check_sweep", "validation_problems", "check_validation", "known_params"]
@@ -151,7 +151,7 @@ def _cohesive(sw: dict) -> bool:
 
 
 def _fr_points(sw: dict):
-    """(config key, method, Fr) of the sweep's points, as decks.sweep.sweep_points."""
+    """(config key, method, Fr) of the sweep's points, as pipeline.sweep.sweep_points."""
     fr_min = float(sw.get("fr_cannon_min", 1.6))
     by = sw.get("Fr_by_method")
     if by:
@@ -214,7 +214,7 @@ def config_problems(config: dict) -> list[str]:
                 if key in d:
                     out.append(f"{prefix}{key} = {_short(d[key])}: set by "
                                f"{'sweep.seeds' if key == 'seed' else 'the pipeline'}, not here")
-    # a settled slow-drag bed takes its run's adhesion and stiffness (decks.sweep.settled_bed_overrides):
+    # a settled slow-drag bed takes its run's adhesion and stiffness (pipeline.sweep.settled_bed_overrides):
     # the same keys given to its deposit would be overwritten
     settled = [("scene_defaults.slow_drag.", sd.get("slow_drag"))] + \
         [(f"sweep.by_alpha_c[{i}].scene_defaults.", e.get("scene_defaults"))
@@ -399,7 +399,7 @@ def _representatives(runs: dict, samples: dict) -> list[str]:
 
 
 def sweep_problems(config: dict, samples: dict, runs: dict) -> list[str]:
-    """The problems of the expanded sweep (:func:`decks.sweep.expand`): the
+    """The problems of the expanded sweep (:func:`pipeline.sweep.expand`): the
     scenes' own checks of every sample and run, each error named by the config
     key that set the value (else by the sample or run; a screen with a
     conflicting shape or size among them); a slow-drag bed longer or wider
@@ -472,7 +472,7 @@ def _bed_in_mould(config: dict, run: dict, p: dict, dep: dict) -> list[str]:
 def check_sweep(config: dict, samples: dict, runs: dict, where: str = "config") -> None:
     """Refuse a sweep config (:class:`ConfigError`, every problem listed) whose
     keys are not the scenes' (:func:`config_problems`) or whose samples and
-    runs (``decks.sweep.expand(config)``) fail the scenes' own checks
+    runs (``pipeline.sweep.expand(config)``) fail the scenes' own checks
     (:func:`sweep_problems`)."""
     problems = config_problems(config)
     _raise(where, problems)

@@ -1,7 +1,7 @@
 """An exclusive flock around heavy runs and timings, so runs of several
 engineers (or jobs) on one machine serialize instead of polluting timings.
 
-Shared by the validation runs (postproc.validation.runner) and the cannon
+Shared by the validation runs (pipeline.validation.runner) and the cannon
 benchmark (workflow/scripts/bench_cannon.py); it is run execution, and
 belongs beside decks.run once the decks package is split by concern."""
 from __future__ import annotations

@@ -14,7 +14,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from decks.config_errors import ConfigError
+from pipeline.config_errors import ConfigError
 
 __all__ = ["path_problems", "check_output_dirs"]
 

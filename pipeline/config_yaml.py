@@ -6,7 +6,7 @@ as booleans (an obstacle named ``off`` becomes ``False``) and ``1e-3`` (no dot) 
 text, and a syntax error reaches the user as "not valid JSON or YAML" with no
 file or line. :func:`load` reads a config with PyYAML's safe loader and refuses
 each of these, naming file, line and what to write instead; :func:`check_files`
-lists every problem of several files in one :class:`~decks.config_errors.ConfigError`.
+lists every problem of several files in one :class:`~pipeline.config_errors.ConfigError`.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-from decks.config_errors import ConfigError
+from pipeline.config_errors import ConfigError
 
 __all__ = ["load", "check_files", "problems_of"]
 

@@ -3,7 +3,7 @@
 A run whose committed record (``data/<study>/runs/<run>.json``) has the current
 key is not run again; the key is a hash of what the run's result depends on.
 Light on purpose (no numpy or pandas): the workflow computes every run's key
-while it builds its DAG. :mod:`postproc.atlas_runs` re-exports these names.
+while it builds its DAG. :mod:`pipeline.atlas_runs` re-exports these names.
 """
 from __future__ import annotations
 

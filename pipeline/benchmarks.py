@@ -3,7 +3,7 @@ workflow/scripts/bench_cannon.py (which runs them) and bench_report.py
 (which writes results/bench.md)."""
 from __future__ import annotations
 
-from .tables import fmt, markdown_rows
+from postproc.tables import fmt, markdown_rows
 
 __all__ = ["MODELS", "table_md"]
 

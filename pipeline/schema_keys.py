@@ -12,7 +12,7 @@ from pathlib import Path
 
 import yaml
 
-from .config_errors import _hint, _raise, _short
+from pipeline.config_errors import _hint, _raise, _short
 
 __all__ = ["check_keys", "RENAMED_KEYS"]
 

@@ -26,7 +26,7 @@ import pandas as pd
 __all__ = ["record_key", "run_record", "domain_measures", "atlas_frame", "withhold", "load_records", "committed_key", "trim_table",
            "cost_table", "end_to_end", "git_commit", "RECORD_VERSION"]
 
-from .record_keys import RECORD_VERSION, code_fingerprint, committed_key, git_commit, record_key  # noqa: F401
+from pipeline.record_keys import RECORD_VERSION, code_fingerprint, committed_key, git_commit, record_key  # noqa: F401
 
 
 def _f(v):
@@ -110,7 +110,7 @@ def atlas_frame(records: list[dict]) -> pd.DataFrame:
     """The per-run table of the atlas (postproc.atlas.runs_frame) from records.
     A slow drag has no measured flow to speak of (the bed is at rest away from
     the obstacle): its ``Fr_measured`` and ``Cd_measured`` are left empty, not the bed's creep."""
-    from .atlas import runs_frame
+    from postproc.atlas import runs_frame
     records = [dict(r, plateau_duration_s=(r.get("plateau") or {}).get("duration_s")) for r in records]
     df = runs_frame(records)
     df.loc[df["method"] == "slow_drag", ["Fr_measured", "Cd_measured"]] = np.nan

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import copy
 
-from . import sweep
-from .params import ParameterError
+from pipeline import sweep
+from decks.params import ParameterError
 
 #: prefixes of the run and sample ids (the base's are the atlas')
 CHOICE_PREFIX = "choice_"
@@ -85,7 +85,7 @@ def expand_choices(base: dict, cc: dict, base_prefix: str = "atlas_") -> tuple[d
     plugin: that pair says how well the base reproduces). ``samples`` holds
     only the samples the base does not (a choice that keeps the deposit names
     the base's ``base_prefix + sid``); ``configs[name]`` is the choice's config
-    with its own expansion, ``(config, samples, runs)`` of :func:`decks.sweep.expand`
+    with its own expansion, ``(config, samples, runs)`` of :func:`pipeline.sweep.expand`
     (for the sweep's own checks, which need not expand it again). A point the base sweep does not run is an
     error naming the choice.
     """

@@ -1,8 +1,8 @@
 """How a config's problems are told: :class:`ConfigError`, a value as the config
 shows it, and the nearest known keys of a misspelt one.
 
-Shared by the schema-key check (:mod:`decks.schema_keys`) and the scene-key and
-value checks (:mod:`decks.param_check`), so that both name a problem alike.
+Shared by the schema-key check (:mod:`pipeline.schema_keys`) and the scene-key and
+value checks (:mod:`pipeline.param_check`), so that both name a problem alike.
 """
 from __future__ import annotations
 
