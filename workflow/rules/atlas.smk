@@ -8,59 +8,20 @@
 # A run whose committed record has the current key (pipeline.atlas_runs.record_key:
 # scene, overrides, deposit, reduction) is not run again: no rule can make its
 # record (atlas_record's wildcard is limited to the runs still to do).
-from snakemake.utils import validate as _avalidate
+from pipeline import atlas_study as _atlas_study
+from pipeline import choice_study as _choice_study
 
-ACONFIG_FILE = config["atlas_config"]
-ACONF = config_yaml.load(ACONFIG_FILE, "target config")  # strict: file and line of a YAML mistake
-# checked as any sweep config (Snakefile, common.smk), before anything is expanded
-param_check.check_keys(ACONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), ACONFIG_FILE)
-_avalidate(ACONF, "../schemas/config.schema.yaml")
-_avalidate(ACONF["atlas"], "../schemas/atlas.schema.yaml")  # the atlas' own section
-param_check.check_config(ACONF, ACONFIG_FILE)
-check_postproc(ACONF.get("reduction", {}).get("postproc", {}))
-APUB = ACONF["atlas"]["publish"]
-config_paths.check_output_dirs({"atlas.publish": APUB}, ACONFIG_FILE, writable=False)  # a name; written only by its target
-AREC = f"{APUB}/atlas/runs"
-AREDUCTION = ACONF.get("reduction", {}).get("postproc", {})
-
-
-def _aregister(cfg, prefix, shared_prefix=None):
-    """The runs of ``cfg`` added to the sweep's RUNS / SAMPLES as prefix + id. A sample
-    whose deposit is the one already registered as shared_prefix + id (same overrides:
-    the slow drag's bed is not trimmed) is that deposit, not a second identical one."""
-    samples, runs = sweep.expand(cfg)
-    sample_ids = {}
-    for sid, s in samples.items():
-        if shared_prefix is not None and SAMPLES.get(shared_prefix + sid) == s:
-            sample_ids[sid] = shared_prefix + sid
-        else:
-            sample_ids[sid] = prefix + sid
-            SAMPLES[prefix + sid] = s
-    ids = []
-    for rid, r in runs.items():
-        # the atlas' reduction, or a sweep.by_alpha_c entry's merged over it
-        RUNS[prefix + rid] = dict(r, sample=sample_ids[r["sample"]], reduction=r.get("reduction", AREDUCTION))
-        ids.append(prefix + rid)
-    return sorted(ids), runs
-
-
-ATLAS_IDS, _ARUNS = _aregister(ACONF, "atlas_")
-_aref = ACONF["atlas"]["reference_size"]
-_aref_cfg = sweep.deep_merge(ACONF, _aref.get("overrides", {}))
-_aref_cfg["sweep"] = dict(ACONF["sweep"], **_aref["check"])
-_aref_cfg["sweep"].pop("Fr", None)
-# the atlas' by_alpha_c entries, for the alpha_c that the check runs
-_aref_cfg["sweep"]["by_alpha_c"] = [
-    dict(e, alpha_c=[a for a in e["alpha_c"] if a in _aref_cfg["sweep"]["alpha_c"]])
-    for e in ACONF["sweep"].get("by_alpha_c", [])
-    if any(a in _aref_cfg["sweep"]["alpha_c"] for a in e["alpha_c"])]
-AREF_IDS, _AREF_RUNS = _aregister(_aref_cfg, "atlasref_", shared_prefix="atlas_")
-_missing = sorted(set(_AREF_RUNS) - set(_ARUNS))
-if _missing:
-    raise ValueError(f"{ACONFIG_FILE}: atlas.reference_size.check points not in the atlas sweep: {_missing}")
-param_check.check_sweep(ACONF, *sweep.expand(ACONF), ACONFIG_FILE)
-param_check.check_sweep(_aref_cfg, *sweep.expand(_aref_cfg), f"{ACONFIG_FILE} with atlas.reference_size.overrides")
-ATRIM_PAIRS = [["atlas_" + rid, "atlasref_" + rid] for rid in sorted(_AREF_RUNS)]
+# read strictly, checked as any sweep config and expanded once (pipeline/atlas_study.py)
+ATLAS = _atlas_study.load(config["atlas_config"], os.path.join(workflow.basedir, "workflow", "schemas"))
+ACONFIG_FILE = ATLAS.config_file
+ACONF = ATLAS.conf
+APUB = ATLAS.publish_dir
+AREC = ATLAS.records_dir
+AREDUCTION = ATLAS.reduction
+SAMPLES.update(ATLAS.samples)
+RUNS.update(ATLAS.runs)
+ATLAS_IDS, AREF_IDS = list(ATLAS.atlas_ids), list(ATLAS.reference_ids)
+ATRIM_PAIRS = [list(p) for p in ATLAS.trim_pairs]
 
 AKEYS, ATODO, ATODO_RE = runs_to_record(ATLAS_IDS + AREF_IDS, AREC, "atlas_force")
 
@@ -93,13 +54,14 @@ rule atlas_record:
 
 def _achoices(w=None):
     """The cohesive choices' table (the model-choice band's source) when it has been built
-    and its choices were measured against this atlas (CERROR: cohesive_choices.smk): the
+    and its choices were measured against this atlas (pipeline.choice_study): the
     atlas is complete without it (its band columns then absent). Read as published, not
     as an input: the atlas' build never reruns the choices' study (its records have their
     own target, make cohesive-choices); a changed table reruns the build (its sha256 is a
     parameter of the rule)."""
-    path = f"{CCONF['publish']}/cohesive_choices.csv"
-    return [path] if os.path.isfile(path) and not CERROR else []
+    choices = _choice_study.load(config["cohesive_choices_config"], ATLAS, os.path.join(workflow.basedir, "workflow", "schemas"))
+    path = f"{choices.publish_dir}/cohesive_choices.csv"
+    return [path] if os.path.isfile(path) and not choices.error else []
 
 
 def _achoices_sha(w=None):

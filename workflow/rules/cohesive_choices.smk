@@ -8,56 +8,27 @@
 #   snakemake --cores 2 cohesive_choices           (make cohesive-choices)
 #   snakemake --cores 2 cohesive_choices_batch --config 'cohesive_choices_select={"choices": ["tangential_k1"]}'
 # A run whose committed record has the current key is not run again.
-from snakemake.utils import validate as _cvalidate
-from pipeline import choice_sweep as _csweep  # noqa: E402
+from pipeline import atlas_study as _catlas_study
+from pipeline import choice_study as _cstudy
 
-CCONFIG_FILE = config["cohesive_choices_config"]
-CCONF = config_yaml.load(CCONFIG_FILE, "target config")  # strict: file and line of a YAML mistake
-_cvalidate(CCONF, "../schemas/cohesive_choices.schema.yaml")
-CPUB = CCONF["publish"]
-config_paths.check_output_dirs({"publish": CPUB}, CCONFIG_FILE, writable=False)  # a name; written only by its target
-CREC = f"{CPUB}/cohesive_choices/runs"
-
-
-def _cexpand():
-    """(samples, runs, pairs) of the choices, checked: the base is the atlas' config, every
-    choice's runs pass the scenes' checks and every default is an atlas run."""
-    if os.path.abspath(CCONF["base_config"]) != os.path.abspath(ACONFIG_FILE):
-        raise ValueError(f"{CCONFIG_FILE}: base_config {CCONF['base_config']} is not the atlas' config "
-                         f"{ACONFIG_FILE}: the defaults are the atlas' runs (give both configs the same file)")
-    # a choice's sweep keys are the sweep's own (a misspelt or renamed one is refused, never ignored)
-    for _c in CCONF["choices"]:
-        param_check.check_keys({"sweep": _c.get("sweep") or {}}, os.path.join(workflow.basedir, CONFIG_SCHEMA),
-                               f"{CCONFIG_FILE} choices[{_c['name']}]")
-    samples, runs, configs = _csweep.expand_choices(ACONF, CCONF, base_prefix="atlas_")
-    # each choice's runs through the scenes' own checks (check_sweep checks the config's keys first)
-    for name, (cfg, c_samples, c_runs) in configs.items():
-        param_check.check_sweep(cfg, c_samples, c_runs, f"{CCONFIG_FILE} choice {name}")
-    pairs = [[runs[r]["choice"], runs[r]["default_run"], r] for r in sorted(runs)]
-    missing = sorted({d for _, d, _ in pairs if d.startswith("atlas_")} - set(ATLAS_IDS))
-    if missing:
-        raise ValueError(f"{CCONFIG_FILE}: default runs not in the atlas ({ACONFIG_FILE}): {missing}")
-    return samples, runs, pairs
-
-
-# A config that does not fit the atlas' (another atlas_config, say) stops only the
-# choices' targets, with its message, not every other target of the workflow.
-try:
-    _csamples, _cruns, CPAIRS = _cexpand()
-    CERROR = None
-except ValueError as _e:
-    _csamples, _cruns, CPAIRS, CERROR = {}, {}, [], str(_e)
-for _sid, _s in _csamples.items():
-    SAMPLES[_sid] = _s
-CHOICE_IDS = sorted(_cruns)
-for _rid, _r in _cruns.items():
-    RUNS[_rid] = dict(_r, reduction=_r.get("reduction", AREDUCTION))
+_CSCHEMAS = os.path.join(workflow.basedir, "workflow", "schemas")
+# the atlas' runs are the choices' defaults: the same study the atlas' rules read (cached)
+CHOICES = _cstudy.load(config["cohesive_choices_config"],
+                       _catlas_study.load(config["atlas_config"], _CSCHEMAS), _CSCHEMAS)
+CCONFIG_FILE = CHOICES.config_file
+CPUB = CHOICES.publish_dir
+CREC = CHOICES.records_dir
+CPAIRS = [list(p) for p in CHOICES.pairs]
+CHOICE_IDS = CHOICES.ids
+SAMPLES.update(CHOICES.samples)
+RUNS.update(CHOICES.runs)
+_CATLAS_REC = _catlas_study.load(config["atlas_config"], _CSCHEMAS).records_dir
 
 
 def _cchecked(paths):
     """``paths``, or the choices' config error when there is one (raised when a choices target is asked)."""
-    if CERROR:
-        raise ValueError(CERROR)
+    if CHOICES.error:
+        raise ValueError(CHOICES.error)
     return paths
 
 CKEYS, CTODO, CTODO_RE = runs_to_record(CHOICE_IDS, CREC, "cohesive_choices_force")
@@ -68,7 +39,7 @@ def _cselected():
     sel = config.get("cohesive_choices_select") or {}
     names, alphas = sel.get("choices") or [], [float(a) for a in sel.get("alpha_c") or []]
     methods = sel.get("methods") or []
-    known = [_csweep.DEFAULT_CHOICE["name"]] + [c["name"] for c in CCONF["choices"]]
+    known = CHOICES.known_choices()
     unknown = sorted(set(names) - set(known))
     if unknown:
         raise ValueError(f"cohesive_choices_select.choices: {unknown} not in {CCONFIG_FILE} "
@@ -108,7 +79,7 @@ rule cohesive_choices_build:
     input:
         choices=lambda w: _cchecked([f"{CREC}/{r}.json" for r in CHOICE_IDS]),
         # the atlas' committed records of the defaults (how well they reproduce)
-        atlas=lambda w: _cchecked(sorted({f"{AREC}/{d}.json" for _, d, _ in CPAIRS if d.startswith("atlas_")})),
+        atlas=lambda w: _cchecked(sorted({f"{_CATLAS_REC}/{d}.json" for _, d, _ in CPAIRS if d.startswith("atlas_")})),
     output:
         table=f"{CPUB}/cohesive_choices.csv",
         summary=f"{CPUB}/cohesive_choices/summary.md",

@@ -1,0 +1,67 @@
+"""The atlas and the cohesive choices as typed study records (pipeline.atlas_study,
+pipeline.choice_study): what their rule files read, tested as plain Python."""
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from pipeline import atlas_study, choice_study
+
+ROOT = Path(__file__).resolve().parent.parent
+SCHEMAS = ROOT / "workflow" / "schemas"
+
+
+@pytest.fixture
+def at_root(monkeypatch):
+    monkeypatch.chdir(ROOT)          # the configs name each other relative to the checkout
+
+
+def test_the_atlas_study_holds_every_run_of_its_config(at_root):
+    a = atlas_study.load("config/atlas.yaml", SCHEMAS)
+    # 4 alpha_c x (4 slow-drag + 10 cannon Fr) x 3 seeds; the check: 2 Fr x 2 alpha_c x 2 methods x 3 seeds
+    assert len(a.atlas_ids) == 4 * 14 * 3 == 168
+    assert len(a.reference_ids) == 24 and len(a.trim_pairs) == 8 * 3
+    assert set(a.runs) == set(a.atlas_ids) | set(a.reference_ids)
+    assert all(r.startswith("atlas_") for r in a.atlas_ids) and all(r.startswith("atlasref_") for r in a.reference_ids)
+    # every run names a registered sample; the slow drag's check reuses the atlas' beds (not trimmed)
+    assert {r["sample"] for r in a.runs.values()} == set(a.samples)
+    ref_slow = {a.runs[r]["sample"] for r in a.reference_ids if a.runs[r]["scene"] == "slow_drag"}
+    assert ref_slow and all(s.startswith("atlas_") for s in ref_slow)
+    assert len(a.samples) == 9          # 3 seeds x (cannon, slow drag, the cannon's reference-size deposit)
+    for atlas_run, ref_run in a.trim_pairs:
+        assert atlas_run[len("atlas_"):] == ref_run[len("atlasref_"):]
+    assert a.records_dir == "data/atlas/runs"
+    assert atlas_study.load("config/atlas.yaml", SCHEMAS) is a           # read once per file
+
+
+def test_a_check_point_outside_the_atlas_is_refused_naming_it(at_root):
+    a = atlas_study.load("config/atlas.yaml", SCHEMAS)
+    conf = copy.deepcopy(a.conf)
+    conf["atlas"]["reference_size"]["check"]["Fr_by_method"] = {"cannon": [3.0]}
+    with pytest.raises(ValueError, match=r"atlas.reference_size.check points not in the atlas sweep: .*Fr3"):
+        atlas_study.expand(conf, "my_atlas.yaml")
+
+
+def test_the_choices_study_pairs_each_run_with_an_atlas_default(at_root):
+    a = atlas_study.load("config/atlas.yaml", SCHEMAS)
+    c = choice_study.load("config/cohesive_choices.yaml", a, SCHEMAS)
+    assert c.error is None and len(c.runs) > 0
+    assert c.ids == sorted(c.runs)
+    assert {p[2] for p in c.pairs} == set(c.runs)
+    defaults = {p[1] for p in c.pairs if p[1].startswith("atlas_")}
+    assert defaults and defaults <= set(a.atlas_ids)
+    assert all(r["reduction"] is not None for r in c.runs.values())
+    assert c.known_choices()[0] == "default" and len(c.known_choices()) == 1 + len(c.conf["choices"])
+    assert choice_study.load("config/cohesive_choices.yaml", a, SCHEMAS) is c
+
+
+def test_a_choices_config_on_another_atlas_carries_its_error_and_no_run(at_root, tmp_path):
+    a = atlas_study.load("config/atlas.yaml", SCHEMAS)
+    conf = yaml.safe_load((ROOT / "config/cohesive_choices.yaml").read_text())
+    conf["base_config"] = "config/other_atlas.yaml"
+    path = tmp_path / "choices.yaml"
+    path.write_text(yaml.safe_dump(conf))
+    c = choice_study.load(str(path), a, SCHEMAS)
+    assert c.runs == {} and c.pairs == ()
+    assert "is not the atlas' config" in c.error and "config/other_atlas.yaml" in c.error
