@@ -142,7 +142,7 @@ verify: setup
 # pyflakes first: an unused import or name is a defect, found in seconds
 test: setup
 	$(PY) -m pyflakes $$(git ls-files '*.py' 2>/dev/null || find . -name '*.py' -not -path './.venv/*')
-	$(PY) -m pytest tests -q
+	$(PY) -m pytest tests -q --durations=25
 
 # the unit tier only (no LIGGGHTS, no Snakemake subprocess; tests/tiers.json): minutes
 test-fast: setup
