@@ -12,6 +12,17 @@ import numpy as np
 from .params import ParameterError
 
 
+#: one atom's line (id type diameter density x y z) and one velocity line (id vx vy vz wx wy wz)
+_ATOM_ROW = "%d %d %.16e %.16e %.16e %.16e %.16e"
+_VELOCITY_ROW = "%d %.16e %.16e %.16e %.16e %.16e %.16e"
+
+
+def _rows(row_format: str, table: np.ndarray) -> str:
+    """The table's rows, one line each, without a final newline. One %-formatting
+    of the whole table: twice as fast as a line at a time, the same text."""
+    return "\n".join([row_format] * len(table)) % tuple(np.asarray(table, dtype=float).ravel().tolist())
+
+
 def write_atoms_data(path, radius, density, pos, box, vel=None, omega=None,
                      ntypes: int = 3, title: str = "sample") -> Path:
     """A LAMMPS data file (atom_style granular: id type diameter density x y z)."""
@@ -23,16 +34,12 @@ def write_atoms_data(path, radius, density, pos, box, vel=None, omega=None,
     lines += ["", "Atoms", ""]
     body = np.column_stack([np.arange(1, n + 1), np.ones(n), 2 * np.asarray(radius),
                             np.broadcast_to(density, (n,)), np.asarray(pos)])
-    out = ["\n".join(lines), "\n"]
-    out.append("\n".join(f"{int(a)} {int(b)} {c:.16e} {d:.16e} {x:.16e} {y:.16e} {z:.16e}"
-                         for a, b, c, d, x, y, z in body))
-    out.append("\n")
+    out = ["\n".join(lines), "\n", _rows(_ATOM_ROW, body), "\n"]
     if vel is not None:
         vel = np.broadcast_to(np.asarray(vel, dtype=float), (n, 3))
         om = np.zeros((n, 3)) if omega is None else np.asarray(omega, dtype=float)
         out.append("\nVelocities\n\n")
-        out.append("\n".join(f"{i + 1} {v[0]:.16e} {v[1]:.16e} {v[2]:.16e} {w[0]:.16e} "
-                             f"{w[1]:.16e} {w[2]:.16e}" for i, (v, w) in enumerate(zip(vel, om))))
+        out.append(_rows(_VELOCITY_ROW, np.column_stack([np.arange(1, n + 1), vel, om])))
         out.append("\n")
     path.write_text("".join(out))
     return path
