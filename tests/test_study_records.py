@@ -65,3 +65,30 @@ def test_a_choices_config_on_another_atlas_carries_its_error_and_no_run(at_root,
     c = choice_study.load(str(path), a, SCHEMAS)
     assert c.runs == {} and c.pairs == ()
     assert "is not the atlas' config" in c.error and "config/other_atlas.yaml" in c.error
+
+
+def test_the_obstacle_studies_are_one_set_of_runs_with_their_fr_batches(at_root):
+    from pipeline import obstacle_studies
+    s = obstacle_studies.load("config/parametric.yaml", SCHEMAS)
+    assert s.ids == tuple(sorted(s.runs)) and all(r.startswith("param_") for r in s.ids)
+    assert {r["sample"] for r in s.runs.values()} == set(s.samples)
+    assert all(r["ranks"] == int(s.conf["ranks"]) for r in s.runs.values())
+    across = s.conf["parametric"]["across_Fr"]
+    at_fr = s.selected({"Fr": across["Fr"]})
+    # each across-Fr obstacle at each of its Fr and alpha_c, 3 seeds: one run each, never twice
+    assert len(at_fr) == len(across["obstacles"]) * len(across["Fr"]) * len(across["alpha_c"]) * 3
+    assert {s.runs[r]["obstacle"] for r in at_fr} == set(across["obstacles"])
+    width = s.selected({"studies": ["width"]})
+    assert width and all("width" in s.members[s.runs[r]["obstacle"]] for r in width)
+    with pytest.raises(ValueError, match=r"parametric_select.studies: \['nope'\] not in .*studies: screens"):
+        s.selected({"studies": ["nope"]})
+    assert s.records_dir == "data/obstacles/runs"
+
+
+def test_an_across_fr_obstacle_in_no_study_is_refused_naming_the_known_ones(at_root):
+    from pipeline import obstacle_studies
+    s = obstacle_studies.load("config/parametric.yaml", SCHEMAS)
+    conf = copy.deepcopy(s.conf)
+    conf["parametric"]["across_Fr"]["obstacles"] = ["r44", "no_such"]
+    with pytest.raises(ValueError, match=r"parametric.across_Fr.obstacles \['no_such'\] are in no study"):
+        obstacle_studies.expand(conf, "my_parametric.yaml", check=False)
