@@ -13,7 +13,8 @@ import functools
 import os
 from dataclasses import dataclass
 
-from pipeline import config_paths, config_yaml, param_check, sweep
+from pipeline import param_check, sweep
+from pipeline.target_config import load_target_config
 
 __all__ = ["ATLAS_PREFIX", "REFERENCE_PREFIX", "AtlasStudy", "expand", "load"]
 
@@ -104,18 +105,8 @@ def expand(conf: dict, config_file: str) -> AtlasStudy:
 
 @functools.lru_cache(maxsize=None)
 def _load(config_file: str, schema_dir: str) -> AtlasStudy:
-    # Snakemake's validate fills in the schemas' defaults (the rules read them)
-    from snakemake.utils import validate
-    from postproc.options import check_postproc
-    conf = config_yaml.load(config_file, "target config")    # strict: file and line of a YAML mistake
-    # checked as any sweep config (the Snakefile's), before anything is expanded
-    param_check.check_keys(conf, os.path.join(schema_dir, "config.schema.yaml"), config_file)
-    validate(conf, os.path.join(schema_dir, "config.schema.yaml"))
-    validate(conf["atlas"], os.path.join(schema_dir, "atlas.schema.yaml"))     # the atlas' own section
+    conf = load_target_config(config_file, schema_dir, "atlas")
     param_check.check_config(conf, config_file)
-    check_postproc(conf.get("reduction", {}).get("postproc", {}))
-    # a name; written only by its target
-    config_paths.check_output_dirs({"atlas.publish": conf["atlas"]["publish"]}, config_file, writable=False)
     study = expand(conf, config_file)
     param_check.check_sweep(conf, *sweep.expand(conf), config_file)
     param_check.check_sweep(study.reference_conf, *sweep.expand(study.reference_conf),

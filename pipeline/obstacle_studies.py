@@ -13,7 +13,8 @@ import functools
 import os
 from dataclasses import dataclass
 
-from pipeline import config_paths, config_yaml, param_check, sweep
+from pipeline import param_check, sweep
+from pipeline.target_config import load_target_config
 
 __all__ = ["PREFIX", "ObstacleStudies", "expand", "load"]
 
@@ -114,16 +115,7 @@ def expand(conf: dict, config_file: str, check: bool = True) -> ObstacleStudies:
 
 @functools.lru_cache(maxsize=None)
 def _load(config_file: str, schema_dir: str) -> ObstacleStudies:
-    from snakemake.utils import validate          # fills in the schemas' defaults
-    from postproc.options import check_postproc
-    conf = config_yaml.load(config_file, "target config")     # strict: file and line of a YAML mistake
-    param_check.check_keys(conf, os.path.join(schema_dir, "config.schema.yaml"), config_file)
-    validate(conf, os.path.join(schema_dir, "config.schema.yaml"))
-    validate(conf["parametric"], os.path.join(schema_dir, "parametric.schema.yaml"))
-    check_postproc(conf.get("reduction", {}).get("postproc", {}))
-    # a name; written only by its target
-    config_paths.check_output_dirs({"parametric.publish": conf["parametric"]["publish"]}, config_file,
-                                   writable=False)
+    conf = load_target_config(config_file, schema_dir, "parametric")
     return expand(conf, config_file)
 
 

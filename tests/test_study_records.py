@@ -92,3 +92,28 @@ def test_an_across_fr_obstacle_in_no_study_is_refused_naming_the_known_ones(at_r
     conf["parametric"]["across_Fr"]["obstacles"] = ["r44", "no_such"]
     with pytest.raises(ValueError, match=r"parametric.across_Fr.obstacles \['no_such'\] are in no study"):
         obstacle_studies.expand(conf, "my_parametric.yaml", check=False)
+
+
+def test_the_material_studies_hold_each_value_once_and_their_batches(at_root):
+    from pipeline import material_studies
+    s = material_studies.load("config/materials.yaml", SCHEMAS)
+    assert s.ids == sorted(s.runs) and all(r.startswith("mat_") for r in s.ids)
+    assert {r["sample"] for r in s.runs.values()} == set(s.samples)
+    assert all(r["ranks"] == int(s.conf["ranks"]) for r in s.runs.values())
+    assert set(s.members) == set(s.runs)
+    # a study's batch: its own runs and the reference runs at its points
+    e_n = s.selected({"studies": ["e_n"]})
+    assert e_n and all(any(m.study == "e_n" for m in s.members[r]) for r in e_n)
+    assert any(r.startswith("mat_reference_") for r in e_n)
+    with pytest.raises(ValueError, match=r"materials_select.studies: \['nope'\] not in .*studies: k_n"):
+        s.selected({"studies": ["nope"]})
+    assert material_studies.load("config/materials.yaml", SCHEMAS) is s
+
+
+def test_a_material_value_out_of_range_is_refused_naming_the_file(at_root):
+    from pipeline import material_studies
+    s = material_studies.load("config/materials.yaml", SCHEMAS)
+    conf = copy.deepcopy(s.conf)
+    conf["materials"]["studies"][1]["values"] = [0.5, 1.5]         # e_n above 1
+    with pytest.raises(ValueError, match=r"my_materials.yaml: .*e_n.* = 1.5 -, allowed 0 < e_n <= 1"):
+        material_studies.expand(conf, "my_materials.yaml", check=False)

@@ -8,47 +8,24 @@
 #   snakemake --cores 2 materials                   (make materials)
 #   snakemake --cores 2 materials_batch --config 'materials_select={"studies": ["e_n"]}'
 # A run whose committed record has the current key is not run again.
-from snakemake.utils import validate as _mvalidate
-from pipeline import material_sweep as _msweep  # noqa: E402
-from decks.params import ParameterError as _MParameterError  # noqa: E402
+from pipeline import material_studies as _material_studies
 
-MCONFIG_FILE = config["materials_config"]
-MCONF = config_yaml.load(MCONFIG_FILE, "target config")  # strict: file and line of a YAML mistake
-param_check.check_keys(MCONF, os.path.join(workflow.basedir, CONFIG_SCHEMA), MCONFIG_FILE)
-_mvalidate(MCONF, "../schemas/config.schema.yaml")
-_mvalidate(MCONF["materials"], "../schemas/materials.schema.yaml")
-check_postproc(MCONF.get("reduction", {}).get("postproc", {}))
-MPUB = MCONF["materials"]["publish"]
-config_paths.check_output_dirs({"materials.publish": MPUB}, MCONFIG_FILE, writable=False)  # a name; written only by its target
-MREC = f"{MPUB}/materials/runs"
-MREDUCTION = MCONF.get("reduction", {}).get("postproc", {})
-MSTUDIES = MCONF["materials"]["studies"]
-param_check.check_config(MCONF, MCONFIG_FILE)
-try:
-    _msamples, _mruns, MMEMBERS = _msweep.expand_materials(MCONF, MSTUDIES)
-except _MParameterError as _e:
-    raise ValueError(f"{MCONFIG_FILE}: {_e}") from None
-# every run through the scenes' own checks (a radius the obstacle or flume cannot take, ...)
-param_check.check_sweep(MCONF, _msamples, _mruns, MCONFIG_FILE)
-_mranks = int(MCONF["ranks"])
-for _sid, _s in _msamples.items():
-    SAMPLES[_sid] = dict(_s, ranks=_mranks)
-for _rid, _r in _mruns.items():
-    RUNS[_rid] = dict(_r, reduction=_r.get("reduction", MREDUCTION), ranks=_mranks)
-MAT_IDS = sorted(_mruns)
+# read strictly, checked and expanded once (pipeline/material_studies.py)
+MSTUDY = _material_studies.load(config["materials_config"], os.path.join(workflow.basedir, "workflow", "schemas"))
+MCONFIG_FILE = MSTUDY.config_file
+MPUB = MSTUDY.publish_dir
+MREC = MSTUDY.records_dir
+MSTUDIES = list(MSTUDY.studies)
+SAMPLES.update(MSTUDY.samples)
+RUNS.update(MSTUDY.runs)
+MAT_IDS = MSTUDY.ids
 
 MKEYS, MTODO, MTODO_RE = runs_to_record(MAT_IDS, MREC, "materials_force")
 
 
 def _mselected():
     """The runs of the batch ``materials_select`` names (all when it names none)."""
-    sel = config.get("materials_select") or {}
-    studies = sel.get("studies") or []
-    unknown = sorted(set(studies) - {st["name"] for st in MSTUDIES})
-    if unknown:
-        raise ValueError(f"materials_select.studies: {unknown} not in {MCONFIG_FILE} "
-                         f"(studies: {', '.join(st['name'] for st in MSTUDIES)})")
-    return _msweep.selected(_mruns, MMEMBERS, studies, sel.get("alpha_c"))
+    return MSTUDY.selected(config.get("materials_select"))
 
 
 localrules: materials_record, materials_build, materials, materials_batch
