@@ -3,6 +3,7 @@ results folder has one writer (issue 28): YAML read strictly, folders checked
 before any job, shell lines quoted, exact run ids, the results folder's lock.
 The tiny sweep runs end to end in a hostile results path (tests/test_pipeline_run.py)."""
 import os
+import re
 import shlex
 import shutil
 import signal
@@ -225,3 +226,23 @@ def test_two_checkouts_on_one_results_folder(tmp_path):
     # the second checkout may now take the folder (a dry run takes no lock and says what is left)
     rc, out = dry_run("--configfile", str(cfg))
     assert rc == 0, out[-2000:]
+
+
+#: placeholders a shell line may hold unquoted: an integer Snakemake gives, a command
+#: prefix quoted where it is built (validation_common.smk)
+UNQUOTED_OK = {"threads", "VFLOCK"}
+
+
+def test_every_placeholder_of_every_shell_line_is_quoted():
+    """Statically, over every rule file: each {value} of a ``shell:`` string is
+    ``{value:q}`` (shlex.quote), so no rule passes a config's text to the shell
+    as it is (the dry run above exercises the default target's lines only)."""
+    unquoted = []
+    for f in sorted((ROOT / "workflow" / "rules").glob("*.smk")):
+        text = f.read_text()
+        for m in re.finditer(r"^\s+shell:\s*\n((?:\s+(?:\"|').*\n)+)", text, re.M):
+            strings = "".join(a or b for a, b in re.findall(r"\"([^\"]*)\"|'([^']*)'", m.group(1)))
+            strings = re.sub(r"\{\{|\}\}", "", strings)            # literal braces
+            unquoted += [f"{f.name}: {{{p}}}" for p in re.findall(r"\{([^{}]*)\}", strings)
+                         if not p.endswith(":q") and p not in UNQUOTED_OK]
+    assert not unquoted, unquoted

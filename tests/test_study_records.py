@@ -1,6 +1,7 @@
 """The atlas and the cohesive choices as typed study records (pipeline.atlas_study,
 pipeline.choice_study): what their rule files read, tested as plain Python."""
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -117,3 +118,29 @@ def test_a_material_value_out_of_range_is_refused_naming_the_file(at_root):
     conf["materials"]["studies"][1]["values"] = [0.5, 1.5]         # e_n above 1
     with pytest.raises(ValueError, match=r"my_materials.yaml: .*e_n.* = 1.5 -, allowed 0 < e_n <= 1"):
         material_studies.expand(conf, "my_materials.yaml", check=False)
+
+
+def test_the_bed_study_takes_its_reference_bed_from_the_atlas_records(at_root):
+    from pipeline import bed_study
+    s = bed_study.load("config/slow_drag_bed.yaml", SCHEMAS)
+    sb = s.conf["slow_drag_bed"]
+    others = [b for b in sb["beds"] if b["name"] != sb["reference_bed"]]
+    # every bed but the reference has its own runs and deposits; the reference's are the atlas records
+    assert {r.split("_")[1] for r in s.ids} == {b["name"] for b in others}
+    assert len(s.runs) == len(others) * len(s.reference)
+    assert all(p.startswith(f"{sb['atlas_records']}/atlas_slow_drag_") for p in s.reference.values())
+    assert {r["sample"] for r in s.runs.values()} == set(s.samples)
+    # a reference record of another key is named, not silently taken: the error names
+    # reference runs only, and there is an error exactly when it names one
+    named = set(re.findall(r"atlas_slow_drag_\w+", s.error or ""))
+    assert named <= {f"atlas_{rid}" for rid in s.reference}
+    assert (s.error is None) == (not named)
+
+
+def test_a_bed_list_without_its_reference_carries_the_error(at_root):
+    from pipeline import bed_study
+    s = bed_study.load("config/slow_drag_bed.yaml", SCHEMAS)
+    conf = copy.deepcopy(s.conf)
+    conf["slow_drag_bed"]["reference_bed"] = "nope"
+    b = bed_study.expand(conf, "my_bed.yaml")
+    assert b.runs == {} and "include reference_bed 'nope'" in b.error
