@@ -14,6 +14,12 @@ config_paths   the folders a config names, checked (and writable) before any job
 sweep          the sweep as data: config -> deposit samples and scene runs (pure functions)
 choice_sweep   the cohesive choices' runs as data (the atlas' base sweep, one choice changed)
 material_sweep the material studies' runs as data (one material parameter changed)
+target_config  a target's own config (atlas, parametric, materials, bed) read and checked
+atlas_study    the atlas as a typed study record: its runs, the reference-size check, trims
+choice_study   the cohesive choices as a study record, against the atlas' runs
+obstacle_studies the obstacle studies as one sweep, the across-Fr runs, their batches
+material_studies the material studies' runs and batches
+bed_study      the slow drag at several bed depths, its reference bed from the atlas' records
 record_keys    a committed run record's key: what its numbers depend on, code included
 atlas_runs     the studies' committed run records (data/<study>/runs/*.json)
 cluster        what a run asks a batch scheduler for (wall time, memory) from its size
