@@ -26,7 +26,7 @@ properties:
         parameter:
           type: string
           enum: [k_n_N_m, e_n, friction_obstacle_deg, density_kg_m3, R_m_mm]
-          description: 'the material parameter the study varies (pipeline.material_sweep.PARAMETERS: what each changes, its unit and range)'
+          description: 'the material parameter the study varies (decks.material_parameters.PARAMETERS: what each changes, its unit and range)'
         note: {type: string, description: what the study is, for the summary}
         values:
           type: array

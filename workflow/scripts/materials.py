@@ -14,7 +14,8 @@ from pathlib import Path
 
 import yaml
 
-from pipeline.material_sweep import PARAMETERS, expand_materials
+from decks.material_parameters import PARAMETERS
+from pipeline.material_sweep import expand_materials
 from pipeline import atlas_runs as R
 from postproc import data_manifest
 from postproc import material_study as M
