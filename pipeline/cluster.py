@@ -3,19 +3,8 @@
 time and memory that size needs (docs/decisions/0027-cluster-resources.md).
 
 The estimates are made when Snakemake builds its jobs, before any deposit
-exists, so the size uses only the scene parameters (defaults + the run's
-overrides), never a sample file:
-
-- deposit: the grains the mould is filled with (Phi L W h / V_grain) for
-  ``rest.max_time`` (the deck stops with an error if not at rest by then: an
-  upper bound);
-- cannon: the grains fed (Phi_i x feed_length x flume width x h_i / V_grain,
-  the most there are at once; they are deleted as they pass) for
-  ``cannon.duration`` (feed_length / V_i + tail when not given);
-- slow drag: the deposit's bed for travel / speed;
-- full flume: the fill's lattice (fill_factor x the reservoir at a solid
-  fraction of 0.42) for rest.max_time + flow.duration (flow only from a
-  reused fill).
+exists: the size is the scene parameters' alone (how each scene is sized:
+:mod:`decks.run_size`).
 
 Wall time = particle-steps / (rate per rank x ranks) x safety + overhead;
 memory = (Python + ranks x LIGGGHTS base + grains x bytes per grain) x safety.
