@@ -137,6 +137,23 @@ def _lock_line(text: str) -> str:
 # the cases
 # --------------------------------------------------------------------------- #
 
+def _finished_states(jobs: dict) -> tuple[list, dict]:
+    """The outputs of ``jobs``' finished jobs that exist, and their states (what a
+    rerun must leave as they are)."""
+    done = [o for o in F.finished_outputs(jobs) if Path(o).is_file()]
+    return done, F.states(done)
+
+
+def _timed_run(sweep, timeout_s: float) -> tuple:
+    """Run ``sweep`` to its end: (exit code, wall seconds, its jobs, the finished
+    outputs that exist, their states)."""
+    t0 = time.time()
+    rc = sweep.run(timeout_s)
+    seconds = time.time() - t0
+    jobs = sweep.jobs()
+    return (rc, seconds, jobs, *_finished_states(jobs))
+
+
 def case_reference_and_lock(env: Env) -> tuple[dict, Path]:
     """The uninterrupted reference sweep, and the same command started again
     beside it once it holds the lock: refused, the first unharmed."""
@@ -209,8 +226,7 @@ def case_kill(env: Env, name: str, title: str, moment: str, ready, ref: Path) ->
     else:
         pids = []
         first.wait(env.timeout_s)
-    done = [o for o in F.finished_outputs(jobs1) if Path(o).is_file()]
-    before = F.states(done)
+    done, before = _finished_states(jobs1)
     verdict, rows2 = _rerun_rows(env, name, R, ref, before)
     ok = hit and verdict["rc"] == 0 and not verdict["recomputed"] and not verdict["touched"] and verdict["equal"]
     rows = [("killed", f"{moment}: SIGKILL of {len(pids)} processes (Snakemake, its job shells, "
@@ -310,12 +326,7 @@ def case_disk_full(env: Env, ref: Path) -> dict:
     try:
         R = mnt / "results"
         s1 = env.sweep("full_disk", R)
-        t0 = time.time()
-        rc1 = s1.run(env.timeout_s)
-        t1 = time.time() - t0
-        jobs1 = s1.jobs()
-        done = [o for o in F.finished_outputs(jobs1) if Path(o).is_file()]
-        before = F.states(done)
+        rc1, t1, jobs1, done, before = _timed_run(s1, env.timeout_s)
         eq, n = same_bytes(ref, R, "runs/*/force.csv")
         finished_runs = [Path(o).parent for o in done if o.endswith("provenance.json")]
         intact = sum(same_bytes(ref, d.parent.parent, f"runs/{d.name}/force.csv")[0] for d in finished_runs)
@@ -418,8 +429,7 @@ def case_rank_crash(env: Env, ref: Path) -> dict:
     failed = [j for j in F.running_jobs(jobs1) if j.rule == "scene_run"]
     text = first.log()
     err = next((line.strip() for line in text.splitlines() if line.startswith("Error in rule")), "")
-    done = [o for o in F.finished_outputs(jobs1) if Path(o).is_file()]
-    before = F.states(done)
+    done, before = _finished_states(jobs1)
     verdict, rows2 = _rerun_rows(env, name, R, ref, before)
     ok = (bool(ranks) and rc1 != 0 and not left and bool(failed) and verdict["rc"] == 0
           and not verdict["recomputed"] and not verdict["touched"] and verdict["equal"])
@@ -468,12 +478,7 @@ def case_disk_full_mid_run(env: Env, ref: Path) -> dict:
         off = Env(env.work, env.checkout, env.py, env.configs, env.ranks, env.timeout_s,
                   dict(env.env, **{SKIP_SPACE_CHECK_ENV: "1"}))
         s1 = off.sweep(f"{name}_first", R)
-        t0 = time.time()
-        rc1 = s1.run(env.timeout_s)
-        t1 = time.time() - t0
-        jobs1 = s1.jobs()
-        done = [o for o in F.finished_outputs(jobs1) if Path(o).is_file()]
-        before = F.states(done)
+        rc1, t1, jobs1, done, before = _timed_run(s1, env.timeout_s)
         text = s1.log() + " ".join(p.read_text(errors="replace") for p in R.glob("logs/*.log"))
         enospc = "No space left on device" in text
         msg = next((line.strip() for line in text.replace(str(env.work), "$FAULTS_DIR").splitlines()
