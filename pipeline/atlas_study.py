@@ -49,11 +49,11 @@ class AtlasStudy:
 
 
 def _register(cfg: dict, prefix: str, reduction: dict, samples: dict, runs: dict,
-              shared_prefix: str | None = None) -> tuple[list, dict]:
+              shared_prefix: str | None = None) -> tuple[list, dict, dict]:
     """The runs of ``cfg`` added to ``runs`` / ``samples`` as prefix + id. A sample
     whose deposit is the one already registered as shared_prefix + id (same
     overrides: the slow drag's bed is not trimmed) is that deposit, not a second
-    identical one. Returns (the ids added, the sweep's own runs by unprefixed id)."""
+    identical one. Returns (the ids added, the sweep's own samples and runs by unprefixed id)."""
     c_samples, c_runs = sweep.expand(cfg)
     sample_ids = {}
     for sid, s in c_samples.items():
@@ -67,7 +67,7 @@ def _register(cfg: dict, prefix: str, reduction: dict, samples: dict, runs: dict
         # the atlas' reduction, or a sweep.by_alpha_c entry's merged over it
         runs[prefix + rid] = dict(r, sample=sample_ids[r["sample"]], reduction=r.get("reduction", reduction))
         ids.append(prefix + rid)
-    return sorted(ids), c_runs
+    return sorted(ids), c_samples, c_runs
 
 
 def reference_config(conf: dict) -> dict:
@@ -87,16 +87,22 @@ def reference_config(conf: dict) -> dict:
     return cfg
 
 
-def expand(conf: dict, config_file: str) -> AtlasStudy:
-    """The atlas' runs from its (checked) config: pure, no file read."""
+def expand(conf: dict, config_file: str, check: bool = False) -> AtlasStudy:
+    """The atlas' runs from its config: pure, no file read; ``check``: the atlas'
+    sweep and its reference size's through the scenes' checks
+    (:func:`pipeline.param_check.check_sweep`), on the expansions made here."""
     reduction = conf.get("reduction", {}).get("postproc", {})
     samples, runs = {}, {}
-    atlas_ids, atlas_runs = _register(conf, ATLAS_PREFIX, reduction, samples, runs)
+    atlas_ids, atlas_samples, atlas_runs = _register(conf, ATLAS_PREFIX, reduction, samples, runs)
     ref_cfg = reference_config(conf)
-    ref_ids, ref_runs = _register(ref_cfg, REFERENCE_PREFIX, reduction, samples, runs, shared_prefix=ATLAS_PREFIX)
+    ref_ids, ref_samples, ref_runs = _register(ref_cfg, REFERENCE_PREFIX, reduction, samples, runs,
+                                               shared_prefix=ATLAS_PREFIX)
     missing = sorted(set(ref_runs) - set(atlas_runs))
     if missing:
         raise ValueError(f"{config_file}: atlas.reference_size.check points not in the atlas sweep: {missing}")
+    if check:
+        param_check.check_sweep(conf, atlas_samples, atlas_runs, config_file)
+        param_check.check_sweep(ref_cfg, ref_samples, ref_runs, f"{config_file} with atlas.reference_size.overrides")
     pairs = tuple((ATLAS_PREFIX + rid, REFERENCE_PREFIX + rid) for rid in sorted(ref_runs))
     return AtlasStudy(config_file=config_file, conf=conf, publish_dir=conf["atlas"]["publish"],
                       reduction=reduction, samples=samples, runs=runs, atlas_ids=tuple(atlas_ids),
@@ -107,11 +113,7 @@ def expand(conf: dict, config_file: str) -> AtlasStudy:
 def _load(config_file: str, schema_dir: str) -> AtlasStudy:
     conf = load_target_config(config_file, schema_dir, "atlas")
     param_check.check_config(conf, config_file)
-    study = expand(conf, config_file)
-    param_check.check_sweep(conf, *sweep.expand(conf), config_file)
-    param_check.check_sweep(study.reference_conf, *sweep.expand(study.reference_conf),
-                            f"{config_file} with atlas.reference_size.overrides")
-    return study
+    return expand(conf, config_file, check=True)
 
 
 def load(config_file: str, schema_dir: str) -> AtlasStudy:

@@ -13,8 +13,8 @@ from pipeline import choice_study as _cstudy
 
 _CSCHEMAS = os.path.join(workflow.basedir, "workflow", "schemas")
 # the atlas' runs are the choices' defaults: the same study the atlas' rules read (cached)
-CHOICES = _cstudy.load(config["cohesive_choices_config"],
-                       _catlas_study.load(config["atlas_config"], _CSCHEMAS), _CSCHEMAS)
+_CATLAS = _catlas_study.load(config["atlas_config"], _CSCHEMAS)
+CHOICES = _cstudy.load(config["cohesive_choices_config"], _CATLAS, _CSCHEMAS)
 CCONFIG_FILE = CHOICES.config_file
 CPUB = CHOICES.publish_dir
 CREC = CHOICES.records_dir
@@ -22,7 +22,7 @@ CPAIRS = [list(p) for p in CHOICES.pairs]
 CHOICE_IDS = CHOICES.ids
 SAMPLES.update(CHOICES.samples)
 RUNS.update(CHOICES.runs)
-_CATLAS_REC = _catlas_study.load(config["atlas_config"], _CSCHEMAS).records_dir
+_CATLAS_REC = _CATLAS.records_dir
 
 
 def _cchecked(paths):
