@@ -19,8 +19,17 @@ _VELOCITY_ROW = "%d %.16e %.16e %.16e %.16e %.16e %.16e"
 
 def _rows(row_format: str, table: np.ndarray) -> str:
     """The table's rows, one line each, without a final newline. One %-formatting
-    of the whole table: twice as fast as a line at a time, the same text."""
-    return "\n".join([row_format] * len(table)) % tuple(np.asarray(table, dtype=float).ravel().tolist())
+    of the whole table (twice as fast as a line at a time); a column that holds
+    one value (a density, a fed velocity, zero spins) is formatted once and
+    written into the row's format, the same text for a fraction of the cost."""
+    table = np.asarray(table, dtype=float)
+    specs = row_format.split(" ")
+    if len(table):
+        first = table[0]
+        same = np.all(table == first, axis=0) & np.all(np.signbit(table) == np.signbit(first), axis=0)
+        specs = [(spec % first[j]) if same[j] else spec for j, spec in enumerate(specs)]
+        table = table[:, ~same]
+    return "\n".join([" ".join(specs)] * len(table)) % tuple(table.ravel().tolist())
 
 
 def write_atoms_data(path, radius, density, pos, box, vel=None, omega=None,
@@ -69,13 +78,16 @@ def read_sample(path) -> dict:
     if n is None or start is None:
         raise ParameterError(f"sample = {str(path)!r}: not a LAMMPS data file with Atoms")
     # never half a sample: a run on it would be a run on another bed
-    rows = [tok[:7] for tok in _section_rows(path, text, start, n, "Atoms",
-                                             "an atom has 7 (id type diameter density x y z)")]
-    check_velocities(path, text, n)
-    try:
-        a = np.array(rows, dtype=float).reshape(-1, 7)
-    except ValueError as exc:
-        raise ParameterError(f"sample = {str(path)!r}: a non-numeric atom value ({exc})") from None
+    a, end = _whole_section(text, start, n)
+    if a is None:
+        rows = [tok[:7] for tok in _section_rows(path, text, start, n, "Atoms",
+                                                 "an atom has 7 (id type diameter density x y z)")]
+        try:
+            a = np.array(rows, dtype=float).reshape(-1, 7)
+        except ValueError as exc:
+            raise ParameterError(f"sample = {str(path)!r}: a non-numeric atom value ({exc})") from None
+        end = start
+    check_velocities(path, text, n, after=end)
     order = np.argsort(a[:, 0])
     a = a[order]
     return {"id": a[:, 0].astype(int), "type": a[:, 1].astype(int), "radius": a[:, 2] / 2,
@@ -89,6 +101,24 @@ def radius_by_id(sample: dict) -> np.ndarray:
     radius = np.zeros(int(sample["id"].max()) + 1)
     radius[sample["id"].astype(int)] = sample["radius"]
     return radius
+
+
+def _whole_section(text: list, start: int, n: int):
+    """``(table (n, 7), index after it)`` when the section from line ``start``
+    is ``n`` whole numeric rows, read by numpy's parser (ten times faster than
+    splitting line by line: a cannon's render reads its sample once); ``(None,
+    start)`` otherwise, and :func:`_section_rows` says what is wrong."""
+    i = start
+    while i < len(text) and not text[i].split("#")[0].strip():
+        i += 1
+    block = text[i:i + n]
+    try:
+        a = np.loadtxt(block, usecols=range(7), comments="#", ndmin=2)
+    except ValueError:
+        return None, start
+    if a.shape != (n, 7):
+        return None, start
+    return a, i + n
 
 
 def _section_rows(path: Path, text: list, start: int, n: int, section: str, fields: str) -> list:
@@ -116,10 +146,12 @@ def _section_rows(path: Path, text: list, start: int, n: int, section: str, fiel
     return rows
 
 
-def check_velocities(path: Path, text: list, n: int) -> None:
+def check_velocities(path: Path, text: list, n: int, after: int = 0) -> None:
     """A ``Velocities`` section, when there is one, holds ``n`` whole rows
     (id vx vy vz wx wy wz): LIGGGHTS writes it after the atoms, so a file cut
-    short in its second half has whole atoms and half its velocities."""
-    start = next((i + 1 for i, line in enumerate(text) if line.split("#")[0].strip() == "Velocities"), None)
-    if start is not None:
+    short in its second half has whole atoms and half its velocities. The
+    section is looked for from line ``after`` (the end of the atoms)."""
+    start = next((i + 1 for i, line in enumerate(text[after:], after)
+                  if "Velocities" in line and line.split("#")[0].strip() == "Velocities"), None)
+    if start is not None and _whole_section(text, start, n)[0] is None:
         _section_rows(path, text, start, n, "Velocities", "a velocity row has 7 (id vx vy vz wx wy wz)")
