@@ -14,16 +14,18 @@ SCRIPTS = ROOT / "workflow" / "scripts"
 
 # ----------------------------------------------------------------- test tiers
 # Each test's tier, by what it starts: "unit" (no LIGGGHTS, no Snakemake subprocess),
-# "liggghts" (a LIGGGHTS run) or "pipeline" (a Snakemake subprocess), recorded per
-# test function in tests/tiers.json by a full run with GRANULAR_RECORD_TIERS=1
-# (make test-tiers) and registered as markers (pyproject.toml): make test-fast is
-# pytest -m unit. A test not in the file yet is "unclassified" (in make test, not in
-# make test-fast). A LIGGGHTS start is seen in any child process: bin/liggghts runs
-# $LIGGGHTS_EXE, here a shim that notes the start in a probe file; a Snakemake
+# "liggghts" (a LIGGGHTS run), "pipeline" (a Snakemake subprocess that runs no
+# LIGGGHTS: dry runs, table builds) or "liggghts+pipeline" (a Snakemake subprocess
+# whose jobs run LIGGGHTS), recorded per test function in tests/tiers.json by a full
+# run with GRANULAR_RECORD_TIERS=1 (make test-tiers); each kind is a marker
+# (pyproject.toml): make test-fast is pytest -m unit, -m liggghts selects every test
+# that starts LIGGGHTS. A test not in the file yet is "unclassified" (in make test,
+# not in make test-fast). A LIGGGHTS start is seen in any child process: bin/liggghts
+# runs $LIGGGHTS_EXE, here a shim that notes the start in a probe file; a Snakemake
 # subprocess by its command line. Under GRANULAR_TIER=unit a test that starts
 # either fails: the fast tier stays what it says.
 TIERS_FILE = ROOT / "tests" / "tiers.json"
-TIER_ORDER = ("unit", "liggghts", "pipeline")
+KINDS = ("liggghts", "pipeline")     # what a test can start; a tier names the ones it starts
 _started: dict[str, set] = {}          # test -> what it started itself
 _fixture_started: dict[str, set] = {}  # fixture -> what its setup started (a module fixture's sweep)
 _fixtures_of: dict[str, set] = {}      # test -> the fixtures it uses (its tier includes theirs)
@@ -62,12 +64,19 @@ def _kinds(test: str) -> set:
     return out
 
 
+def tier_of(kinds) -> str:
+    """The tier that names what a test started: "unit" for nothing."""
+    return "+".join(k for k in KINDS if k in kinds) or "unit"
+
+
 def pytest_configure(config):
+    import atexit
     import shutil
     import tempfile
     subprocess.Popen.__init__ = _watching_init
     real = os.environ.get("LIGGGHTS_EXE") or shutil.which("liggghts") or "/usr/bin/liggghts"
     d = Path(tempfile.mkdtemp(prefix="tier_probe_"))
+    atexit.register(shutil.rmtree, d, ignore_errors=True)
     probe = d / "starts"
     probe.touch()
     shim = d / "liggghts"
@@ -82,19 +91,21 @@ def _function_id(nodeid: str) -> str:
 
 
 #: make test runs the suite on two pytest-xdist workers (--dist loadgroup): every test
-#: that starts LIGGGHTS or Snakemake (tiers liggghts, pipeline; and any not classified
-#: yet) goes to this one group, so they run one after the other on one worker while the
-#: other takes the unit tier. Two multi-rank runs side by side on 2 cores would
-#: oversubscribe them (Open MPI's ranks spin while they wait) and both run slower.
-HEAVY_GROUP = "liggghts_and_pipeline"
+#: that starts LIGGGHTS, itself or through Snakemake (and any not classified yet), goes
+#: to this one group, so they run one after the other on one worker while the other
+#: takes the rest (the unit tier and Snakemake's dry runs, one process each). Two
+#: multi-rank runs side by side on 2 cores would oversubscribe them (Open MPI's ranks
+#: spin while they wait) and both run slower.
+HEAVY_GROUP = "liggghts"
 
 
 def pytest_collection_modifyitems(config, items):
     tiers = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
     for item in items:
         tier = tiers.get(_function_id(item.nodeid), "unclassified")
-        item.add_marker(getattr(pytest.mark, tier))
-        if tier != "unit":
+        for kind in tier.split("+"):
+            item.add_marker(getattr(pytest.mark, kind))
+        if "liggghts" in tier.split("+") or tier == "unclassified":
             item.add_marker(pytest.mark.xdist_group(HEAVY_GROUP))
 
 
@@ -121,7 +132,7 @@ def pytest_sessionfinish(session, exitstatus):
     old = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
     for test in _started:
         kinds = _kinds(test)
-        old[test] = max(kinds, key=TIER_ORDER.index) if kinds else "unit"
+        old[test] = tier_of(kinds)
     TIERS_FILE.write_text(json.dumps(dict(sorted(old.items())), indent=0) + "\n")
 
 
