@@ -101,12 +101,17 @@ HEAVY_GROUP = "liggghts"
 
 def pytest_collection_modifyitems(config, items):
     tiers = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
+    heavy = set()
     for item in items:
         tier = tiers.get(_function_id(item.nodeid), "unclassified")
         for kind in tier.split("+"):
             item.add_marker(getattr(pytest.mark, kind))
         if "liggghts" in tier.split("+") or tier == "unclassified":
             item.add_marker(pytest.mark.xdist_group(HEAVY_GROUP))
+            heavy.add(item.nodeid)
+    # the group first (each kept in its order): its worker starts on it at once, the
+    # suite's longest path, while the other takes everything else
+    items.sort(key=lambda item: item.nodeid not in heavy)
 
 
 @pytest.fixture(autouse=True)
