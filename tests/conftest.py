@@ -169,10 +169,13 @@ def write_bcc_sample(path, L, W, H, r, density, title):
 
 
 def snakemake_dry(*args):
-    """(exit status, output) of ``snakemake -n --cores 2 ARGS`` in the checkout."""
+    """(exit status, output) of ``snakemake -n --cores 2 ARGS`` in the checkout.
+    ``--nolock`` in every test's dry run: a dry run takes no lock but reads the
+    checkout's lock files, which a sweep on the other pytest worker may be
+    removing at that moment."""
     import subprocess
     import sys
-    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=ROOT,
+    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--nolock", "--cores", "2", *args], cwd=ROOT,
                        capture_output=True, text=True)
     return p.returncode, p.stdout + p.stderr
 

@@ -59,7 +59,7 @@ def test_validation_jobs_ask_for_their_ranks_one_cpu_each_and_their_size():
     import sys
     from pathlib import Path
     root = Path(__file__).resolve().parent.parent
-    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "2", "full_flume_validation",
+    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--nolock", "--cores", "2", "full_flume_validation",
                         "--config", "results=/tmp/_vres_unused"], cwd=root, capture_output=True, text=True)
     assert p.returncode == 0, p.stdout + p.stderr
     jobs = re.findall(r"^rule (\w+):\n(?:    .*\n)*?    resources: (.*)$", p.stdout, re.M)

@@ -22,7 +22,7 @@ SCHEMA_NOTE = "may not be validated correctly"
 
 
 def dry_run(*args):
-    p = subprocess.run([*SNAKEMAKE, "-n", "--cores", "2", *args], cwd=ROOT, capture_output=True, text=True)
+    p = subprocess.run([*SNAKEMAKE, "-n", "--nolock", "--cores", "2", *args], cwd=ROOT, capture_output=True, text=True)
     return p.returncode, p.stdout + p.stderr
 
 

@@ -24,7 +24,7 @@ HOSTILE = "r e;touch PWNED;#\"\u00e9$(touch PWNED2)`touch PWNED3`&|"
 
 
 def dry_run(*args, cwd=ROOT, python=(sys.executable,)):
-    p = subprocess.run([*python, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=cwd,
+    p = subprocess.run([*python, "-m", "snakemake", "-n", "--nolock", "--cores", "2", *args], cwd=cwd,
                        capture_output=True, text=True, timeout=300)
     return p.returncode, p.stdout + p.stderr
 

@@ -16,7 +16,7 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 
 def dry_run(*args, cwd=ROOT):
-    p = subprocess.run([*SNAKEMAKE, "-n", "--cores", "2", *args], cwd=cwd, capture_output=True, text=True)
+    p = subprocess.run([*SNAKEMAKE, "-n", "--nolock", "--cores", "2", *args], cwd=cwd, capture_output=True, text=True)
     return p.returncode, p.stdout + p.stderr
 
 
