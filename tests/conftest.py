@@ -99,6 +99,12 @@ def _function_id(nodeid: str) -> str:
 HEAVY_GROUP = "liggghts"
 
 
+def in_heavy_group(tier: str) -> bool:
+    """Whether a test of ``tier`` runs in :data:`HEAVY_GROUP`: it starts LIGGGHTS, or
+    is not classified yet."""
+    return "liggghts" in tier.split("+") or tier == "unclassified"
+
+
 def pytest_collection_modifyitems(config, items):
     tiers = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
     heavy = set()
@@ -106,7 +112,7 @@ def pytest_collection_modifyitems(config, items):
         tier = tiers.get(_function_id(item.nodeid), "unclassified")
         for kind in tier.split("+"):
             item.add_marker(getattr(pytest.mark, kind))
-        if "liggghts" in tier.split("+") or tier == "unclassified":
+        if in_heavy_group(tier):
             item.add_marker(pytest.mark.xdist_group(HEAVY_GROUP))
             heavy.add(item.nodeid)
     # the group first (each kept in its order): its worker starts on it at once, the

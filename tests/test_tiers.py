@@ -2,7 +2,7 @@
 selects and which tests make test keeps on one worker."""
 import json
 
-from conftest import HEAVY_GROUP, TIERS_FILE, tier_of
+from conftest import HEAVY_GROUP, TIERS_FILE, _function_id, tier_of
 
 TIERS = {"unit", "liggghts", "pipeline", "liggghts+pipeline"}
 
@@ -24,7 +24,7 @@ def test_every_test_that_starts_liggghts_and_no_other_is_in_the_one_worker_group
     tiers = json.loads(TIERS_FILE.read_text())
     seen = set()
     for item in request.session.items:
-        tier = tiers.get(item.nodeid.split("[", 1)[0], "unclassified")
+        tier = tiers.get(_function_id(item.nodeid), "unclassified")
         groups = [m.args[0] if m.args else m.kwargs.get("name") for m in item.iter_markers("xdist_group")]
         heavy = "liggghts" in tier.split("+") or tier == "unclassified"
         assert (groups == [HEAVY_GROUP]) == heavy, (item.nodeid, tier, groups)
