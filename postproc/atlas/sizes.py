@@ -8,7 +8,7 @@ reference's (r44, 4 x 4 cm): ``width`` (l_o 2-10 cm at h_o 4 cm) and ``height``
 * a computed obstacle when both sizes match one (within :data:`SIZE_MATCH_REL`):
   that obstacle, as ``cd --obstacle NAME``;
 * inside one study's series (the other size the reference's): an obstacle made
-  between the two computed sizes around it, its Cd at each computed alpha_c
+  between the two computed sizes around it, its Cd at each (alpha_c, Fr) computed at both
   ``exp((1 - w) ln Cd_a + w ln Cd_b)`` with w the position in ln size, its
   relative seed sd mixed the same way (fully correlated) and, in quadrature,
   the rule's own error ``sd_loo 4 w (1 - w)`` (sd_loo: the rms ln error of the
@@ -63,36 +63,41 @@ def _between(s: pd.DataFrame, size_m: float) -> tuple[pd.Series, pd.Series, floa
     return lo, hi, float(w)
 
 
+#: what a size's Cd is computed at: the rule mixes two sizes computed at the same of these
+_POINT = ["alpha_c", "Fr"]
+
+
 def _mixed(s: pd.DataFrame, lo: float, hi: float, w: float) -> pd.DataFrame:
-    """Per alpha_c computed at both sizes: ln Cd and the relative sd mixed at w."""
-    a = s[s["size_m"] == lo].set_index("alpha_c")
-    b = s[s["size_m"] == hi].set_index("alpha_c")
-    both = sorted(set(a.index) & set(b.index))
+    """Per (alpha_c, Fr) computed at both sizes: ln Cd and the relative sd mixed at w."""
+    a = s[s["size_m"] == lo].set_index(_POINT)
+    b = s[s["size_m"] == hi].set_index(_POINT)
     rows = []
-    for al in both:
-        ra, rb = a.loc[al], b.loc[al]
+    for al, fr in sorted(set(a.index) & set(b.index)):
+        ra, rb = a.loc[(al, fr)], b.loc[(al, fr)]
         cd = math.exp((1 - w) * math.log(ra["Cd"]) + w * math.log(rb["Cd"]))
         rel = (1 - w) * ra["Cd_sd"] / ra["Cd"] + w * rb["Cd_sd"] / rb["Cd"]
-        rows.append({"alpha_c": float(al), "Cd": cd, "rel_sd": float(rel),
-                     "n_seeds": int(min(ra["n_seeds"], rb["n_seeds"])), "Fr": float(ra["Fr"])})
-    return pd.DataFrame(rows)
+        rows.append({"alpha_c": float(al), "Fr": float(fr), "Cd": cd, "rel_sd": float(rel),
+                     "n_seeds": int(min(ra["n_seeds"], rb["n_seeds"]))})
+    return pd.DataFrame(rows, columns=[*_POINT, "Cd", "rel_sd", "n_seeds"])
 
 
 def series_loo(s: pd.DataFrame) -> pd.DataFrame:
     """Each inner size of a series left out and predicted by the rule from its two
-    neighbours, at every alpha_c: columns obstacle, size_m, alpha_c, Cd, Cd_pred, ln_err."""
+    neighbours, at every (alpha_c, Fr) the three were computed at: columns obstacle,
+    size_m, alpha_c, Fr, Cd, Cd_pred, ln_err."""
     sizes = np.unique(s["size_m"].to_numpy(float))
     rows = []
     for i in range(1, sizes.size - 1):
         rest = s[s["size_m"] != sizes[i]]
         lo, hi, w = _between(rest, float(sizes[i]))
-        pred = _mixed(rest, lo, hi, w).set_index("alpha_c")
+        pred = _mixed(rest, lo, hi, w).set_index(_POINT)
         for r in s[s["size_m"] == sizes[i]].itertuples():
-            if r.alpha_c in pred.index:
-                y = math.log(pred.loc[r.alpha_c, "Cd"])
+            if (r.alpha_c, r.Fr) in pred.index:
+                y = math.log(pred.loc[(r.alpha_c, r.Fr), "Cd"])
                 rows.append({"obstacle": r.obstacle, "size_m": float(sizes[i]), "alpha_c": float(r.alpha_c),
-                             "Cd": float(r.Cd), "Cd_pred": math.exp(y), "ln_err": y - math.log(r.Cd)})
-    return pd.DataFrame(rows, columns=["obstacle", "size_m", "alpha_c", "Cd", "Cd_pred", "ln_err"])
+                             "Fr": float(r.Fr), "Cd": float(r.Cd), "Cd_pred": math.exp(y),
+                             "ln_err": y - math.log(r.Cd)})
+    return pd.DataFrame(rows, columns=["obstacle", "size_m", "alpha_c", "Fr", "Cd", "Cd_pred", "ln_err"])
 
 
 def obstacle_for_size(table: pd.DataFrame, width_m: float, height_m: float,
@@ -137,7 +142,7 @@ def obstacle_for_size(table: pd.DataFrame, width_m: float, height_m: float,
     sd_loo = float(np.sqrt(np.mean(loo["ln_err"] ** 2))) if len(loo) else math.nan
     mixed = _mixed(s, lo, hi, w)
     if mixed.empty:
-        raise OutOfDomain(f"{what} = {_fmt(size)} m: no alpha_c computed at both {_fmt(lo)} and {_fmt(hi)} m")
+        raise OutOfDomain(f"{what} = {_fmt(size)} m: no (alpha_c, Fr) computed at both {_fmt(lo)} and {_fmt(hi)} m")
     interp = sd_loo * 4 * w * (1 - w) if math.isfinite(sd_loo) else 0.0
     name = f"{study}_{_fmt(size)}m"
     near = s[s["size_m"] == (lo if w < 0.5 else hi)].iloc[0]
