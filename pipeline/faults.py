@@ -187,11 +187,13 @@ def table_verdict(cmp: Optional[dict]) -> str:
 
 
 def markdown_report(meta: dict, cases: list) -> str:
-    """The report: one section a case, each a list of ``(what, value)`` rows.
+    """The report: one section a case, each a list of ``(what, value)`` rows;
+    ``meta["commit"]``: the code it describes (``+dirty``: uncommitted changes).
     ``meta["paths"]`` ({absolute path: placeholder}) names this machine's
     folders by placeholders, so the report reads the same from any checkout."""
     lines = ["# Faults survived, nothing lost", "",
-             f"Written by `{meta['command']}` on {meta['date']} ({meta['machine']}).", "",
+             f"Written by `{meta['command']}` at commit `{meta['commit']}` on {meta['date']} "
+             f"({meta['machine']}).", "",
              meta.get("intro", ""), ""]
     for c in cases:
         lines += [f"## {c['title']}", "", f"Result: **{'pass' if c['ok'] else 'FAIL'}**", "",

@@ -80,12 +80,13 @@ def test_states_and_changed(tmp_path):
     assert F.changed(before, F.states([f])) == [str(f)]
 
 
-def test_the_report_names_no_path_of_this_machine():
+def test_the_report_names_its_commit_and_no_path_of_this_machine():
     from pipeline.faults import markdown_report
-    meta = {"command": "faults.py --workdir /scratch/f", "date": "d", "machine": "m",
+    meta = {"command": "faults.py --workdir /scratch/f", "date": "d", "machine": "m", "commit": "0123456789ab",
             "paths": {"/scratch/f": "$FAULTS_DIR", "/home/u/repo": "."}}
     cases = [{"title": "t", "ok": True, "rows": [("error", "/home/u/repo/.venv/bin/python /scratch/f/full/x")]}]
     text = markdown_report(meta, cases)
+    assert "at commit `0123456789ab`" in text.splitlines()[2]     # the code the report describes
     assert "/scratch" not in text and "/home" not in text
     assert "./.venv/bin/python $FAULTS_DIR/full/x" in text and "--workdir $FAULTS_DIR" in text
 

@@ -20,7 +20,7 @@ import platform
 import sys
 from pathlib import Path
 
-from pipeline import faultcases, faults
+from pipeline import faultcases, faults, record_keys
 from postproc.file_writes import write_text_atomic
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -43,8 +43,9 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     if a.workdir.resolve() in (ROOT, ROOT / "results") or ROOT in a.workdir.resolve().parents:
         ap.error(f"--workdir {a.workdir}: must be outside the checkout (its sweeps must not touch results/)")
+    commit = record_keys.git_commit(ROOT)        # before the run: the code the cases ran
     meta, cases = faultcases.run_all(ROOT, a.workdir, sys.executable, a.np, a.timeout, a.only)
-    meta.update(date=datetime.datetime.now().strftime("%Y-%m-%d %H:%M"),
+    meta.update(commit=commit, date=datetime.datetime.now().strftime("%Y-%m-%d %H:%M"),
                 machine=f"{platform.node()}, {platform.machine()}",
                 command=f"python workflow/scripts/faults.py --workdir {a.workdir}",
                 paths={str(a.workdir.resolve()): "$FAULTS_DIR", str(a.workdir): "$FAULTS_DIR", str(ROOT): "."},
