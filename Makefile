@@ -8,7 +8,8 @@ PY           := $(VENV)/bin/python
 PLUGIN       := $(ROOT)/build/libwalton_contact.so
 NP           ?= 2
 # pytest processes of make test / test-fast (pytest-xdist, --dist loadgroup: the tests that start
-# LIGGGHTS or Snakemake run one after the other on one of them, tests/conftest.py HEAVY_GROUP)
+# LIGGGHTS run one after the other on one of them, the others at nice 19 beside them when
+# run as root; tests/conftest.py HEAVY_GROUP, LIGHT_NICENESS)
 TEST_WORKERS ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev

@@ -105,6 +105,23 @@ def in_heavy_group(tier: str) -> bool:
     return "liggghts" in tier.split("+") or tier == "unclassified"
 
 
+#: the niceness of a test outside :data:`HEAVY_GROUP` on an xdist worker (root only:
+#: the group's tests set it back to 0, which needs root): its process and children
+#: (Snakemake's dry runs) take only the cycles the LIGGGHTS ranks leave. One busy
+#: process beside a 2-rank run on 2 cores cuts the run's speed to 0.38x (the
+#: descheduled rank holds back the one that spins waiting for it); at nice 19 it
+#: costs the run nothing (workflow/scripts/bench_contention.py).
+LIGHT_NICENESS = 19
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item):
+    if os.environ.get("PYTEST_XDIST_WORKER") and hasattr(os, "geteuid") and os.geteuid() == 0:
+        group = item.get_closest_marker("xdist_group")
+        heavy = group is not None and group.args == (HEAVY_GROUP,)
+        os.setpriority(os.PRIO_PROCESS, 0, 0 if heavy else LIGHT_NICENESS)
+
+
 def pytest_collection_modifyitems(config, items):
     tiers = json.loads(TIERS_FILE.read_text()) if TIERS_FILE.is_file() else {}
     heavy = set()
@@ -174,15 +191,16 @@ def write_bcc_sample(path, L, W, H, r, density, title):
                             [[0.0, L], [0.0, H], [0.0, W]], title=title)
 
 
-def snakemake_dry(*args):
-    """(exit status, output) of ``snakemake -n --cores 2 ARGS`` in the checkout.
-    ``--nolock`` in every test's dry run: a dry run takes no lock but reads the
-    checkout's lock files, which a sweep on the other pytest worker may be
-    removing at that moment."""
+def snakemake_dry(*args, cwd=None, python=None, timeout=300):
+    """(exit status, output) of ``snakemake -n --cores 2 ARGS`` in ``cwd`` (the
+    checkout), under ``python`` (this interpreter; a list such as
+    ``[python, "-O"]`` for another mode). ``--nolock`` in every test's dry run: a
+    dry run takes no lock but reads the checkout's lock files, which a sweep on
+    the other pytest worker may be removing at that moment."""
     import subprocess
     import sys
-    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--nolock", "--cores", "2", *args], cwd=ROOT,
-                       capture_output=True, text=True)
+    p = subprocess.run([*(python or [sys.executable]), "-m", "snakemake", "-n", "--nolock", "--cores", "2", *args],
+                       cwd=cwd or ROOT, capture_output=True, text=True, timeout=timeout)
     return p.returncode, p.stdout + p.stderr
 
 

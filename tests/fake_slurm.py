@@ -120,7 +120,10 @@ def sbatch(argv: list[str]) -> int:
            "workdir": opts.get("-D") or os.getcwd(),
            "output": str(opts.get("--output", "slurm-%j.out")).replace("%j", jid)}
     _write_job(job)
-    runner = subprocess.Popen([sys.executable, __file__, "_run_job", jid], start_new_session=True,
+    # a process group of its own (scancel kills it), in the caller's session: a new
+    # session is a new scheduler autogroup, whose LIGGGHTS ranks would get one core
+    # between them beside a busy test at any nice (tests/conftest.py LIGHT_NICENESS)
+    runner = subprocess.Popen([sys.executable, __file__, "_run_job", jid], preexec_fn=os.setpgrp,
                               stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     if os.environ.get("FAKE_SLURM_WAIT") == "1":
         # the job done before sbatch answers: the plugin's first status check

@@ -1,9 +1,11 @@
 """decks/run_size.py and pipeline/cluster.py: a run's size from its parameters alone, and the wall
 time and memory it asks a scheduler for (docs/decisions/0027)."""
 import math
+import re
 
 import pytest
 
+from conftest import snakemake_dry
 from pipeline import cluster
 from decks.scenes import default_params, merge, scene_time_step
 
@@ -54,15 +56,9 @@ def test_full_flume_size_is_its_fill_lattice_for_the_fill_and_the_flow():
 def test_validation_jobs_ask_for_their_ranks_one_cpu_each_and_their_size():
     """The validation's LIGGGHTS rules carry the same resources as the sweep's
     (a SLURM profile turns them into -n, --cpus-per-task, -t and --mem)."""
-    import re
-    import subprocess
-    import sys
-    from pathlib import Path
-    root = Path(__file__).resolve().parent.parent
-    p = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--nolock", "--cores", "2", "full_flume_validation",
-                        "--config", "results=/tmp/_vres_unused"], cwd=root, capture_output=True, text=True)
-    assert p.returncode == 0, p.stdout + p.stderr
-    jobs = re.findall(r"^rule (\w+):\n(?:    .*\n)*?    resources: (.*)$", p.stdout, re.M)
+    rc, out = snakemake_dry("full_flume_validation", "--config", "results=/tmp/_vres_unused")
+    assert rc == 0, out
+    jobs = re.findall(r"^rule (\w+):\n(?:    .*\n)*?    resources: (.*)$", out, re.M)
     liggghts = {name: res for name, res in jobs if name in ("vsample", "vrun", "vrun_flume_full")}
     assert set(liggghts) == {"vsample", "vrun", "vrun_flume_full"}
     for name, res in jobs:

@@ -3,8 +3,6 @@
 (pipeline/param_check.py), through Snakemake's dry run (no LIGGGHTS run)."""
 import copy
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -14,16 +12,11 @@ from snakemake.utils import update_config, validate
 from pipeline import param_check, sweep
 from pipeline import atlas_runs
 from pipeline.validation import specs
+from conftest import snakemake_dry
 
 ROOT = Path(__file__).resolve().parent.parent
 SCHEMAS = ROOT / "workflow" / "schemas"
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 SCHEMA_NOTE = "may not be validated correctly"
-
-
-def dry_run(*args):
-    p = subprocess.run([*SNAKEMAKE, "-n", "--nolock", "--cores", "2", *args], cwd=ROOT, capture_output=True, text=True)
-    return p.returncode, p.stdout + p.stderr
 
 
 def _load(name):
@@ -130,14 +123,14 @@ BAD_SWEEP = {
 
 
 @pytest.mark.parametrize("change,message", BAD_SWEEP.values(), ids=list(BAD_SWEEP))
-def test_a_bad_sweep_config_stops_the_dry_run(tmp_path, change, message):
+def test_a_bad_sweep_config_stops_the_snakemake_dry(tmp_path, change, message):
     cfg = _load("config.yaml")
     for path, value in change.items():
         cfg = _set(cfg, path, value)
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump(cfg))
     results = tmp_path / "results"
-    rc, out = dry_run("--configfile", str(f), "--config", f"results={results}")
+    rc, out = snakemake_dry("--configfile", str(f), "--config", f"results={results}")
     assert rc != 0
     assert message in out, out[-3000:]
     _refused(out, results)
@@ -148,19 +141,19 @@ def test_every_problem_is_listed_at_once(tmp_path):
     cfg = _set(cfg, "samples/cannon/trimm", 0.01)
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump(cfg))
-    rc, out = dry_run("--configfile", str(f), "--config", f"results={tmp_path / 'results'}")
+    rc, out = snakemake_dry("--configfile", str(f), "--config", f"results={tmp_path / 'results'}")
     assert rc != 0
     assert "2 problems, nothing was run" in out
     assert "feed_lenght = 0.45: unknown key (did you mean feed_length?)" in out
     assert "samples.cannon.trimm = 0.01: unknown key (did you mean trim?)" in out
 
 
-def test_a_bad_atlas_config_stops_the_dry_run(tmp_path):
+def test_a_bad_atlas_config_stops_the_snakemake_dry(tmp_path):
     cfg = _set(_load("atlas.yaml"), "scene_defaults/slow_drag/drag/end_gapp", 0.09)
     f = tmp_path / "atlas.yaml"
     f.write_text(yaml.safe_dump(cfg))
     results = tmp_path / "results"
-    rc, out = dry_run("atlas", "--config", f"atlas_config={f}", f"results={results}")
+    rc, out = snakemake_dry("atlas", "--config", f"atlas_config={f}", f"results={results}")
     assert rc != 0
     assert "scene_defaults.slow_drag.drag.end_gapp = 0.09: unknown key (did you mean end_gap?)" in out
     _refused(out, results)
@@ -183,12 +176,12 @@ BAD_VALIDATION = {
 
 
 @pytest.mark.parametrize("path,value,message", BAD_VALIDATION.values(), ids=list(BAD_VALIDATION))
-def test_a_bad_validation_config_stops_the_dry_run(tmp_path, path, value, message):
+def test_a_bad_validation_config_stops_the_snakemake_dry(tmp_path, path, value, message):
     vc = _set(_load("validation.yaml"), path, value)
     f = tmp_path / "validation.yaml"
     f.write_text(yaml.safe_dump(vc))
     results = tmp_path / "results"
-    rc, out = dry_run("validation", "--config", f"validation_config={f}", f"results={results}")
+    rc, out = snakemake_dry("validation", "--config", f"validation_config={f}", f"results={results}")
     assert rc != 0
     assert message in out, out[-3000:]
     _refused(out, results)
@@ -204,7 +197,7 @@ def test_a_bad_validation_config_stops_the_dry_run(tmp_path, path, value, messag
     ("validation", "speed_vs_error", "stability", "full_flume_validation", "flume_scatter"),
 ], ids=["config", "tiny", "full", "atlas", "validation"])
 def test_the_project_configs_pass_with_no_schema_note(tmp_path, args):
-    rc, out = dry_run(*args, "--config", f"results={tmp_path / 'results'}")
+    rc, out = snakemake_dry(*args, "--config", f"results={tmp_path / 'results'}")
     assert rc == 0, out[-3000:]
     # a DAG was built: jobs to run, or (the atlas, its runs all recorded) none
     assert "Job stats" in out or "Nothing to be done" in out
@@ -316,7 +309,6 @@ def test_a_renamed_key_is_refused_pointing_to_its_new_name(old, new, value):
 
 
 def test_a_cohesive_choice_with_a_renamed_sweep_key_is_refused(tmp_path):
-    from conftest import snakemake_dry
     cc = yaml.safe_load((ROOT / "config" / "cohesive_choices.yaml").read_text())
     c = next(c for c in cc["choices"] if (c.get("sweep") or {}).get("cohesive_stiffness_divisor"))
     c["sweep"] = {"cohesive_E_divisor": c["sweep"]["cohesive_stiffness_divisor"]}

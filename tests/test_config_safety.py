@@ -17,16 +17,11 @@ import yaml
 
 from pipeline import config_paths, config_yaml, results_lock, sweep
 from pipeline.config_errors import ConfigError
+from conftest import snakemake_dry
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 HOSTILE = "r e;touch PWNED;#\"\u00e9$(touch PWNED2)`touch PWNED3`&|"
-
-
-def dry_run(*args, cwd=ROOT, python=(sys.executable,)):
-    p = subprocess.run([*python, "-m", "snakemake", "-n", "--nolock", "--cores", "2", *args], cwd=cwd,
-                       capture_output=True, text=True, timeout=300)
-    return p.returncode, p.stdout + p.stderr
 
 
 def write(path: Path, text: str) -> Path:
@@ -40,7 +35,7 @@ def test_yaml_duplicate_key_names_the_key_and_both_lines(tmp_path):
     f = write(tmp_path / "c.yaml", "ranks: 2\nsweep:\n  alpha_c: [0.0]\nranks: 1\n")
     _, problems = config_yaml.problems_of(f)
     assert problems == [f"{f}:4: key 'ranks' given twice (also line 1); YAML keeps only the last: give it once"]
-    rc, out = dry_run("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
+    rc, out = snakemake_dry("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
     assert rc != 0 and f"{f}:4: key 'ranks' given twice" in out
 
 
@@ -60,7 +55,7 @@ def test_yaml_syntax_error_names_file_and_line(tmp_path):
         config_yaml.load(f)
     assert f"{f}:3:10: not valid YAML" in str(e.value)
     # a target's config is read by the workflow itself: its error names file and line too
-    rc, out = dry_run("--config", f"atlas_config={f}", f"results={tmp_path / 'r'}")
+    rc, out = snakemake_dry("--config", f"atlas_config={f}", f"results={tmp_path / 'r'}")
     assert rc != 0 and f"{f}:3:10: not valid YAML" in out
 
 
@@ -86,7 +81,7 @@ def test_distinct_values_never_share_a_run_id():
 def test_a_value_given_twice_is_refused(tmp_path):
     # the schema refuses a list with a value twice (uniqueItems) where it says so
     f = write(tmp_path / "c.yaml", yaml.safe_dump({"sweep": {"Fr_by_method": {"cannon": [2.4, 3.0, 2.4]}}}))
-    rc, out = dry_run("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
+    rc, out = snakemake_dry("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
     assert rc != 0 and "has non-unique elements" in out and "instance['sweep']['Fr_by_method']['cannon']" in out
     # and the sweep's own check everywhere, naming both places (2.0 and 2 are one value)
     from pipeline.param_check import config_problems
@@ -97,9 +92,9 @@ def test_a_value_given_twice_is_refused(tmp_path):
     assert any(p.startswith("sweep.seeds[2] = 1: the same value as sweep.seeds[0]") for p in problems)
 
 
-def test_empty_required_lists_are_refused_at_the_dry_run(tmp_path):
+def test_empty_required_lists_are_refused_at_the_snakemake_dry(tmp_path):
     f = write(tmp_path / "c.yaml", yaml.safe_dump({"reduction": {"fit_ranges": []}}))
-    rc, out = dry_run("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
+    rc, out = snakemake_dry("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
     assert rc != 0 and "fit_ranges" in out and "should be non-empty" in out
 
 
@@ -120,9 +115,9 @@ def test_bad_results_folders_are_refused(value, message):
 
 def test_results_under_a_file_is_refused_before_any_job(tmp_path):
     blocker = write(tmp_path / "a_file", "x")
-    rc, out = dry_run("--config", f"results={blocker}/results")
+    rc, out = snakemake_dry("--config", f"results={blocker}/results")
     assert rc != 0 and f"{blocker} is a file, not a folder" in out
-    rc, out = dry_run("--config", "results=")          # Snakemake reads it as null: the schema refuses it
+    rc, out = snakemake_dry("--config", "results=")          # Snakemake reads it as null: the schema refuses it
     assert rc != 0 and "instance['results']" in out
 
 
@@ -134,7 +129,7 @@ def test_every_shell_line_keeps_a_hostile_path_one_word(tmp_path, python):
     (shlex): the results path stays inside words, no word is a command that the
     path smuggles in; with python -O too (no assert guards anything)."""
     results = tmp_path / HOSTILE / "results"
-    rc, out = dry_run("-p", "--config", f"results={results}", python=python)
+    rc, out = snakemake_dry("-p", "--config", f"results={results}", python=python)
     assert rc == 0, out[-3000:]
     lines = [ln.strip() for ln in out.splitlines() if "workflow/scripts/" in ln]
     assert len(lines) > 5
@@ -201,7 +196,8 @@ def test_two_checkouts_on_one_results_folder(tmp_path):
     cfg = write(tmp_path / "tiny.yaml", yaml.safe_dump({**yaml.safe_load((ROOT / "config" / "tiny.yaml").read_text()),
                                                         "results": str(res)}))
     first = subprocess.Popen([*SNAKEMAKE, "--cores", "2", "--drop-metadata", "--configfile", str(cfg)],
-                             cwd=clone, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+                             cwd=clone, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             preexec_fn=os.setpgrp)   # killpg below; the session kept (tests/fake_slurm.py says why)
     try:
         t0 = time.time()
         while results_lock.holder(res) is None:
@@ -224,7 +220,7 @@ def test_two_checkouts_on_one_results_folder(tmp_path):
             first.wait(30)
     assert results_lock.holder(res) is None
     # the second checkout may now take the folder (a dry run takes no lock and says what is left)
-    rc, out = dry_run("--configfile", str(cfg))
+    rc, out = snakemake_dry("--configfile", str(cfg))
     assert rc == 0, out[-2000:]
 
 

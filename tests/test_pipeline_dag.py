@@ -1,32 +1,18 @@
 """The Snakemake pipeline's DAG and the sweep expansion (no LIGGGHTS runs)."""
 import math
-import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
+from conftest import job_counts, snakemake_dry
+from pipeline import sweep
+
 ROOT = Path(__file__).resolve().parent.parent
-
-from pipeline import sweep  # noqa: E402
-
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-
-
-def dry_run(*args, cwd=ROOT):
-    p = subprocess.run([*SNAKEMAKE, "-n", "--nolock", "--cores", "2", *args], cwd=cwd, capture_output=True, text=True)
-    return p.returncode, p.stdout + p.stderr
-
-
-def job_counts(text: str) -> dict:
-    block = text.split("Job stats:")[1]
-    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M)}
 
 
 def test_full_config_dag_has_every_run(tmp_path):
-    rc, out = dry_run("--configfile", "config/full.yaml", "--config", f"results={tmp_path}")
+    rc, out = snakemake_dry("--configfile", "config/full.yaml", "--config", f"results={tmp_path}")
     assert rc == 0, out
     cfg = yaml.safe_load((ROOT / "config" / "full.yaml").read_text())
     sw = cfg["sweep"]
@@ -40,7 +26,7 @@ def test_full_config_dag_has_every_run(tmp_path):
 
 
 def test_default_config_is_a_real_sweep(tmp_path):
-    rc, out = dry_run("--config", f"results={tmp_path}")
+    rc, out = snakemake_dry("--config", f"results={tmp_path}")
     assert rc == 0, out
     counts = job_counts(out)
     assert counts["scene_run"] >= 6          # >= 3 Fr x alpha_c {0, 1}
@@ -62,7 +48,7 @@ def test_default_config_is_a_real_sweep(tmp_path):
 def test_bad_config_is_rejected_before_anything_runs(tmp_path, bad, message):
     cfg = tmp_path / "bad.yaml"
     cfg.write_text(yaml.safe_dump(bad))
-    rc, out = dry_run("--configfile", str(cfg))
+    rc, out = snakemake_dry("--configfile", str(cfg))
     assert rc != 0
     assert message in out
 
@@ -93,7 +79,7 @@ def test_bad_D_c_rule_of_the_validation_config_is_rejected_at_dag_time(tmp_path)
     vc["full_flume"]["postproc"]["stall_tol"] = 0.5
     bad = tmp_path / "validation.yaml"
     bad.write_text(yaml.safe_dump(vc))
-    rc, out = dry_run("full_flume_validation", "--config", f"validation_config={bad}",
+    rc, out = snakemake_dry("full_flume_validation", "--config", f"validation_config={bad}",
                       f"results={tmp_path}")
     assert rc != 0
     assert "postproc.stall_tol = 0.5: must be in [0, drop_frac = 0.05)" in out

@@ -3,6 +3,7 @@ a table with finite Cd for every run, fits, plots, the Markdown report and
 Snakemake's HTML report with its captions; and the
 same rules through Snakemake's generic cluster executor with a local submit
 script (the path a SLURM profile takes)."""
+import json
 import math
 import os
 import re
@@ -107,16 +108,20 @@ def test_snakemake_html_report_has_the_captioned_figures(tiny_results):
 
 
 def test_generic_cluster_executor_runs_the_same_rules(tiny_results, tmp_path):
-    """Reduce the finished runs again through the cluster-generic executor."""
+    """Reduce a finished run again through the cluster-generic executor: its
+    summary and the table, the jobs a cluster runs besides LIGGGHTS (one run is
+    enough to take every rule's path; the three would only repeat it)."""
     out, cfg = tiny_results
-    for f in (out / "runs").glob("*/summary.json"):
-        f.unlink()
+    summary = sorted((out / "runs").glob("*/summary.json"))[0]
+    before = json.loads(summary.read_text())
+    summary.unlink()
     (out / "cd_table.csv").unlink()
     # the submit script's job logs go to the temporary results, not the checkout's results/
     env = {**os.environ, "SNAKEMAKE_LOCAL_CLUSTER_LOGS": str(out / "logs" / "cluster")}
     text = snakemake("--profile", "workflow/profiles/local-cluster", "--configfile", str(cfg),
                      "--config", f"results={out}", "ranks=2", env=env)
     assert "summarize_run" in text
+    assert json.loads(summary.read_text())["Cd"] == before["Cd"]      # the same reduction, run elsewhere
     assert len(pd.read_csv(out / "cd_table.csv")) == 3
     assert list((out / "logs" / "cluster").glob("snakejob.*.out"))
     # Snakemake's own job lines (--config results=... in each job script) executed nothing either

@@ -335,8 +335,9 @@ def test_interrupted_cannon_resumes_from_restart(deposit, tmp_path):
     scenes.run_scene("cannon", p, ref, np=NP)
     run = tmp_path / "int"
     deck = scenes.render_scene("cannon", p, run)
+    # a group of its own for the killpg below, in this session (tests/fake_slurm.py says why)
     proc = subprocess.Popen(command(deck, NP), cwd=run, env=mpi_env(), stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
+                            stderr=subprocess.DEVNULL, preexec_fn=os.setpgrp)
     t0 = time.time()
     while len(list((run / "restart").glob("flow.*.restart"))) < 2:   # two complete restarts
         assert proc.poll() is None and time.time() - t0 < 300, "the run ended before two restarts"
