@@ -401,7 +401,7 @@ def answer(args, fr: float, fr_source: str):
     """The look-up's answer to the ``cd`` arguments at ``fr``: (the prediction, with its
     notes; the fits table; the studies' obstacle row or None; the model-band note),
     or :class:`Refusal` saying why there is none."""
-    from .atlas import OutOfDomain, area_convention_factor, predict, predict_obstacle
+    from .atlas import OutOfDomain, area_convention_factor, predict_obstacle
     from .data_manifest import DataIntegrityError, data_version
     path = find_atlas(args.atlas)
     if path is None:
@@ -451,8 +451,7 @@ def answer(args, fr: float, fr_source: str):
         if sized is not None:
             obstacle, table, size_note = sized["obstacle"], sized["table"], sized["text"]
         if obstacle in set(fits["obstacle"].astype(str)):
-            p = predict(fits, fr, args.alpha_c, obstacle, level=args.level,
-                        extra_rel_sd=args.extra_rel_sd, method=method, points=points)
+            p = _predict_own(args, fits, fr, obstacle, method, points)
         else:
             tpath = find_atlas(args.obstacles)
             if tpath is None and table is None:
@@ -509,6 +508,40 @@ def answer(args, fr: float, fr_source: str):
         band_note = _band_left_out(p, choices)
     _check_domain(args, p, fits, table, path)
     return p, fits, table, band_note
+
+
+def _predict_own(args, fits, fr: float, obstacle: str, method, points) -> dict:
+    """The atlas' own obstacle at ``fr``; under --extrapolate, an Fr beyond the computed
+    points (of ``method``, or of both methods) answers with the answer at the nearer
+    computed Fr carried along its local power law, Cd (Fr / Fr_edge)^-b, and marks the
+    Fr as outside (``fr_outside``) for the domain check's warning and widening. Any
+    other OutOfDomain stands."""
+    from .atlas import OutOfDomain, predict
+    from .atlas.interpolant import fr_spans
+    kw = dict(level=args.level, extra_rel_sd=args.extra_rel_sd, method=method, points=points)
+    try:
+        return predict(fits, fr, args.alpha_c, obstacle, **kw)
+    except OutOfDomain as e:
+        spans = fr_spans(points, obstacle, method) if points is not None else {}
+        if not spans or not (math.isfinite(fr) and fr > 0):
+            raise
+        lo, hi = min(s[0] for s in spans.values()), max(s[1] for s in spans.values())
+        if lo <= fr <= hi:             # Fr is inside: something else is outside
+            if args.extrapolate:
+                raise OutOfDomain(f"{e}; --extrapolate carries Fr and the flow's and obstacle's sizes past "
+                                  "the computed domain, never alpha_c (Cd rises steeply with it over the "
+                                  "computed range and no rule bounds it beyond)") from None
+            raise
+        if not args.extrapolate:
+            raise OutOfDomain(f"{e}; --extrapolate answers anyway, with a warning and a widened interval") from None
+    edge = lo if fr < lo else hi
+    p = predict(fits, edge, args.alpha_c, obstacle, **kw)
+    k = (fr / edge) ** -p["b"]         # along the local power law: its a unchanged
+    p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, Fr=fr,
+             fr_outside={"number": "Fr", "value": fr, "lo": lo, "hi": hi, "factor": fr / edge},
+             interpolation=(f"Fr {fr:.4g} beyond the computed {edge:g}: the answer at Fr {edge:g} carried along "
+                            f"its local power law Cd ~ Fr^{-p['b']:+.4g}; " + p["interpolation"]))
+    return p
 
 
 def _sized_obstacle(args, fits, measured: bool) -> dict | None:
@@ -623,6 +656,8 @@ def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
     outside = check_query(row, numbers)
     if p.get("ratio_outside"):
         outside.append(p["ratio_outside"])             # another obstacle's shape ratio, outside its measured Fr
+    if p.get("fr_outside"):
+        outside.append(p["fr_outside"])                # the atlas' own Fr, carried past its computed points
     for name, asked, own in (("l_o_m", args.width, l_o), ("h_o_m", args.height, h_o)):
         if asked is not None and abs(asked / own - 1) > 0.01:
             outside.append({"number": name, "value": float(asked), "lo": own, "hi": own, "factor": asked / own})

@@ -77,3 +77,26 @@ def test_extrapolate_widens_by_the_rule_and_warns():
     assert math.log(p["hi"] / p["Cd"]) == pytest.approx(k * math.log(inside["hi"] / inside["Cd"]), rel=1e-9)
     assert math.log(p["Cd"] / p["lo"]) == pytest.approx(k * math.log(inside["Cd"] / inside["lo"]), rel=1e-9)
     assert p["extrapolated"].startswith("EXTRAPOLATED, nothing was computed here: h_o_over_h_e = 2")
+
+
+@pytest.mark.parametrize("Fr,edge,method", [(14.0, 11.2, "cannon"), (0.2, 0.32, "slow_drag")])
+def test_an_fr_beyond_the_computed_points_is_refused_or_carried_along_its_local_law(Fr, edge, method):
+    """Beyond the computed Fr: exit 2 naming the Fr and its domain; --extrapolate: the
+    answer at the nearer computed Fr times (Fr / Fr_edge)^-b (b its local exponent),
+    the interval widened by the rule, a warning; alpha_c beyond its range stays refused."""
+    rc, out, err = cd("--Fr", Fr, "--alpha-c", 0.5, "--json")
+    assert rc == 2 and out == ""
+    assert f"Fr = {Fr:g} is outside the atlas' domain" in err and "0.32 <= Fr <= 11.2" in err
+    assert "--extrapolate answers anyway" in err
+    at_edge = json.loads(cd("--Fr", edge, "--alpha-c", 0.5, "--json")[1])
+    rc, out, err = cd("--Fr", Fr, "--alpha-c", 0.5, "--json", "--extrapolate")
+    assert rc == 0, err
+    p = json.loads(out)
+    assert p["method"] == method and p["Fr"] == Fr and p["b"] == pytest.approx(at_edge["b"])
+    assert p["Cd"] == pytest.approx(at_edge["Cd"] * (Fr / edge) ** -at_edge["b"], rel=1e-12)
+    k = 1 + 2 * abs(math.log(Fr / edge))
+    assert math.log(p["hi"] / p["Cd"]) == pytest.approx(k * math.log(at_edge["hi"] / at_edge["Cd"]), rel=1e-9)
+    assert p["extrapolated"].startswith(f"EXTRAPOLATED, nothing was computed here: Fr = {Fr:g}")
+    assert p["domain"]["outside"] == [{"number": "Fr", "value": Fr, "lo": 0.32, "hi": 11.2, "factor": Fr / edge}]
+    rc, out, err = cd("--Fr", 4.8, "--alpha-c", 1.5, "--extrapolate")
+    assert rc == 2 and "alpha_c = 1.5 is outside the atlas' domain" in err and "never alpha_c" in err

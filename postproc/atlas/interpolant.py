@@ -238,12 +238,22 @@ def fit_misses(points: pd.DataFrame, fits: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out, columns=["obstacle", "method", "range", "n", "rms_rel", "max_abs_rel"])
 
 
-def _choose_method(cs: dict, obstacle: str, Fr: float, method: str | None) -> str:
+def _spans(cs: dict, obstacle: str, method: str | None) -> dict:
     spans = {}
     for (obst, m, _a), c in cs.items():
         if obst == obstacle and (method is None or m == method):
             lo, hi = spans.get(m, (math.inf, -math.inf))
             spans[m] = (min(lo, float(c.Fr.min())), max(hi, float(c.Fr.max())))
+    return spans
+
+
+def fr_spans(points: pd.DataFrame, obstacle: str = "r44", method: str | None = None) -> dict:
+    """{method: (lowest, highest computed Fr)} of ``obstacle``'s points (``method``: that one only)."""
+    return _spans(curves(points), str(obstacle), method)
+
+
+def _choose_method(cs: dict, obstacle: str, Fr: float, method: str | None) -> str:
+    spans = _spans(cs, obstacle, method)
     if not spans:
         raise OutOfDomain(f"obstacle = {obstacle!r}" + (f", method = {method!r}" if method else "")
                           + ": no computed points in the atlas")
