@@ -331,6 +331,40 @@ def test_the_shape_ratio_across_Fr():
     assert r["sd_ln"] ** 2 == pytest.approx(2 * 0.02 ** 2 / 3 + (sd * 4 * u * (1 - u)) ** 2, rel=1e-9)
 
 
+def test_an_alpha_c_measured_at_one_fr_only_is_bridged_by_its_neighbours_with_their_rule_error():
+    """alpha_c 0.5 measured at Fr 4.8 only, 0 and 1 at 2.5, 4.8 and 7.2 (the studies' layout):
+    at Fr 3.5 the ratio at alpha_c 0.25, 0.5 or 0.8 is ln-linear between alpha_c 0 and 1, with
+    that rule's left-one-out error (alpha_c 0.5 from 0 and 1 at Fr 4.8) x 4w(1 - w) added;
+    at Fr 4.8 alpha_c 0.5 is its own measured ratio."""
+    from postproc.atlas import shape_ratio
+    from postproc.atlas.obstacles import ratio_alpha_check
+    t = _ratio_table()
+    half = t[(t["Fr"] == 4.8) & (t["alpha_c"] == 0.0)].copy()
+    half["alpha_c"] = 0.5
+    bump = 1.08                                          # the 0.5 ratio off the ln-linear rule by 8 %
+    half.loc[half["obstacle"] == "wedge60_mu0", "Cd"] *= 1.5 ** 2 * bump      # truth (1 + a)^2 over r44's (1 + a)
+    half.loc[half["obstacle"] == "r44", "Cd"] *= 1.5
+    half["Cd_sd"] = 0.02 * half["Cd"]
+    t = pd.concat([t, half], ignore_index=True)
+    check = ratio_alpha_check(t)
+    assert len(check) == 1 and check["Fr"].iloc[0] == 4.8 and check["alpha_c"].iloc[0] == 0.5
+    y0, y1 = math.log(0.5), math.log(0.5 * 2)            # ln ratio at Fr 4.8, alpha_c 0 and 1
+    sd_alpha = abs(0.5 * (y0 + y1) - math.log(0.5 * 1.5 * bump))
+    assert check["ln_err"].abs().iloc[0] == pytest.approx(sd_alpha, rel=1e-9)
+    r = shape_ratio(t, "wedge60_mu0", 0.5, Fr=4.8)       # measured: itself
+    assert r["ratio"] == pytest.approx(0.5 * 1.5 * bump) and r["alpha_nodes"] == [0.5]
+    truth = lambda fr, a: 0.5 * (fr / 4.8) ** 0.3 * (1 + a)                  # noqa: E731
+    for a in (0.25, 0.5, 0.8):
+        r = shape_ratio(t, "wedge60_mu0", a, Fr=3.5)
+        assert r["outside"] is None and r["alpha_nodes"] == [0.0, 1.0]
+        assert r["ratio"] == pytest.approx(truth(3.5, 0.0) ** (1 - a) * truth(3.5, 1.0) ** a, rel=1e-9)
+        assert "alpha_c 0.5 was not measured at this Fr" in r["text"]
+        base = shape_ratio(t.assign(alpha_c=t["alpha_c"]).query("alpha_c != 0.5"), "wedge60_mu0", a, Fr=3.5)
+        assert r["sd_ln"] ** 2 == pytest.approx(base["sd_ln"] ** 2 + (sd_alpha * 4 * a * (1 - a)) ** 2, rel=1e-9)
+    # beyond the Fr alpha_c 0 and 1 were measured at: still the nearest, flagged outside
+    assert shape_ratio(t, "wedge60_mu0", 0.5, Fr=9.0)["outside"] == (4.8, 4.8)
+
+
 def test_cd_refuses_a_shape_ratio_outside_its_measured_Fr(tmp_path, capsys):
     from postproc.cli import main
     path = tmp_path / "cd_obstacles.csv"

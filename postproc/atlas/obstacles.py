@@ -7,7 +7,13 @@ at the same Fr and alpha_c. Its sd in ln is that of the two seed means,
 sqrt(sd_o^2 / (n_o Cd_o^2) + sd_r^2 / (n_r Cd_r^2)), added in quadrature (with
 the t quantile of the fewer seeds) to the atlas' own interval in ln Cd.
 
-* alpha_c: between two computed alpha_c, ln ratio is linear in alpha_c.
+* alpha_c: between two computed alpha_c, ln ratio is linear in alpha_c. Where a
+  computed alpha_c's ratio was not measured at the asked Fr (alpha_c 0.5: Fr 4.8
+  only) but the computed alpha_c on either side of it were, the ratio is
+  interpolated between those two (0 and 1), with, in quadrature, that rule's own
+  error ``sd_alpha 4w(1 - w)`` (sd_alpha: the rms ln error of the same rule on
+  the studies, each inner computed alpha_c predicted from its outer neighbours at
+  every Fr all three were measured at; :func:`ratio_alpha_check`).
 * Fr: at a measured Fr (within :data:`FR_MATCH_REL`), that one; between two
   measured Fr, ln ratio linear in ln Fr, with, in quadrature, the rule's own
   error ``sd_loo 4u(1 - u)`` (sd_loo: the rms ln error of the same rule on the
@@ -28,7 +34,7 @@ from scipy import stats
 from .predict import predict
 from .table import OutOfDomain
 
-__all__ = ["predict_obstacle", "shape_ratio", "ratio_fr_check"]
+__all__ = ["predict_obstacle", "shape_ratio", "ratio_fr_check", "ratio_alpha_check"]
 
 _EPS = 1e-9
 #: |Fr / Fr_studies - 1| within this: the ratio is used where it was measured
@@ -76,6 +82,24 @@ def ratio_fr_check(table: pd.DataFrame, reference: str = "r44") -> pd.DataFrame:
                 rows.append({"obstacle": obst, "alpha_c": a, "Fr": f, "ratio": math.exp(y),
                              "ratio_pred": math.exp(yp), "ln_err": yp - y})
     return pd.DataFrame(rows, columns=["obstacle", "alpha_c", "Fr", "ratio", "ratio_pred", "ln_err"])
+
+
+def ratio_alpha_check(table: pd.DataFrame, reference: str = "r44") -> pd.DataFrame:
+    """Each inner computed alpha_c of every obstacle's ratio left out and predicted
+    from its two neighbours (ln ratio linear in alpha_c), at every Fr the three were
+    measured at: columns obstacle, Fr, alpha_c, ratio, ratio_pred, ln_err."""
+    rows = []
+    for obst in sorted(set(table["obstacle"].astype(str)) - {reference}):
+        alphas = sorted(set(table.loc[table["obstacle"].astype(str) == obst, "alpha_c"].astype(float)))
+        at = {a: {f: y for f, y, _, _ in _ratio_nodes(table, obst, a, reference)} for a in alphas}
+        for k in range(1, len(alphas) - 1):
+            a0, a, a1 = alphas[k - 1], alphas[k], alphas[k + 1]
+            for fr in sorted(set(at[a0]) & set(at[a]) & set(at[a1])):
+                w = (a - a0) / (a1 - a0)
+                yp = (1 - w) * at[a0][fr] + w * at[a1][fr]
+                rows.append({"obstacle": obst, "Fr": fr, "alpha_c": a, "ratio": math.exp(at[a][fr]),
+                             "ratio_pred": math.exp(yp), "ln_err": yp - at[a][fr]})
+    return pd.DataFrame(rows, columns=["obstacle", "Fr", "alpha_c", "ratio", "ratio_pred", "ln_err"])
 
 
 def _ratio_at_Fr(nodes: list[tuple], Fr: float | None, sd_loo: float) -> dict:
@@ -133,21 +157,40 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
         return _ratio_at_Fr(nodes, Fr, sd_loo)
 
     exact = alphas[np.abs(alphas - alpha_c) <= _EPS]
-    if exact.size:
-        r = node(exact[0])
+    exact_a = float(exact[0]) if exact.size else None
+    at = {float(a): node(a) for a in alphas}
+    covering = [a for a, r in at.items() if r["outside"] is None]     # measured over the asked Fr
+    lo_c = max((a for a in covering if a < alpha_c - _EPS), default=None)
+    hi_c = min((a for a in covering if a > alpha_c + _EPS), default=None)
+    can_skip = lo_c is not None and hi_c is not None
+    if exact_a is not None and (at[exact_a]["outside"] is None or not can_skip):
+        r = at[exact_a]
         y, var, n = r["y"], r["var"], r["n"]
-        nodes, text = [float(exact[0])], f"computed at alpha_c {_fmt(exact[0])}; {r['text']}"
+        nodes, text = [exact_a], f"computed at alpha_c {_fmt(exact_a)}; {r['text']}"
     else:
-        lo, hi = alphas[alphas < alpha_c].max(), alphas[alphas > alpha_c].min()
-        r, r1 = node(lo), node(hi)
+        lo = float(alphas[alphas < alpha_c - _EPS].max())
+        hi = float(alphas[alphas > alpha_c + _EPS].min())
+        skip, sd_alpha = "", math.nan
+        if can_skip and (exact_a is not None or at[lo]["outside"] or at[hi]["outside"]):
+            # a computed alpha_c between them was not measured at this Fr: its outer neighbours were
+            skipped = [float(a) for a in alphas if lo_c < a < hi_c]
+            lo, hi = lo_c, hi_c
+            check = ratio_alpha_check(table, reference)
+            sd_alpha = float(np.sqrt(np.mean(check["ln_err"] ** 2))) if len(check) else math.nan
+            skip = (f"the ratio at alpha_c {', '.join(_fmt(a) for a in skipped)} was not measured at this Fr: "
+                    f"between the computed {_fmt(lo)} and {_fmt(hi)}, which were, with that rule's error left "
+                    f"one out {sd_alpha:.3g} in ln x 4w(1-w); ")
+        r, r1 = at[lo], at[hi]
         w = (alpha_c - lo) / (hi - lo)
         y = (1 - w) * r["y"] + w * r1["y"]
         var = ((1 - w) * math.sqrt(r["var"]) + w * math.sqrt(r1["var"])) ** 2     # fully correlated, as the atlas' rule
-        n, nodes = min(r["n"], r1["n"]), [float(lo), float(hi)]
+        if skip:
+            var += (sd_alpha * 4 * w * (1 - w)) ** 2 if math.isfinite(sd_alpha) else math.inf
+        n, nodes = min(r["n"], r1["n"]), [lo, hi]
         if r1["outside"] and not r["outside"]:
             r = r1
-        text = (f"ln ratio linear in alpha_c between the computed {_fmt(lo)} and {_fmt(hi)} (weight {w:.3g}); "
-                f"{r['text']}")
+        text = (f"{skip}ln ratio linear in alpha_c between the computed {_fmt(lo)} and {_fmt(hi)} "
+                f"(weight {w:.3g}); {r['text']}")
     fr_used = r["Fr"] if r["outside"] is None else float(Fr if Fr is not None else r["Fr"])
     return {"ratio": math.exp(y), "sd_ln": math.sqrt(var) if math.isfinite(var) else math.nan,
             "dof": max(n - 1, 1), "Fr": fr_used, "Fr_measured": r["Fr"], "outside": r["outside"],
