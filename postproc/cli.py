@@ -527,7 +527,8 @@ def _predict_own(args, fits, fr: float, obstacle: str, method, points) -> dict:
             raise
         lo, hi = min(s[0] for s in spans.values()), max(s[1] for s in spans.values())
         if lo <= fr <= hi:             # Fr is inside: something else is outside
-            if args.extrapolate:
+            own = points[points["obstacle"].astype(str) == obstacle]["alpha_c"].astype(float)
+            if args.extrapolate and not own.min() - 1e-9 <= args.alpha_c <= own.max() + 1e-9:
                 raise OutOfDomain(f"{e}; --extrapolate carries Fr and the flow's and obstacle's sizes past "
                                   "the computed domain, never alpha_c (Cd rises steeply with it over the "
                                   "computed range and no rule bounds it beyond)") from None
