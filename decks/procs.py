@@ -122,3 +122,40 @@ def running_in(folder) -> list:
             if cwd == target and alive(int(d)):
                 out.append(int(d))
     return sorted(out)
+
+
+#: the names a LIGGGHTS rank runs under (argv[0]'s file name): the Debian binary, LAMMPS'
+LIGGGHTS_NAMES = ("liggghts", "lmp", "lmp_mpi", "lmp_serial")
+
+
+def ranks_in(folder) -> list:
+    """:func:`running_in` ``folder`` that are LIGGGHTS ranks (by argv[0]), not, say, a
+    shell someone opened there."""
+    out = []
+    for p in running_in(folder):
+        try:
+            argv0 = Path(f"/proc/{p}/cmdline").read_bytes().split(b"\0")[0].decode(errors="replace")
+        except OSError:
+            continue
+        if os.path.basename(argv0) in LIGGGHTS_NAMES:
+            out.append(p)
+    return out
+
+
+#: s a failed run's surviving ranks get to end by themselves before they are killed
+RANK_GRACE_S = 10.0
+
+
+def reap_ranks(folder, grace_s: float | None = None) -> list:
+    """After a failed mpirun (a rank crashed: mpirun ends the others, which can take a
+    moment, or it died itself): the ranks still running in ``folder`` after ``grace_s``
+    (:data:`RANK_GRACE_S`) are killed, and waited for, so none writes on after the run
+    is reported failed. Returns the pids it had to kill."""
+    left = wait_gone(ranks_in(folder), RANK_GRACE_S if grace_s is None else grace_s)
+    for p in left:
+        try:
+            os.kill(p, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    wait_gone(left, 10.0)
+    return left

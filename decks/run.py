@@ -87,8 +87,10 @@ def run_tree(argv: list, cwd: Path, timeout_s: float | None) -> subprocess.Compl
     groups of their own and would outlive a kill of mpirun alone, writing
     into the run folder while the next try resumes there (decks.procs).
     mpirun stays in the caller's process group, so a signal to that group
-    (Snakemake stopping a job) reaches it, and it passes it to the ranks."""
-    from .procs import kill_tree, wait_gone
+    (Snakemake stopping a job) reaches it, and it passes it to the ranks. A run
+    that fails (a rank crashed) returns once no rank runs in ``cwd`` any more
+    (:func:`decks.procs.reap_ranks`)."""
+    from .procs import kill_tree, reap_ranks, wait_gone
     with subprocess.Popen(argv, cwd=cwd, env=mpi_env(), stdout=subprocess.PIPE,
                           stderr=subprocess.PIPE, text=True, errors="replace") as proc:
         try:
@@ -97,6 +99,8 @@ def run_tree(argv: list, cwd: Path, timeout_s: float | None) -> subprocess.Compl
             wait_gone(kill_tree(proc.pid))
             proc.communicate()
             raise
+    if proc.returncode != 0:
+        reap_ranks(cwd)
     return subprocess.CompletedProcess(argv, proc.returncode, stdout, stderr)
 
 

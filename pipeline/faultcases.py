@@ -566,8 +566,11 @@ def case_disk_full_reduction(env: Env, ref: Path) -> dict:
                       "a full disk leaves no half file for a later step to read."]}
 
 
-#: the resumed run's statistical check: seeds, and the bias it must be able to see
-RESUME_SEEDS = 12
+#: the resumed run's statistical check: seeds, and the bias it must be able to see. The
+#: tiny cannon's paired differences scatter by about 4.3 % (12 seeds, make faults at
+#: 92e6c12: the smallest bias seen was 3.8 %); (t + z) sd / sqrt(n) <= 3 % then needs
+#: about 19
+RESUME_SEEDS = 20
 RESUME_DETECTABLE_BIAS = 0.03
 
 

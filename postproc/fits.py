@@ -49,7 +49,8 @@ class PowerLawFit:
 
 def fit_power_law(Fr: Sequence[float], Cd: Sequence[float],
                   confidence: float = 0.95) -> PowerLawFit:
-    """Fit Cd = a Fr^(-b) by least squares on (ln Fr, ln Cd); needs n >= 3 points > 0."""
+    """Fit Cd = a Fr^(-b) by least squares on (ln Fr, ln Cd); needs n >= 3 points > 0
+    at two Fr at least (seeds of one Fr give no exponent)."""
     x = np.asarray(Fr, dtype=float)
     y = np.asarray(Cd, dtype=float)
     ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0)
@@ -57,6 +58,8 @@ def fit_power_law(Fr: Sequence[float], Cd: Sequence[float],
     n = x.size
     if n < 3:
         raise ValueError(f"need at least 3 positive points for a fit with CIs, got {n}")
+    if np.unique(x).size < 2:
+        raise ValueError(f"need points at two Fr at least for a fit, got {n} at Fr {x[0]:g} only")
     lx, ly = np.log(x), np.log(y)
     from scipy import stats  # here, not at import: the workflow imports postproc to build its DAG
     res = stats.linregress(lx, ly)
@@ -80,13 +83,13 @@ def fit_by_ranges(Fr: Sequence[float], Cd: Sequence[float],
                   ranges=STUDY_FR_RANGES, confidence: float = 0.95) -> list:
     """One :class:`PowerLawFit` per Fr range ``(lo, hi)`` (inclusive bounds).
 
-    Ranges with fewer than 3 points give ``None`` in the returned list
-    (aligned with ``ranges``).
+    Ranges with fewer than 3 points, or with points at one Fr only (the seeds
+    of one point), give ``None`` in the returned list (aligned with ``ranges``).
     """
     x = np.asarray(Fr, dtype=float)
     y = np.asarray(Cd, dtype=float)
     out = []
     for lo, hi in ranges:
         m = (x >= lo - 1e-12) & (x <= hi + 1e-12)
-        out.append(fit_power_law(x[m], y[m], confidence) if m.sum() >= 3 else None)
+        out.append(fit_power_law(x[m], y[m], confidence) if m.sum() >= 3 and np.unique(x[m]).size >= 2 else None)
     return out

@@ -46,3 +46,12 @@ def test_fit_by_ranges_piecewise():
 def test_fit_needs_three_points():
     with pytest.raises(ValueError):
         fit_power_law([1, 2], [1, 0.5])
+
+
+def test_seeds_of_one_fr_give_no_fit():
+    """Three seeds at one Fr hold no exponent: fit_power_law says so, fit_by_ranges
+    gives None for that range (a sweep of one Fr and many seeds builds its table)."""
+    with pytest.raises(ValueError, match="two Fr at least"):
+        fit_power_law([4.8, 4.8, 4.8], [1.7, 1.8, 1.75])
+    fits = fit_by_ranges([4.8] * 12 + [1.6, 2.0, 2.4], [1.8] * 12 + [3.0, 2.8, 2.6], [(1.6, 2.4), (4.4, 11.2)])
+    assert fits[0] is not None and fits[1] is None

@@ -75,3 +75,23 @@ def test_a_run_out_of_time_leaves_no_rank_behind(tmp_path):
     with pytest.raises(subprocess.TimeoutExpired):
         run_deck(deck, tmp_path, np=2, timeout_s=3)
     assert procs.running_in(tmp_path) == []
+
+
+def test_a_failed_launcher_leaves_no_rank_behind_and_spares_other_processes(tmp_path, monkeypatch):
+    """A launcher that exits 1 while a rank it started runs on in a session of its own
+    (a rank crashed: mpirun ends, a survivor lingers): run_tree returns once that
+    rank is gone (killed after the grace time); a shell in the same folder that is
+    not a LIGGGHTS rank is left alone."""
+    from decks.run import run_tree
+    monkeypatch.setattr(procs, "RANK_GRACE_S", 0.5)
+    shell = subprocess.Popen(SLEEP, cwd=tmp_path)
+    try:
+        # the rank's output elsewhere, as Open MPI's ranks write through mpirun, not its pipes
+        launcher = ["bash", "-c", "setsid bash -c 'exec -a liggghts sleep 60' >/dev/null 2>&1 & sleep 0.3; exit 1"]
+        t0 = time.time()
+        res = run_tree(launcher, tmp_path, timeout_s=60)
+        assert res.returncode == 1 and time.time() - t0 < 10
+        assert procs.ranks_in(tmp_path) == [] and procs.running_in(tmp_path) == [shell.pid]
+    finally:
+        shell.kill()
+        shell.wait()
