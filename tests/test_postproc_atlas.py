@@ -496,19 +496,23 @@ def test_cli_force_from_U_and_h(capsys, fits_csv, noisy_fits):
     assert d["F_hi_N"] == pytest.approx(hand * p["hi"], rel=1e-9)
     assert d["S_o_m2"] == pytest.approx(0.0012)
     # --Fr agreeing within 1 %, explicit width and density, text output
-    # another width is the width study's obstacle of that width (r48, 8 x 4 cm), whose shape
+    # another width is the width study's obstacle of that width (w6, 6 x 4 cm), whose shape
     # ratio was measured at Fr 4.8 only: refused at this Fr, or answered under --extrapolate
-    args = ["--Fr", round(fr, 3), "--alpha-c", 0.2, "--h", h, "--U", U, "--phi", phi, "--width", 0.08,
-            "--rho", 2000, "--atlas", fits_csv]
+    flow = ["--Fr", round(fr, 3), "--alpha-c", 0.2, "--h", h, "--U", U, "--phi", phi, "--rho", 2000,
+            "--atlas", fits_csv]
+    args = [*flow, "--width", 0.06]
     rc, out, err = _run(capsys, *args)
     assert rc == 2 and "Fr_ratio = 3.13" in err and "outside the computed 4.8 .. 4.8" in err
     rc, out, _ = _run(capsys, *args, "--extrapolate")
-    assert rc == 0 and "the computed obstacle r48" in out and "WARNING: EXTRAPOLATED" in out
+    assert rc == 0 and "the computed obstacle w6" in out and "WARNING: EXTRAPOLATED" in out
     assert "S_o = l_o * min(h_o, h_e)" in out
     rc, out, _ = _run(capsys, *args, "--extrapolate", "--json")
     d = json.loads(out)
-    assert rc == 0 and d["obstacle"] == "r48"
-    assert d["F_N"] == pytest.approx(0.5 * 2000 * phi * U ** 2 * 0.08 * h * d["Cd"], rel=1e-12)
+    assert rc == 0 and d["obstacle"] == "w6"
+    assert d["F_N"] == pytest.approx(0.5 * 2000 * phi * U ** 2 * 0.06 * h * d["Cd"], rel=1e-12)
+    # r48 (8 x 4 cm) was measured at Fr 2.5-7.2 too: answered at this Fr, no warning
+    rc, out, err = _run(capsys, *flow, "--width", 0.08)
+    assert rc == 0 and "the computed obstacle r48" in out and "EXTRAPOLATED" not in out, err
 
 
 @pytest.mark.parametrize("args, words", [
