@@ -123,7 +123,7 @@ BAD_SWEEP = {
 
 
 @pytest.mark.parametrize("change,message", BAD_SWEEP.values(), ids=list(BAD_SWEEP))
-def test_a_bad_sweep_config_stops_the_snakemake_dry(tmp_path, change, message):
+def test_a_bad_sweep_config_stops_the_dry_run(tmp_path, change, message):
     cfg = _load("config.yaml")
     for path, value in change.items():
         cfg = _set(cfg, path, value)
@@ -148,7 +148,7 @@ def test_every_problem_is_listed_at_once(tmp_path):
     assert "samples.cannon.trimm = 0.01: unknown key (did you mean trim?)" in out
 
 
-def test_a_bad_atlas_config_stops_the_snakemake_dry(tmp_path):
+def test_a_bad_atlas_config_stops_the_dry_run(tmp_path):
     cfg = _set(_load("atlas.yaml"), "scene_defaults/slow_drag/drag/end_gapp", 0.09)
     f = tmp_path / "atlas.yaml"
     f.write_text(yaml.safe_dump(cfg))
@@ -176,7 +176,7 @@ BAD_VALIDATION = {
 
 
 @pytest.mark.parametrize("path,value,message", BAD_VALIDATION.values(), ids=list(BAD_VALIDATION))
-def test_a_bad_validation_config_stops_the_snakemake_dry(tmp_path, path, value, message):
+def test_a_bad_validation_config_stops_the_dry_run(tmp_path, path, value, message):
     vc = _set(_load("validation.yaml"), path, value)
     f = tmp_path / "validation.yaml"
     f.write_text(yaml.safe_dump(vc))

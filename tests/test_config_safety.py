@@ -92,7 +92,7 @@ def test_a_value_given_twice_is_refused(tmp_path):
     assert any(p.startswith("sweep.seeds[2] = 1: the same value as sweep.seeds[0]") for p in problems)
 
 
-def test_empty_required_lists_are_refused_at_the_snakemake_dry(tmp_path):
+def test_empty_required_lists_are_refused_at_the_dry_run(tmp_path):
     f = write(tmp_path / "c.yaml", yaml.safe_dump({"reduction": {"fit_ranges": []}}))
     rc, out = snakemake_dry("--configfile", str(f), "--config", f"results={tmp_path / 'r'}")
     assert rc != 0 and "fit_ranges" in out and "should be non-empty" in out
