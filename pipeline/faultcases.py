@@ -569,7 +569,8 @@ def case_disk_full_reduction(env: Env, ref: Path) -> dict:
 #: the resumed run's statistical check: seeds, and the bias it must be able to see. The
 #: tiny cannon's paired differences scatter by about 4.3 % (12 seeds, make faults at
 #: 92e6c12: the smallest bias seen was 3.8 %); (t + z) sd / sqrt(n) <= 3 % then needs
-#: about 19
+#: about 19. At 28cee6c the 20 seeds scattered by 5.0 % and saw 3.28 % (docs/faults.md,
+#: case 6, a FAIL on power): about 25 are needed
 RESUME_SEEDS = 20
 RESUME_DETECTABLE_BIAS = 0.03
 

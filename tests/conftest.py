@@ -191,16 +191,16 @@ def write_bcc_sample(path, L, W, H, r, density, title):
                             [[0.0, L], [0.0, H], [0.0, W]], title=title)
 
 
-def snakemake_dry(*args, cwd=None, python=None, timeout=300):
-    """(exit status, output) of ``snakemake -n --cores 2 ARGS`` in ``cwd`` (the
-    checkout), under ``python`` (this interpreter; a list such as
-    ``[python, "-O"]`` for another mode). ``--nolock`` in every test's dry run: a
+def snakemake_dry(*args, python=None, timeout=300):
+    """(exit status, output) of ``snakemake -n --cores 2 ARGS`` in the checkout,
+    under ``python`` (this interpreter; a list such as ``[python, "-O"]`` for
+    another mode). ``--nolock`` in every test's dry run: a
     dry run takes no lock but reads the checkout's lock files, which a sweep on
     the other pytest worker may be removing at that moment."""
     import subprocess
     import sys
     p = subprocess.run([*(python or [sys.executable]), "-m", "snakemake", "-n", "--nolock", "--cores", "2", *args],
-                       cwd=cwd or ROOT, capture_output=True, text=True, timeout=timeout)
+                       cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     return p.returncode, p.stdout + p.stderr
 
 

@@ -359,7 +359,7 @@ def test_an_alpha_c_measured_at_one_fr_only_is_bridged_by_its_neighbours_with_th
         assert r["outside"] is None and r["alpha_nodes"] == [0.0, 1.0]
         assert r["ratio"] == pytest.approx(truth(3.5, 0.0) ** (1 - a) * truth(3.5, 1.0) ** a, rel=1e-9)
         assert "alpha_c 0.5 was not measured at this Fr" in r["text"]
-        base = shape_ratio(t.assign(alpha_c=t["alpha_c"]).query("alpha_c != 0.5"), "wedge60_mu0", a, Fr=3.5)
+        base = shape_ratio(t[t["alpha_c"] != 0.5], "wedge60_mu0", a, Fr=3.5)
         assert r["sd_ln"] ** 2 == pytest.approx(base["sd_ln"] ** 2 + (sd_alpha * 4 * a * (1 - a)) ** 2, rel=1e-9)
     # beyond the Fr alpha_c 0 and 1 were measured at: still the nearest, flagged outside
     assert shape_ratio(t, "wedge60_mu0", 0.5, Fr=9.0)["outside"] == (4.8, 4.8)
