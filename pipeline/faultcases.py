@@ -567,11 +567,10 @@ def case_disk_full_reduction(env: Env, ref: Path) -> dict:
 
 
 #: the resumed run's statistical check: seeds, and the bias it must be able to see. The
-#: tiny cannon's paired differences scatter by about 4.3 % (12 seeds, make faults at
-#: 92e6c12: the smallest bias seen was 3.8 %); (t + z) sd / sqrt(n) <= 3 % then needs
-#: about 19. At 28cee6c the 20 seeds scattered by 5.0 % and saw 3.28 % (docs/faults.md,
-#: case 6, a FAIL on power): about 25 are needed
-RESUME_SEEDS = 20
+#: tiny cannon's paired differences scatter by 4.3 % (12 seeds, make faults at 92e6c12)
+#: and 5.0 % (20 seeds, at 28cee6c: it saw 3.28 %, a FAIL on power); (t + z) sd / sqrt(n)
+#: <= 3 % at sd 5.0 % needs 25, and 30 leaves room for a sd up to 5.7 %
+RESUME_SEEDS = 30
 RESUME_DETECTABLE_BIAS = 0.03
 
 
