@@ -334,8 +334,9 @@ def test_the_shape_ratio_across_Fr():
 def test_an_alpha_c_measured_at_one_fr_only_is_bridged_by_its_neighbours_with_their_rule_error():
     """alpha_c 0.5 measured at Fr 4.8 only, 0 and 1 at 2.5, 4.8 and 7.2 (the studies' layout):
     at Fr 3.5 the ratio at alpha_c 0.25, 0.5 or 0.8 is ln-linear between alpha_c 0 and 1, with
-    that rule's left-one-out error (alpha_c 0.5 from 0 and 1 at Fr 4.8) x 4w(1 - w) added;
-    at Fr 4.8 alpha_c 0.5 is its own measured ratio."""
+    that rule's left-one-out error (alpha_c 0.5 from 0 and 1 at Fr 4.8) x 4w(1 - w) added,
+    plus the measured 0.5's offset from that rule tapered in Fr; at Fr 4.8 alpha_c 0.5 is
+    its own measured ratio, and the answer is continuous across."""
     from postproc.atlas import shape_ratio
     from postproc.atlas.obstacles import ratio_alpha_check
     t = _ratio_table()
@@ -354,13 +355,31 @@ def test_an_alpha_c_measured_at_one_fr_only_is_bridged_by_its_neighbours_with_th
     r = shape_ratio(t, "wedge60_mu0", 0.5, Fr=4.8)       # measured: itself
     assert r["ratio"] == pytest.approx(0.5 * 1.5 * bump) and r["alpha_nodes"] == [0.5]
     truth = lambda fr, a: 0.5 * (fr / 4.8) ** 0.3 * (1 + a)                  # noqa: E731
+    # the measured 0.5's offset from the bridge (+sd_alpha in ln) still counts at Fr 3.5, by the
+    # taper v: 1 at Fr 4.8, linear in ln Fr to 0 at Fr 2.5 (alpha_c 0 and 1's next measured Fr)
+    v = 1 - math.log(4.8 / 3.5) / math.log(4.8 / 2.5)
+    sd_m = math.sqrt(2 * 0.02 ** 2 / 3)                   # every node's sd in ln ratio
     for a in (0.25, 0.5, 0.8):
         r = shape_ratio(t, "wedge60_mu0", a, Fr=3.5)
         assert r["outside"] is None and r["alpha_nodes"] == [0.0, 1.0]
-        assert r["ratio"] == pytest.approx(truth(3.5, 0.0) ** (1 - a) * truth(3.5, 1.0) ** a, rel=1e-9)
-        assert "alpha_c 0.5 was not measured at this Fr" in r["text"]
+        hat = 1 - abs(a - 0.5) / 0.5
+        bridge = truth(3.5, 0.0) ** (1 - a) * truth(3.5, 1.0) ** a
+        assert r["ratio"] == pytest.approx(bridge * math.exp(hat * v * sd_alpha), rel=1e-9)
+        assert "alpha_c 0.5 was not measured at this Fr" in r["text"] and f"weight {v:.3g} at this Fr" in r["text"]
         base = shape_ratio(t[t["alpha_c"] != 0.5], "wedge60_mu0", a, Fr=3.5)
-        assert r["sd_ln"] ** 2 == pytest.approx(base["sd_ln"] ** 2 + (sd_alpha * 4 * a * (1 - a)) ** 2, rel=1e-9)
+        assert r["sd_ln"] ** 2 == pytest.approx(
+            (1 - v) * (base["sd_ln"] ** 2 + (sd_alpha * 4 * a * (1 - a)) ** 2) + v * sd_m ** 2, rel=1e-9)
+    # continuous in Fr about the measured 0.5, where the rule changes, and in alpha_c
+    for a in (0.0, 0.3, 0.5, 0.7):
+        at, near = shape_ratio(t, "wedge60_mu0", a, Fr=4.8), shape_ratio(t, "wedge60_mu0", a, Fr=4.8 * (1 + 1e-7))
+        assert near["ratio"] == pytest.approx(at["ratio"], rel=1e-6)
+        assert near["sd_ln"] == pytest.approx(at["sd_ln"], rel=1e-3)
+    for fr in (3.5, 4.8 * (1 + 1e-7)):
+        at, near = shape_ratio(t, "wedge60_mu0", 0.5, Fr=fr), shape_ratio(t, "wedge60_mu0", 0.5 + 1e-7, Fr=fr)
+        assert near["ratio"] == pytest.approx(at["ratio"], rel=1e-6)
+    # at Fr 2.5 the offset no longer counts: the bridge alone
+    r = shape_ratio(t, "wedge60_mu0", 0.5, Fr=2.5)
+    assert r["ratio"] == pytest.approx(math.sqrt(truth(2.5, 0.0) * truth(2.5, 1.0)), rel=1e-9)
     # beyond the Fr alpha_c 0 and 1 were measured at: still the nearest, flagged outside
     assert shape_ratio(t, "wedge60_mu0", 0.5, Fr=9.0)["outside"] == (4.8, 4.8)
 

@@ -13,9 +13,15 @@ the t quantile of the fewer seeds) to the atlas' own interval in ln Cd.
   interpolated between those two (0 and 1), with, in quadrature, that rule's own
   error ``sd_alpha 4w(1 - w)`` (sd_alpha: the rms ln error of the same rule on
   the studies, each inner computed alpha_c predicted from its outer neighbours at
-  every Fr all three were measured at; :func:`ratio_alpha_check`).
-* Fr: at a measured Fr (within :data:`FR_MATCH_REL`), that one; between two
-  measured Fr, ln ratio linear in ln Fr, with, in quadrature, the rule's own
+  every Fr all three were measured at; :func:`ratio_alpha_check`). The inner
+  alpha_c's measured ratio then still counts near the Fr it was measured at: its
+  offset from that rule there, delta, is added with a weight v that is 1 at that
+  Fr and falls linearly in ln Fr to 0 at the outer alpha_c's next measured Fr (and linearly in alpha_c to 0 at the outer alpha_c);
+  the variance is the two's, mixed by that weight. So the answer is continuous in
+  Fr and alpha_c, and equal to the measured ratio where it was measured.
+* Fr: at a measured Fr, that one; between two measured Fr, ln ratio linear in
+  ln Fr (within :data:`FR_MATCH_REL` past the last measured Fr, or of the only
+  one, that one), with, in quadrature, the rule's own
   error ``sd_loo 4u(1 - u)`` (sd_loo: the rms ln error of the same rule on the
   studies, each inner measured Fr of every obstacle left out and predicted from
   its neighbours; :func:`ratio_fr_check`); outside the measured Fr (the slow
@@ -104,13 +110,16 @@ def ratio_alpha_check(table: pd.DataFrame, reference: str = "r44") -> pd.DataFra
 
 def _ratio_at_Fr(nodes: list[tuple], Fr: float | None, sd_loo: float) -> dict:
     """ln ratio, var, n, the Fr it stands for and the rule's text at Fr from one
-    alpha_c's nodes; ``outside`` (lo, hi) of the measured Fr when Fr is not in them."""
+    alpha_c's nodes; ``outside`` (lo, hi) of the measured Fr when Fr is not in them;
+    ``firm``: the value is a measured one at this very Fr or the Fr rule between two,
+    not the nearest measured one taken within :data:`FR_MATCH_REL` (so a ratio
+    answered from firm nodes is continuous in Fr)."""
     frs = [n[0] for n in nodes]
     if Fr is None:
         Fr = frs[0]
     near = min(nodes, key=lambda n: abs(math.log(Fr / n[0])))
-    if abs(Fr / near[0] - 1) <= FR_MATCH_REL:
-        return {"y": near[1], "var": near[2], "n": near[3], "Fr": near[0], "outside": None,
+    if abs(Fr / near[0] - 1) <= 1e-9:
+        return {"y": near[1], "var": near[2], "n": near[3], "Fr": near[0], "outside": None, "firm": True,
                 "text": f"measured at Fr {_fmt(near[0])}"}
     if len(nodes) >= 2 and frs[0] < Fr < frs[-1]:
         k = max(i for i, f in enumerate(frs) if f < Fr)
@@ -119,11 +128,54 @@ def _ratio_at_Fr(nodes: list[tuple], Fr: float | None, sd_loo: float) -> dict:
         sd = (1 - u) * math.sqrt(v0) + u * math.sqrt(v1)
         interp = sd_loo * 4 * u * (1 - u) if math.isfinite(sd_loo) else 0.0
         return {"y": (1 - u) * y0 + u * y1, "var": sd ** 2 + interp ** 2, "n": min(n0, n1), "Fr": Fr,
-                "outside": None,
+                "outside": None, "firm": True,
                 "text": (f"ln ratio linear in ln Fr between the measured Fr {_fmt(f0)} and {_fmt(f1)} (u {u:.3g}; "
                          f"the rule's error left one out {sd_loo:.3g} in ln x 4u(1-u))")}
+    if abs(Fr / near[0] - 1) <= FR_MATCH_REL:
+        return {"y": near[1], "var": near[2], "n": near[3], "Fr": near[0], "outside": None, "firm": False,
+                "text": f"measured at Fr {_fmt(near[0])}"}
     return {"y": near[1], "var": near[2], "n": near[3], "Fr": near[0], "outside": (frs[0], frs[-1]),
+            "firm": False,
             "text": f"measured at Fr {', '.join(_fmt(f) for f in frs)} only: the nearest, {_fmt(near[0])}"}
+
+
+def _skipped_offset(table: pd.DataFrame, obstacle: str, reference: str, alpha_c: float,
+                    outer: tuple, skipped: list, Fr: float, sd_loo: float) -> tuple:
+    """(offset in ln, weight v, variance of the linear rule over the measured nodes,
+    (alpha, Fr, delta) of the nearest skipped node) for the ratio bridged between the
+    computed alpha_c ``outer`` = ((lo, ln-ratio var at Fr), (hi, var)) over ``skipped``
+    computed alpha_c not measured at ``Fr`` (module docstring): each skipped alpha_c's
+    measured ratio at its nearest measured Fr, less the bridge's value there, times its
+    Fr taper v, linear in alpha_c between lo, the skipped and hi; the variance is that
+    of the alpha_c-linear rule had the skipped been measured at Fr (their measured
+    variances), to be mixed with the bridge's by v."""
+    (lo, var_lo), (hi, var_hi) = outer
+    lo_nodes = _ratio_nodes(table, obstacle, lo, reference)
+    hi_nodes = _ratio_nodes(table, obstacle, hi, reference)
+    outer_fr = sorted({n[0] for n in lo_nodes} & {n[0] for n in hi_nodes})
+    d0 = math.log1p(FR_MATCH_REL)
+    xs, ds, sds, info = [lo], [0.0], [math.sqrt(var_lo)], []
+    for a in skipped:
+        nodes = _ratio_nodes(table, obstacle, a, reference)
+        if not nodes:
+            continue
+        m = min(nodes, key=lambda n: abs(math.log(Fr / n[0])))
+        wa = (a - lo) / (hi - lo)
+        y_bridge = ((1 - wa) * _ratio_at_Fr(lo_nodes, m[0], sd_loo)["y"]
+                    + wa * _ratio_at_Fr(hi_nodes, m[0], sd_loo)["y"])
+        delta = m[1] - y_bridge
+        d = abs(math.log(Fr / m[0]))
+        # the outer alpha_c's next measured Fr on the asked Fr's side: there v is 0
+        D = min((abs(math.log(f / m[0])) for f in outer_fr
+                 if abs(math.log(f / m[0])) > d0 and (f - m[0]) * (Fr - m[0]) > 0), default=0.0)
+        v = max(0.0, 1.0 - d / D) if D > 0 else float(d <= d0)
+        xs.append(a), ds.append(v * delta), sds.append(math.sqrt(m[2]))
+        info.append((abs(a - alpha_c), (a, m[0], delta, v)))
+    xs.append(hi), ds.append(0.0), sds.append(math.sqrt(var_hi))
+    if not info:
+        return 0.0, 0.0, 0.0, None
+    near = min(info)[1]
+    return float(np.interp(alpha_c, xs, ds)), near[3], float(np.interp(alpha_c, xs, sds)) ** 2, near[:3]
 
 
 def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: str = "r44",
@@ -159,11 +211,11 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
     exact = alphas[np.abs(alphas - alpha_c) <= _EPS]
     exact_a = float(exact[0]) if exact.size else None
     at = {float(a): node(a) for a in alphas}
-    covering = [a for a, r in at.items() if r["outside"] is None]     # measured over the asked Fr
+    covering = [a for a, r in at.items() if r["firm"]]     # measured at or around the asked Fr
     lo_c = max((a for a in covering if a < alpha_c - _EPS), default=None)
     hi_c = min((a for a in covering if a > alpha_c + _EPS), default=None)
     can_skip = lo_c is not None and hi_c is not None
-    if exact_a is not None and (at[exact_a]["outside"] is None or not can_skip):
+    if exact_a is not None and (at[exact_a]["firm"] or not can_skip):
         r = at[exact_a]
         y, var, n = r["y"], r["var"], r["n"]
         nodes, text = [exact_a], f"computed at alpha_c {_fmt(exact_a)}; {r['text']}"
@@ -171,7 +223,7 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
         lo = float(alphas[alphas < alpha_c - _EPS].max())
         hi = float(alphas[alphas > alpha_c + _EPS].min())
         skip, sd_alpha = "", math.nan
-        if can_skip and (exact_a is not None or at[lo]["outside"] or at[hi]["outside"]):
+        if can_skip and (exact_a is not None or not at[lo]["firm"] or not at[hi]["firm"]):
             # a computed alpha_c between them was not measured at this Fr: its outer neighbours were
             skipped = [float(a) for a in alphas if lo_c < a < hi_c]
             lo, hi = lo_c, hi_c
@@ -186,6 +238,14 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
         var = ((1 - w) * math.sqrt(r["var"]) + w * math.sqrt(r1["var"])) ** 2     # fully correlated, as the atlas' rule
         if skip:
             var += (sd_alpha * 4 * w * (1 - w)) ** 2 if math.isfinite(sd_alpha) else math.inf
+            dy, v, var_lin, near = _skipped_offset(table, obstacle, reference, alpha_c,
+                                                   ((lo, r["var"]), (hi, r1["var"])), skipped,
+                                                   float(Fr if Fr is not None else r["Fr"]), sd_loo)
+            if v > 0:
+                y += dy
+                var = (1 - v) * var + v * var_lin
+                skip += (f"the measured ratio at alpha_c {_fmt(near[0])}, Fr {_fmt(near[1])} adds its offset "
+                         f"{near[2]:+.3g} in ln from that rule, weight {v:.3g} at this Fr; ")
         n, nodes = min(r["n"], r1["n"]), [lo, hi]
         if r1["outside"] and not r["outside"]:
             r = r1
