@@ -21,6 +21,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from decks import procs
 from pipeline import faults as F
 
 #: the cases besides the reference and the lock (``--only``)
@@ -425,7 +426,10 @@ def case_rank_crash(env: Env, ref: Path) -> dict:
         os.kill(ranks[-1], signal.SIGSEGV)
     rc1 = first.wait(env.timeout_s)
     jobs1 = first.jobs()
-    left = [p for p in ranks if Path(f"/proc/{p}").exists()]
+    # a rank that ended but whose parent has not reaped it yet (a zombie: it writes
+    # nothing more) is gone, as decks.procs.reap_ranks counts it
+    left = [p for p in ranks if procs.alive(p)]
+    zombies = [p for p in ranks if Path(f"/proc/{p}").exists() and not procs.alive(p)]
     failed = [j for j in F.running_jobs(jobs1) if j.rule == "scene_run"]
     text = first.log()
     err = next((line.strip() for line in text.splitlines() if line.startswith("Error in rule")), "")
@@ -438,7 +442,9 @@ def case_rank_crash(env: Env, ref: Path) -> dict:
              if ranks else "**no LIGGGHTS rank found** (the moment was never reached)"),
             ("Snakemake", f"alive; exit {rc1}; {err or 'no Error line'}"),
             ("job failed", _fmt_jobs(failed)),
-            ("ranks left running after the sweep ended", ", ".join(map(str, left)) or "none"),
+            ("ranks left running after the sweep ended", (", ".join(map(str, left)) or "none")
+             + (f" ({len(zombies)} ended and not yet reaped by their parent: zombies, which write nothing)"
+                if zombies else "")),
             ("finished before the crash", f"{len(done)} output files")] + rows2
     rows += determinism_rows(ref, R)
     return {"title": "5. A LIGGGHTS rank crashes (SIGSEGV) while Snakemake lives", "ok": ok, "rows": rows,
