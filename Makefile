@@ -14,7 +14,7 @@ TEST_WORKERS ?= 2
 APT_PACKAGES := liggghts libliggghts-dev libopenmpi-dev openmpi-bin g++ make \
                 python3 python3-venv python3-dev
 
-.PHONY: setup apt venv plugin run report test test-fast test-tiers verify bench atlas parametric materials cohesive-choices cohesion slow-drag-plateau slow-drag-bed bench-dry-run progress clean
+.PHONY: setup apt venv plugin run report test test-fast test-tiers verify bench atlas parametric materials cohesive-choices cohesion slow-drag-plateau slow-drag-bed bench-dry-run bench-sweep-ranks progress clean
 
 setup: apt venv plugin
 
@@ -164,6 +164,10 @@ test-tiers: setup
 
 bench: setup
 	$(PY) workflow/scripts/bench_all.py $(if $(QUICK),--quick)
+
+# a small sweep with every run on all the cores, then two runs at once on one rank each
+bench-sweep-ranks: setup
+	$(PY) workflow/scripts/bench_sweep_ranks.py --cores $(NP)
 
 # how long a dry run takes: the default config and a 1 000-run sweep, beside snakemake --version
 bench-dry-run: setup

@@ -141,3 +141,17 @@ def test_report_tables(tmp_path):
     assert "cmd1" in md and "cmd2" in md
     # targets: plugin / hooke 1.1, walton / YADE 6.875 at 1 rank
     assert "1.10" in md and "6.88" in md
+
+
+def test_the_sweep_ranks_bench_sums_every_liggghts_run_and_checks_its_ranks(tmp_path):
+    import json
+    bs = _load("bench_sweep_ranks")
+    for kind, name, steps, loop in (("samples", "s1", 1000, 0.5), ("runs", "a", 3000, 1.5), ("runs", "b", 0, 0.0)):
+        d = tmp_path / kind / name
+        d.mkdir(parents=True)
+        rec = {"particle_steps": steps, "loop_time_s": loop} if steps else {"scene": "cannon"}
+        (d / "provenance.json").write_text(json.dumps(rec))
+    assert bs.liggghts_work(tmp_path) == {"particle_steps": 4000, "loop_s": 2.0, "runs": 2}
+    for bad in (["--ranks", "3"], ["--ranks", "0"], ["--cores", "2", "--repeats", "0"]):
+        with pytest.raises(SystemExit, match=r"--ranks: each 1 \.\. --cores \(2\)"):
+            bs.main(bad)
