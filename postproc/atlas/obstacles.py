@@ -16,9 +16,10 @@ the t quantile of the fewer seeds) to the atlas' own interval in ln Cd.
   every Fr all three were measured at; :func:`ratio_alpha_check`). The inner
   alpha_c's measured ratio then still counts near the Fr it was measured at: its
   offset from that rule there, delta, is added with a weight v that is 1 at that
-  Fr and falls linearly in ln Fr to 0 at the outer alpha_c's next measured Fr (and linearly in alpha_c to 0 at the outer alpha_c);
-  the variance is the two's, mixed by that weight. So the answer is continuous in
-  Fr and alpha_c, and equal to the measured ratio where it was measured.
+  Fr and falls linearly in ln Fr to 0 at the outer alpha_c's next measured Fr
+  (and linearly in alpha_c to 0 at the outer alpha_c); the variance is the two's,
+  mixed by that weight. So the answer is continuous in Fr and alpha_c, and equal
+  to the measured ratio where it was measured.
 * Fr: at a measured Fr, that one; between two measured Fr, ln ratio linear in
   ln Fr (within :data:`FR_MATCH_REL` past the last measured Fr, or of the only
   one, that one), with, in quadrature, the rule's own
@@ -211,11 +212,18 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
     exact = alphas[np.abs(alphas - alpha_c) <= _EPS]
     exact_a = float(exact[0]) if exact.size else None
     at = {float(a): node(a) for a in alphas}
-    covering = [a for a, r in at.items() if r["firm"]]     # measured at or around the asked Fr
-    lo_c = max((a for a in covering if a < alpha_c - _EPS), default=None)
-    hi_c = min((a for a in covering if a > alpha_c + _EPS), default=None)
-    can_skip = lo_c is not None and hi_c is not None
-    if exact_a is not None and (at[exact_a]["firm"] or not can_skip):
+    def around(key):
+        """the computed alpha_c on either side of alpha_c whose ratio at Fr passes ``key``"""
+        ok = [a for a, r in at.items() if key(r)]
+        return (max((a for a in ok if a < alpha_c - _EPS), default=None),
+                min((a for a in ok if a > alpha_c + _EPS), default=None))
+
+    firm_lo, firm_hi = around(lambda r: r["firm"])                  # measured at, or between two, at Fr
+    cov_lo, cov_hi = around(lambda r: r["outside"] is None)         # or within FR_MATCH_REL of one
+    can_firm = firm_lo is not None and firm_hi is not None
+    can_skip = cov_lo is not None and cov_hi is not None
+    if exact_a is not None and (at[exact_a]["firm"] or not can_skip
+                                or (at[exact_a]["outside"] is None and not can_firm)):
         r = at[exact_a]
         y, var, n = r["y"], r["var"], r["n"]
         nodes, text = [exact_a], f"computed at alpha_c {_fmt(exact_a)}; {r['text']}"
@@ -223,10 +231,15 @@ def shape_ratio(table: pd.DataFrame, obstacle: str, alpha_c: float, reference: s
         lo = float(alphas[alphas < alpha_c - _EPS].max())
         hi = float(alphas[alphas > alpha_c + _EPS].min())
         skip, sd_alpha = "", math.nan
-        if can_skip and (exact_a is not None or not at[lo]["firm"] or not at[hi]["firm"]):
-            # a computed alpha_c between them was not measured at this Fr: its outer neighbours were
-            skipped = [float(a) for a in alphas if lo_c < a < hi_c]
-            lo, hi = lo_c, hi_c
+        # a computed alpha_c at or next to alpha_c was not measured at this Fr (or only near it,
+        # while its neighbours were at or between two): bridged between those neighbours
+        bridge = ((firm_lo, firm_hi) if can_firm and (exact_a is not None or not at[lo]["firm"]
+                                                     or not at[hi]["firm"]) else
+                  (cov_lo, cov_hi) if can_skip and (exact_a is not None or at[lo]["outside"]
+                                                    or at[hi]["outside"]) else None)
+        if bridge:
+            skipped = [float(a) for a in alphas if bridge[0] < a < bridge[1]]
+            lo, hi = bridge
             check = ratio_alpha_check(table, reference)
             sd_alpha = float(np.sqrt(np.mean(check["ln_err"] ** 2))) if len(check) else math.nan
             skip = (f"the ratio at alpha_c {', '.join(_fmt(a) for a in skipped)} was not measured at this Fr: "
