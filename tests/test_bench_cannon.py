@@ -152,6 +152,6 @@ def test_the_sweep_ranks_bench_sums_every_liggghts_run_and_checks_its_ranks(tmp_
         rec = {"particle_steps": steps, "loop_time_s": loop} if steps else {"scene": "cannon"}
         (d / "provenance.json").write_text(json.dumps(rec))
     assert bs.liggghts_work(tmp_path) == {"particle_steps": 4000, "loop_s": 2.0, "runs": 2}
-    for bad in (["--ranks", "3"], ["--ranks", "0"], ["--cores", "2", "--repeats", "0"]):
+    for bad in (["--ranks", "3"], ["--ranks", "0"], ["--ranks", "2", "2"], ["--cores", "2", "--repeats", "0"]):
         with pytest.raises(SystemExit, match=r"--ranks: each 1 \.\. --cores \(2\)"):
             bs.main(bad)

@@ -62,9 +62,10 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=1, help="rounds of all the settings (default 1)")
     a = ap.parse_args(argv)
     ranks_list = a.ranks or [a.cores, 1]
-    if a.cores < 1 or a.repeats < 1 or any(not 1 <= r <= a.cores for r in ranks_list):
+    if (a.cores < 1 or a.repeats < 1 or any(not 1 <= r <= a.cores for r in ranks_list)
+            or len(set(ranks_list)) != len(ranks_list)):
         raise SystemExit(f"--cores: at least 1; --repeats: at least 1; --ranks: each 1 .. --cores ({a.cores}), "
-                         f"got {ranks_list}")
+                         f"each once; got --cores {a.cores} --repeats {a.repeats} --ranks {ranks_list}")
     configs = [str((ROOT / c) if not Path(c).is_absolute() else c) for c in a.configfile]
     out: dict = {r: [] for r in ranks_list}
     with tempfile.TemporaryDirectory(prefix="bench_sweep_ranks_") as tmp:
