@@ -40,6 +40,7 @@ scene_defaults:
     cannon: {feed_length: 0.45}
     time_step_fraction: 0.45
     output: {dump_every_s: 0.02}
+    neighbor_skin: 0.002           # m: fewer list builds, no force changed (decision 0037)
   slow_drag:
     mould: {length: 0.45, width: 0.20}
     drag: {end_gap: 0.12}          # the run ends where the plateau does (below)
@@ -77,6 +78,7 @@ atlas:
           cannon: {feed_length: 1.0}
           time_step_fraction: 0.25
           output: {dump_every_s: 0.01}
+          neighbor_skin: 0.001
         slow_drag:
           mould: {length: 0.45}
           drag: {end_gap: 0.05}

@@ -32,6 +32,7 @@ scene_defaults:
     cannon: {feed_length: 0.45}
     time_step_fraction: 0.45
     output: {dump_every_s: 0.01}
+    neighbor_skin: 0.002           # m, as the atlas' cannon (decision 0037)
 
 reduction:
   postproc:

@@ -1,4 +1,4 @@
-# The cannon's neighbour skin as a speed lever (issue 30, the atlas in an hour): the
+# The cannon's neighbour skin as a speed lever (issue 30, the atlas in an hour; the atlas took it: decision 0037): the
 # atlas' cannon setting (config/atlas.yaml) with a neighbour skin of 2 mm instead of
 # 1 mm (about 0.4 grain diameter instead of 0.2: fewer neighbour-list builds, more
 # pairs in each), at the trim-check points (Fr 2.5 and 7.2, alpha_c 0 and 1, seeds
