@@ -186,38 +186,60 @@ def trim_table(records: list[dict], pairs: list[tuple[str, str]], tolerance_rel:
     return pd.DataFrame(out)
 
 
-def end_to_end(records: list[dict]) -> dict:
+PAUSE_S = 300.0  # no job running for longer than this: the sweep was stopped and resumed
+# (the longest gap between an atlas sweep's jobs, its reductions and Snakemake, is about a minute)
+
+
+def end_to_end(records: list[dict], pause_s: float = PAUSE_S) -> dict:
     """The wall time from the first start (a run's or its deposit's) to the last
     finish among ``records`` that carry their time stamps: what a sweep computed
     in one go from nothing took, whatever ran in parallel (not a sum of run
     times). Returns {first_start, last_finish, wall_s, n_timed, n, runs_wall_s,
-    n_deposits, deposits_wall_s, other_s}: of the wall time, the LIGGGHTS runs' own, their
-    deposits' (each sample once) and the rest (reductions, records, Snakemake
-    between jobs) when everything ran one job at a time; wall_s None when no
-    record carries time stamps."""
+    n_deposits, deposits_wall_s, other_s, pauses, running_s}: of the wall time, the
+    LIGGGHTS runs' own, their deposits' (each sample once) and the rest (reductions,
+    records, Snakemake between jobs) when everything ran one job at a time; wall_s
+    None when no record carries time stamps. ``pauses`` are the stretches longer than
+    ``pause_s`` in which no run or deposit was running (a sweep stopped and resumed,
+    for example across sessions), as (from, to, seconds); ``running_s`` is the wall
+    time without them, ``other_s`` the rest of ``running_s``."""
     import datetime
 
     def parse(t):
         return datetime.datetime.strptime(t, "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=datetime.timezone.utc)
-    starts, ends, timed = [], [], 0
+
+    def text(t):
+        return t.strftime("%Y-%m-%dT%H:%M:%SZ")
+    spans, timed = [], 0
     runs_s, deposits = 0.0, {}
     for r in records:
         if r.get("started_at") and r.get("finished_at"):
             timed += 1
-            starts += [parse(r["started_at"])] + ([parse(r["sample_started_at"])] if r.get("sample_started_at") else [])
-            ends.append(parse(r["finished_at"]))
+            spans.append((parse(r["started_at"]), parse(r["finished_at"])))
             runs_s += float(r.get("wall_time_s") or 0.0)
             if r.get("sample_started_at"):
+                a = parse(r["sample_started_at"])
+                b = (parse(r["sample_finished_at"]) if r.get("sample_finished_at")
+                     else a + datetime.timedelta(seconds=float(r.get("sample_wall_time_s") or 0.0)))
+                spans.append((a, b))
                 deposits[r["sample_started_at"]] = float(r.get("sample_wall_time_s") or 0.0)
     if not timed:
         return {"first_start": None, "last_finish": None, "wall_s": None, "n_timed": 0, "n": len(records),
-                "runs_wall_s": None, "n_deposits": 0, "deposits_wall_s": None, "other_s": None}
-    a, b = min(starts), max(ends)
-    wall = (b - a).total_seconds()
+                "runs_wall_s": None, "n_deposits": 0, "deposits_wall_s": None, "other_s": None,
+                "pauses": [], "running_s": None}
+    spans.sort()
+    pauses, busy_until = [], spans[0][1]
+    for a, b in spans[1:]:
+        if (a - busy_until).total_seconds() > pause_s:
+            pauses.append((text(busy_until), text(a), (a - busy_until).total_seconds()))
+        busy_until = max(busy_until, b)
+    first, last = spans[0][0], max(b for _, b in spans)
+    wall = (last - first).total_seconds()
+    running = wall - sum(p[2] for p in pauses)
     dep = sum(deposits.values())
-    return {"first_start": a.strftime("%Y-%m-%dT%H:%M:%SZ"), "last_finish": b.strftime("%Y-%m-%dT%H:%M:%SZ"),
+    return {"first_start": text(first), "last_finish": text(last),
             "wall_s": wall, "n_timed": timed, "n": len(records), "runs_wall_s": runs_s,
-            "n_deposits": len(deposits), "deposits_wall_s": dep, "other_s": wall - runs_s - dep}
+            "n_deposits": len(deposits), "deposits_wall_s": dep, "other_s": running - runs_s - dep,
+            "pauses": pauses, "running_s": running}
 
 
 def cost_table(records: list[dict], counted_samples: frozenset = frozenset()) -> pd.DataFrame:

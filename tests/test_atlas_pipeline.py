@@ -397,6 +397,29 @@ def test_end_to_end_wall_time_is_from_time_stamps_not_a_sum():
     e = R.end_to_end(recs)
     assert (e["runs_wall_s"], e["deposits_wall_s"]) == (1200.0, 90.0) and e["other_s"] == 17 * 60 - 1290.0
     assert R.end_to_end(recs[2:])["wall_s"] is None
+    assert e["pauses"] == [] and e["running_s"] == e["wall_s"]
+
+
+def test_end_to_end_names_the_pauses_of_a_sweep_stopped_and_resumed():
+    """A sweep stopped after its first run and resumed an hour later: the pause
+    (nothing running for longer than PAUSE_S) is named and left out of the running
+    time; the short gaps between jobs (reductions, Snakemake) stay in it."""
+    recs = [_record(n, "cannon", 0.0, fr, 1, 2.0, wall=60.0) for n, fr in (("a", 2.5), ("b", 4.8), ("c", 7.2))]
+    recs[0].update(started_at="2026-12-24T03:00:00Z", finished_at="2026-12-24T03:01:00Z",
+                   sample_started_at="2026-12-24T02:58:00Z", sample_finished_at="2026-12-24T02:59:30Z",
+                   sample_wall_time_s=90.0)
+    recs[1].update(started_at="2026-12-24T03:01:20Z", finished_at="2026-12-24T03:02:20Z")
+    recs[2].update(started_at="2026-12-24T04:02:20Z", finished_at="2026-12-24T04:03:20Z")
+    e = R.end_to_end(recs)
+    assert e["wall_s"] == 65 * 60 + 20
+    assert e["pauses"] == [("2026-12-24T03:02:20Z", "2026-12-24T04:02:20Z", 3600.0)]
+    assert e["running_s"] == 5 * 60 + 20
+    # of the running time: three runs, one deposit, and the 30 s + 20 s between them
+    assert e["other_s"] == 5 * 60 + 20 - 180.0 - 90.0 == 50.0
+    # a gap of exactly PAUSE_S is not a pause; a shorter threshold makes the 30 s one a pause
+    recs[2].update(started_at="2026-12-24T03:07:20Z", finished_at="2026-12-24T03:08:20Z")
+    assert R.end_to_end(recs)["pauses"] == []
+    assert [p[2] for p in R.end_to_end(recs, pause_s=25.0)["pauses"]] == [30.0, 300.0]
 
 
 def test_a_record_names_its_commit_clean_while_the_pipeline_writes_data(tmp_path):

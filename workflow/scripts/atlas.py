@@ -125,12 +125,19 @@ def cmd_summary(a) -> int:
         e2e_text = ("End to end: no record carries its run's time stamps (records made before they were "
                     "kept); `make atlas FORCE=1` from nothing gives them.")
     else:
+        pauses = e2e["pauses"]
+        pause_text = ("" if not pauses else
+                      f" It holds {len(pauses)} pause{'s' if len(pauses) > 1 else ''} in which no run or deposit "
+                      f"ran for more than {R.PAUSE_S:.0f} s (the sweep stopped and resumed: "
+                      + "; ".join(f"{a} to {b}, {s:.0f} s" for a, b, s in pauses)
+                      + f"); without them the sweep ran {e2e['running_s']:.0f} s ({e2e['running_s'] / 60:.1f} min).")
         e2e_text = (f"End to end: {e2e['wall_s']:.0f} s ({e2e['wall_s'] / 60:.1f} min) from the first start "
                     f"({e2e['first_start']}) to the last finish ({e2e['last_finish']}) of the "
                     f"{e2e['n_timed']} of {e2e['n']} records that carry time stamps"
                     + ("" if e2e["n_timed"] == e2e["n"] else
-                       "; the others ran earlier, so this is the wall time of this batch only") + ". "
-                    f"Of it: the LIGGGHTS runs {e2e['runs_wall_s']:.0f} s, their {e2e['n_deposits']} "
+                       "; the others ran earlier, so this is the wall time of this batch only") + "."
+                    + pause_text + " "
+                    f"Of the running time: the LIGGGHTS runs {e2e['runs_wall_s']:.0f} s, their {e2e['n_deposits']} "
                     f"deposits {e2e['deposits_wall_s']:.0f} s, the rest (reductions, records, Snakemake between jobs; "
                     f"exact when one job ran at a time) {e2e['other_s']:.0f} s.")
     parts = [
