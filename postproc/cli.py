@@ -43,6 +43,8 @@ DEFAULT_PLATEAU = "data/slow_drag/plateau_windows.csv"
 DEFAULT_DOMAIN = "data/atlas/domain.csv"
 #: The cohesion test's calibration c(alpha_c) (make cohesion: postproc.cohesion.calibration_table).
 DEFAULT_COHESION = "data/cohesion.csv"
+#: The slow drag at other bed depths (make slow-drag-bed: postproc.atlas.bed).
+DEFAULT_BED = "data/slow_drag_bed.csv"
 
 #: each published table the look-up reads: (required columns, key: one row per value)
 TABLES = {
@@ -54,6 +56,8 @@ TABLES = {
     "plateau": (("run", "alpha_c", "window_m", "F_N"), ("run", "window_m")),
     "cohesion": (("alpha_c", "c_eq_Pa", "c_eq_over_rho_g_h", "c_eq_over_rho_g_h_lo", "c_eq_over_rho_g_h_hi",
                   "flow_thickness_m"), ("alpha_c",)),
+    "bed": (("h_o_over_h_e", "Fr", "alpha_c", "n_seeds", "Cd", "Cd_sd", "Cd_S_max", "Cd_S_max_sd", "runs"),
+            ("h_o_over_h_e", "Fr", "alpha_c")),
     "domain": (("obstacle", "method", "h_over_d_min", "h_over_d_max", "l_o_over_d_min", "l_o_over_d_max",
                 "h_o_over_h_e_min", "h_o_over_h_e_max", "blockage_min", "blockage_max"), ("obstacle", "method")),
 }
@@ -214,6 +218,10 @@ def build_parser():
                          "|ln(x / x_edge)| (postproc.atlas.domain.widening)")
     cd.add_argument("--domain", default=DEFAULT_DOMAIN,
                     help=f"the atlas' domain table (default {DEFAULT_DOMAIN})")
+    cd.add_argument("--bed", default=DEFAULT_BED,
+                    help="the slow drag at other bed depths (default %(default)s, here or in the repository): "
+                         "a slow-drag answer whose h_o / h_e (the obstacle's height over --h) is not the atlas' "
+                         "bed's is the atlas' Cd times the bed ratio measured there (postproc.atlas.bed)")
     return ap, cd
 
 
@@ -483,11 +491,17 @@ def answer(args, fr: float, fr_source: str):
     if between_note:
         p["between_note"] = between_note
     p["data_version"] = data_version(path.resolve().parent) if path.resolve().parent.name == "data" else "unversioned"
+    if not measured and table is None:
+        p = _on_bed(args, p, fits, path)
     if args.area != "min":
         try:
             k = area_convention_factor(fits, p, args.area)
         except ValueError as e:
             raise Refusal(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}") from None
+        if p.get("bed_ratio") is not None:
+            # the bed ratio moved Cd to the asked bed: the conventions' factor of that bed
+            h_o, h = _obstacle_size(args, p, fits, None)[1], float(args.h)
+            k = min(h_o, h) / {"min": min, "max": max}[args.area](h_o, h)
         p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
     try:
         other = None if measured or p["obstacle"] != "r44" else _other_method(p, args, fits)
@@ -614,6 +628,54 @@ def _obstacle_size(args, p: dict, fits, table) -> tuple[float, float]:
     return float(rows["obstacle_width_m"].dropna().iloc[0]), float(rows["obstacle_height_m"].dropna().iloc[0])
 
 
+def _domain_table(args, fits_path: Path):
+    """The domain of these fits: the table beside them (data/atlas/domain.csv for
+    data/cd_atlas_fits.csv), or --domain's; None when there is none."""
+    from .data_manifest import DataIntegrityError
+    path = fits_path.parent / "atlas" / "domain.csv" if args.domain == DEFAULT_DOMAIN else find_atlas(args.domain)
+    if path is None or not path.is_file():
+        return None
+    try:
+        return read_published(path, "domain")
+    except DataIntegrityError as e:
+        raise Refusal(f"error: {e}") from None
+
+
+def _on_bed(args, p: dict, fits, fits_path: Path) -> dict:
+    """A slow-drag answer for the atlas' obstacle on a bed the atlas did not run
+    (h_o / --h outside its bed's, TOLERANCE_REL allowed): the atlas' Cd times the bed
+    study's ratio (postproc.atlas.bed); ``p`` unchanged otherwise. Without the bed
+    study's table the domain check refuses that depth, and says where the table comes from."""
+    from .atlas import OutOfDomain
+    from .atlas.bed import apply_bed_ratio, bed_depths
+    from .atlas.domain import TOLERANCE_REL
+    from .data_manifest import DataIntegrityError
+    if p["method"] != "slow_drag" or p["obstacle"] != "r44" or args.h is None:
+        return p
+    dom = _domain_table(args, fits_path)
+    rows = None if dom is None else dom[(dom["obstacle"] == "r44") & (dom["method"] == "slow_drag")]
+    if rows is None or rows.empty:
+        return p
+    x = _obstacle_size(args, p, fits, None)[1] / float(args.h)
+    lo, hi = float(rows["h_o_over_h_e_min"].min()), float(rows["h_o_over_h_e_max"].max())
+    if lo * (1 - TOLERANCE_REL) <= x <= hi * (1 + TOLERANCE_REL):
+        return p
+    bpath = find_atlas(args.bed)
+    if bpath is None:
+        return dict(p, bed_note=f"the bed study's table {args.bed} (make slow-drag-bed) gives the slow drag at "
+                                "other bed depths; it is not there")
+    try:
+        bed = read_published(bpath, "bed")
+        out = apply_bed_ratio(p, bed, x, area="min", level=args.level)   # Cd on S_o's min: --area converts after
+        xs, _ = bed_depths(bed)
+    except DataIntegrityError as e:
+        raise Refusal(f"error: {e}") from None
+    except OutOfDomain as e:
+        raise Refusal(f"out of the atlas' domain: {e}") from None
+    out["bed_depths"] = (float(xs.min()), float(xs.max()))
+    return out
+
+
 def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
     """The query's numbers against the atlas' domain (postproc.atlas.domain): Refusal
     naming every number outside, or, under --extrapolate, a warning and the interval
@@ -622,19 +684,11 @@ def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
 
     import pandas as pd
     from .atlas.domain import GEOMETRY, check_query, describe, query_numbers, widening
-    from .data_manifest import DataIntegrityError
     try:
         l_o, h_o = _obstacle_size(args, p, fits, table)
     except (KeyError, IndexError, ValueError):
         raise Refusal(f"error: the atlas gives no size for obstacle {args.obstacle}") from None
-    # the domain of these fits: the table beside them (data/atlas/domain.csv for data/cd_atlas_fits.csv)
-    path = fits_path.parent / "atlas" / "domain.csv" if args.domain == DEFAULT_DOMAIN else find_atlas(args.domain)
-    dom = None
-    if path is not None and path.is_file():
-        try:
-            dom = read_published(path, "domain")
-        except DataIntegrityError as e:
-            raise Refusal(f"error: {e}") from None
+    dom = _domain_table(args, fits_path)
     methods = p["method"].split("/")
     rows = dom[(dom["obstacle"] == "r44") & dom["method"].isin(methods)] if dom is not None else None
     if rows is None or rows.empty:
@@ -647,6 +701,9 @@ def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
     row = rows.iloc[0].copy()
     for k in ("h_over_d", "l_o_over_d", "h_o_over_h_e", "blockage"):
         row[f"{k}_min"], row[f"{k}_max"] = rows[f"{k}_min"].min(), rows[f"{k}_max"].max()
+    if p.get("bed_ratio") is not None:
+        # the slow drag moved to another bed by the bed study's ratio: its depths are computed
+        row["h_o_over_h_e_min"], row["h_o_over_h_e_max"] = p["bed_depths"]
     if table is not None and no_table is None:
         # a studies' obstacle ran in the cannon's reference flow (h_i, d, W of r44's cannon rows)
         h_ref = float(row["h_o_m"]) / float(row["h_o_over_h_e_min"])
@@ -659,6 +716,8 @@ def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
         outside.append(p["ratio_outside"])             # another obstacle's shape ratio, outside its measured Fr
     if p.get("fr_outside"):
         outside.append(p["fr_outside"])                # the atlas' own Fr, carried past its computed points
+    if p.get("bed_outside"):
+        outside.append(p["bed_outside"])               # the bed ratio, carried past the bed study's Fr
     for name, asked, own in (("l_o_m", args.width, l_o), ("h_o_m", args.height, h_o)):
         if asked is not None and abs(asked / own - 1) > 0.01:
             outside.append({"number": name, "value": float(asked), "lo": own, "hi": own, "factor": asked / own})
@@ -675,6 +734,8 @@ def _check_domain(args, p: dict, fits, table, fits_path: Path) -> None:
     sizes = [o for o in outside if o["number"] in GEOMETRY]
     hint = (f"; the parametric studies' obstacles ({args.obstacles}: cd --obstacle NAME) hold other widths and "
             "heights" if sizes else "")
+    if p.get("bed_note") and any(o["number"] == "h_o_over_h_e" for o in outside):
+        hint += f"; {p['bed_note']}"
     if not args.extrapolate:
         raise Refusal(f"out of the atlas' domain: {text}{hint}; --extrapolate answers anyway, with a warning "
                       "and a widened interval")

@@ -34,7 +34,8 @@ NUMBERS = {
 GEOMETRY = {"l_o_m": "the obstacle's width in m, not the computed obstacle's",
             "h_o_m": "the obstacle's height in m, not the computed obstacle's"}
 #: the parametric studies' own number: the Fr their shape ratios were measured at
-RATIO = {"Fr_ratio": "the Fr of another obstacle's shape ratio, measured by the parametric studies"}
+RATIO = {"Fr_ratio": "the Fr of another obstacle's shape ratio, measured by the parametric studies",
+         "Fr_bed": "the Fr of the slow drag's bed ratio, measured by the bed study"}
 
 #: a number within this relative distance of a computed bound is inside: the study's 5 mm beads
 #: are d = 4.93 mm here (h/d 8.1 for h = 4 cm); how Cd moves with the grain scale is not computed yet
