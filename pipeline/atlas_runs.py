@@ -24,9 +24,10 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["record_key", "run_record", "domain_measures", "atlas_frame", "withhold", "load_records", "committed_key", "trim_table",
-           "cost_table", "end_to_end", "git_commit", "RECORD_VERSION"]
+           "cost_table", "end_to_end", "git_commit", "code_fingerprint", "check_run_code", "RECORD_VERSION"]
 
-from pipeline.record_keys import RECORD_VERSION, code_fingerprint, committed_key, git_commit, record_key  # noqa: F401
+from pipeline.record_keys import (RECORD_VERSION, check_run_code, code_fingerprint, committed_key, git_commit,
+                                  record_key)
 
 
 def _f(v):
@@ -38,6 +39,10 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
     """The committed record of one run from its ``summary.json`` (the
     pipeline's reduction with labels and provenance) and its sweep spec."""
     prov = summary.get("provenance") or {}
+    # the run (and its deposit, where its provenance is kept) made by the checkout's code
+    code = check_run_code(prov, spec["scene"], f"run {run_id}")
+    if sample_provenance:
+        check_run_code(sample_provenance, "deposit", f"the deposit {spec['sample']} of run {run_id}")
     area = summary.get("reference_area") or {}
     cd = _f(summary.get("Cd"))
     rel = _f(summary.get("Cd_rel_sem"))
@@ -68,7 +73,7 @@ def run_record(summary: dict, run_id: str, spec: dict, key: str, sample_provenan
         "numerics": summary.get("numerics"),      # time step, its fraction of the critical, steps
         "deck_sha256": prov.get("deck_sha256"), "liggghts_version": prov.get("liggghts_version"),
         "plugin_version": prov.get("plugin_version"), "commit": commit,
-        "code_fingerprint": code_fingerprint(spec["scene"]),   # plugin, templates, defaults, reduction version
+        "code_fingerprint": code,                  # plugin, templates, defaults, reduction version: the run's
         "software": prov.get("software"),          # Python, its packages and Open MPI
         "ranks": prov.get("ranks"), "wall_time_s": _f(prov.get("wall_time_s")),
         "steps": prov.get("steps"), "particle_steps_per_s": _f(prov.get("particle_steps_per_s")),

@@ -119,7 +119,7 @@ def test_record(run_dir, spec: dict, key: str, sample_dir, commit: str) -> dict:
 
     import yaml
 
-    from pipeline.record_keys import code_fingerprint
+    from pipeline.record_keys import check_run_code
     from postproc.shear_test import reduce_shear_test
     run_dir, sample_dir = Path(run_dir), Path(sample_dir)
     test = reduce_shear_test(run_dir)
@@ -127,12 +127,15 @@ def test_record(run_dir, spec: dict, key: str, sample_dir, commit: str) -> dict:
     p = yaml.safe_load((run_dir / "params.yaml").read_text())
     sample = yaml.safe_load((sample_dir / "sample.yaml").read_text())
     sprov = json.loads((sample_dir / "provenance.json").read_text())
+    # the test and its deposit made by the checkout's code (never today's key over older numbers)
+    code = check_run_code(prov, "shear_box", f"shear test {spec['run']}")
+    check_run_code(sprov, "deposit", f"the deposit {spec['sample']} of shear test {spec['run']}")
     gg = p["materials"]["pairs"]["grain-grain"]
     return {
         "record_version": TEST_RECORD_VERSION, "run": spec["run"], "scene": "shear_box",
         "alpha_c": float(spec["alpha_c"]), "normal_stress_target_Pa": float(spec["normal_stress_Pa"]),
         "seed": int(spec["seed"]), "sample": spec["sample"], "overrides": spec["overrides"],
-        "key": key, "code_fingerprint": code_fingerprint("shear_box"), "commit": commit,
+        "key": key, "code_fingerprint": code, "commit": commit,
         **{k: v for k, v in test.as_dict().items() if k != "normal_stress_target_Pa"},
         "e_n": float(gg["e_n"]), "friction_deg": float(gg["friction_deg"]),
         "d_m": 2.0 * float(p["grain"]["mean_radius"]), "rho_s_kg_m3": float(p["grain"]["density"]),

@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 __all__ = ["RECORD_VERSION", "REDUCTION_VERSION", "SCENE_ONLY_REDUCTION", "PLUGIN_FILES", "SHARED_FILES",
-           "code_files", "code_fingerprint",
+           "code_files", "code_fingerprint", "StaleRunError", "check_run_code",
            "git_commit", "record_key", "committed_key"]
 
 #: Bumped when a record's fields change meaning (old records are then stale).
@@ -65,6 +65,29 @@ def code_fingerprint(scene: str, root=None) -> str:
             h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
         _FINGERPRINTS[(scene, root)] = h.hexdigest()[:16]
     return _FINGERPRINTS[(scene, root)]
+
+
+class StaleRunError(ValueError):
+    """A finished run (or deposit) folder made by other code than the checkout's:
+    its numbers are not those the record's key names."""
+
+
+def check_run_code(provenance: dict, scene: str, where: str) -> str:
+    """The code fingerprint a run folder's ``provenance`` (provenance.json, written by
+    workflow/scripts/run_scene.py when it ran) says made it, checked against the
+    checkout's for ``scene``; :class:`StaleRunError` naming ``where`` when it differs
+    or is not there (a folder made before runs kept it). A record must never name
+    today's key over a run of other code (the plugin, a template, the scenes'
+    defaults), which a results folder kept across a change would otherwise give."""
+    made = provenance.get("code_fingerprint")
+    now = code_fingerprint(scene)
+    if made != now:
+        what = ("keeps no code fingerprint (made before runs kept one)" if made is None else
+                f"was made by other code (fingerprint {made}, the checkout's {now}: the contact plugin, "
+                "a deck template or the scenes' defaults changed since)")
+        raise StaleRunError(f"{where} {what}: its numbers are not this code's; run it again "
+                            "(snakemake ... --forcerun scene_run, or remove the folder)")
+    return made
 
 
 def git_commit(cwd=None) -> str:

@@ -108,6 +108,25 @@ def test_the_code_fingerprint_changes_with_the_plugin_templates_defaults_and_red
         K.code_fingerprint("../x", tmp_path)
 
 
+def test_a_record_is_never_made_over_a_run_of_other_code():
+    """A run folder kept across a change of the plugin, a template or the scenes'
+    defaults: its record would name today's key over older numbers; refused, naming
+    the run (and its deposit), unless the run says it was made by today's code."""
+    summary = {"Cd": 2.0, "provenance": {"code_fingerprint": "0" * 16}}
+    spec = {"run": "atlas_x", "scene": "cannon", "obstacle": "r44", "alpha_c": 0.0, "seed": 1, "Fr": 4.8,
+            "sample": "atlas_s", "overrides": {}}
+    from pipeline.record_keys import StaleRunError
+    with pytest.raises(StaleRunError, match=r"run atlas_x was made by other code \(fingerprint 0{16}"):
+        R.run_record(summary, "atlas_x", spec, "k", {}, "c")
+    summary["provenance"] = {}
+    with pytest.raises(ValueError, match="run atlas_x keeps no code fingerprint.*--forcerun scene_run"):
+        R.run_record(summary, "atlas_x", spec, "k", {}, "c")
+    summary["provenance"] = {"code_fingerprint": R.code_fingerprint("cannon")}
+    assert R.run_record(summary, "atlas_x", spec, "k", {}, "c")["code_fingerprint"] == R.code_fingerprint("cannon")
+    with pytest.raises(ValueError, match="the deposit atlas_s of run atlas_x was made by other code"):
+        R.run_record(summary, "atlas_x", spec, "k", {"code_fingerprint": R.code_fingerprint("cannon")}, "c")
+
+
 def test_run_record_from_a_summary(tmp_path):
     summary = {"Cd": 2.0, "Cd_rel_sem": 0.02, "F_palier_N": 10.0, "F_palier_sem_N": 0.2, "h_m": 0.04,
                "U_m_s": 3.0, "Phi": 0.5, "measured": {"Fr": 4.7, "Cd": 2.1},
@@ -115,10 +134,12 @@ def test_run_record_from_a_summary(tmp_path):
                                   "width_correction": False},
                "config": {"l_o": 0.04, "h_o": 0.04, "rho": 2500.0}, "plateau": {"t_start_s": 0.1},
                "provenance": {"deck_sha256": "ab" * 32, "liggghts_version": "3.8.0", "plugin_version": "0.1.0",
-                              "ranks": 2, "wall_time_s": 12.5, "steps": 1000}}
+                              "ranks": 2, "wall_time_s": 12.5, "steps": 1000,
+                              "code_fingerprint": R.code_fingerprint("cannon")}}
     spec = {"run": "atlas_x", "scene": "cannon", "obstacle": "r44", "alpha_c": 0.5, "seed": 2, "Fr": 4.8,
             "sample": "atlas_s", "overrides": {"a": 1}}
-    rec = R.run_record(summary, "atlas_x", spec, "0123456789abcdef", {"wall_time_s": 40.0}, "deadbeef")
+    sprov = {"wall_time_s": 40.0, "code_fingerprint": R.code_fingerprint("deposit")}
+    rec = R.run_record(summary, "atlas_x", spec, "0123456789abcdef", sprov, "deadbeef")
     assert rec["Cd_block_sem"] == pytest.approx(0.04)
     assert (rec["method"], rec["Fr"], rec["Fr_measured"], rec["seed"]) == ("cannon", 4.8, 4.7, 2)
     assert rec["obstacle_width_m"] == 0.04 and rec["rho_kg_m3"] == 2500.0

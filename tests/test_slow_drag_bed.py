@@ -213,13 +213,16 @@ def test_a_slow_drag_record_has_no_numbers_that_do_not_apply():
                "measured": {"Fr": None, "Cd": None}, "imposed": {"Cd_S_min": 12.0, "Cd_S_max": 9.0},
                "bed": {"h_e_m": 0.03, "Phi": 0.57, "n_grains_bed": 25000},
                "dead_zone": {"V_zm_m3": 1e-5, "l_zm_m": 0.08}, "influence": {"D_c_m": 0.12}, "Z": 4.0}
+    from pipeline.record_keys import code_fingerprint
     spec = {"scene": "slow_drag", "obstacle": "r44", "alpha_c": 1.0, "seed": 1, "Fr": 1.6, "sample": "s",
             "overrides": {}}
-    rec = run_record(summary, "atlas_slow_drag_x", spec, "k", {}, "abc")
+    rec = run_record(dict(summary, provenance={"code_fingerprint": code_fingerprint("slow_drag")}),
+                     "atlas_slow_drag_x", spec, "k", {}, "abc")
     assert rec["Fr_measured"] is None and rec["Cd_measured"] is None
     assert all(v is None for v in rec["domain"].values())
     assert (rec["Cd_S_min"], rec["Cd_S_max"], rec["n_grains_bed"]) == (12.0, 9.0, 25000)
-    cannon = run_record(summary, "atlas_cannon_x", dict(spec, scene="cannon"), "k", {}, "abc")
+    cannon = run_record(dict(summary, provenance={"code_fingerprint": code_fingerprint("cannon")}),
+                        "atlas_cannon_x", dict(spec, scene="cannon"), "k", {}, "abc")
     assert cannon["domain"]["V_zm_m3"] == 1e-5 and cannon["domain"]["Z"] == 4.0
 
 

@@ -7,6 +7,7 @@ import sys
 
 from pipeline import cluster
 from pipeline import config_paths, param_check, results_lock, sweep
+from pipeline.record_keys import code_fingerprint
 from postproc.options import check_postproc
 
 # the schema (workflow/schemas/config.schema.yaml) has filled in the defaults

@@ -13,6 +13,9 @@ rule scene_run:
         scene=lambda w: RUNS[w.run]["scene"],
         overrides=lambda w: as_json(RUNS[w.run]["overrides"]),
         outdir=lambda w: f"{RESULTS}/runs/{w.run}",
+        # not read by the command: a changed plugin, template or scene default reruns the run
+        # (Snakemake's params trigger), as its record's key changes (pipeline.record_keys)
+        code=lambda w: code_fingerprint(RUNS[w.run]["scene"]),
     threads: lambda w: run_ranks(w.run)
     resources:
         mpi=lambda w: mpi_resource(run_ranks(w.run)),

@@ -7,6 +7,7 @@ rule sample:
     params:
         overrides=lambda w: as_json(SAMPLES[w.sample]["overrides"]),
         outdir=lambda w: f"{RESULTS}/samples/{w.sample}",
+        code=lambda w: code_fingerprint("deposit"),     # as scene_run's: other code, a new deposit
     threads: lambda w: sample_ranks(w.sample)
     resources:
         mpi=lambda w: mpi_resource(sample_ranks(w.sample)),

@@ -23,6 +23,7 @@ from decks.run import software_versions
 from decks.materials import ParameterError
 from decks.render import deck_hash
 from decks.scenes import default_params, run_scene
+from pipeline.record_keys import code_fingerprint
 from pipeline.sweep import deep_merge
 from postproc.file_writes import write_text_atomic
 
@@ -118,6 +119,8 @@ def main(argv=None) -> int:
             "started_at": _utc(t0), "finished_at": _utc(t1),
             "deck_sha256": deck_hash(deck), "liggghts_version": liggghts_version(),
             "plugin_version": (ROOT / "contact_models" / "VERSION").read_text().strip(),
+            # the code that made these numbers: a record checks it against its key's (pipeline.record_keys)
+            "code_fingerprint": code_fingerprint(args.scene, ROOT),
             **throughput(res.log), "overrides": json.loads(args.overrides),
             "software": software_versions()}
     # the run has finished: its restart files are spent. Kept, a rerun of this run
