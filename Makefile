@@ -7,6 +7,12 @@ VENV         := $(ROOT)/.venv
 PY           := $(VENV)/bin/python
 PLUGIN       := $(ROOT)/build/libwalton_contact.so
 NP           ?= 2
+# Snakemake re-selects jobs once a timespan of --max-jobs-per-timespan (default 100/1s) even
+# when every core is busy: re-evaluating the params of every ready job and stat-ing their
+# inputs, about 30 % of a core for the atlas' 589 jobs, beside 2 MPI ranks that then wait for
+# each other (docs/benchmarks.md). Locally a job can only start when another ends, which wakes
+# the scheduler anyway: one re-evaluation a minute loses nothing.
+SMK          := $(PY) -m snakemake --max-jobs-per-timespan 1000/1m
 # pytest processes of make test / test-fast (pytest-xdist, --dist loadgroup: the tests that start
 # LIGGGHTS run one after the other on one of them, the others at nice 19 beside them when
 # run as root; tests/conftest.py HEAVY_GROUP, LIGHT_NICENESS)
@@ -45,7 +51,7 @@ plugin: apt
 # main job: the Cd(Fr, alpha_c) sweep of config/config.yaml (Snakemake, NP ranks per run)
 CONFIG ?= config/config.yaml
 run: setup
-	$(PY) -m snakemake --cores $(NP) --configfile $(CONFIG) --config ranks=$(NP) --rerun-incomplete
+	$(SMK) --cores $(NP) --configfile $(CONFIG) --config ranks=$(NP) --rerun-incomplete
 	@echo; echo "Cd table:  $$(pwd)/results/cd_table.csv"; echo "fits:      $$(pwd)/results/cd_fits.csv"; \
 	 echo "plots:     $$(pwd)/results/plots/"; echo "report:    $$(pwd)/results/report.md (HTML: make report)"
 
@@ -53,13 +59,13 @@ run: setup
 # the Cd(Fr) curves and tables, each run's force history and side view, each
 # with its caption (workflow/report/); another config's results folder: RESULTS=...
 report: setup
-	$(PY) -m snakemake --cores 1 --configfile $(CONFIG) --report $(RESULTS)/report.html
+	$(SMK) --cores 1 --configfile $(CONFIG) --report $(RESULTS)/report.html
 	@echo; echo "HTML report: $$(pwd)/$(RESULTS)/report.html"
 
 # the Cd(Fr, alpha_c) atlas (config/atlas.yaml -> data/): runs whose record is
 # committed under data/atlas/runs/ are skipped; FORCE=1 reruns every run
 atlas: setup
-	$(PY) -m snakemake atlas --cores $(NP) --rerun-incomplete --keep-going \
+	$(SMK) atlas --cores $(NP) --rerun-incomplete --keep-going \
 	  --config ranks=$(NP) $(if $(FORCE),atlas_force=true --forcerun sample scene_run)
 	@echo; echo "atlas: $$(pwd)/data/cd_atlas.csv (fits, plots: data/; records: data/atlas/runs/)"
 
@@ -67,7 +73,7 @@ atlas: setup
 # data/cohesive_choices.csv; records: data/cohesive_choices/runs/, commit them);
 # a batch: make cohesive-choices SELECT='{"choices": ["tangential_k1"], "methods": ["cannon"]}'
 cohesive-choices: setup
-	$(PY) -m snakemake $(if $(SELECT),cohesive_choices_batch,cohesive_choices) --cores $(NP) --rerun-incomplete --keep-going \
+	$(SMK) $(if $(SELECT),cohesive_choices_batch,cohesive_choices) --cores $(NP) --rerun-incomplete --keep-going \
 	  $(if $(SELECT)$(FORCE),--config $(if $(SELECT),'cohesive_choices_select=$(SELECT)') $(if $(FORCE),cohesive_choices_force=true)) \
 	  $(if $(FORCE),--forcerun sample scene_run)
 	@echo; echo "cohesive-choices: $$(pwd)/data/cohesive_choices.csv (summary: data/cohesive_choices/summary.md; records: data/cohesive_choices/runs/)"
@@ -92,7 +98,7 @@ faults: setup
 # skipped; FORCE=1 reruns every run; a batch: make parametric SELECT='{"alpha_c": [0.0]}'
 # (and/or "studies": [...], "Fr": [2.5, 7.2]: the ratios across Fr) computes only those runs' records
 parametric: setup
-	$(PY) -m snakemake $(if $(SELECT),parametric_batch,parametric) --cores $(NP) --rerun-incomplete --keep-going \
+	$(SMK) $(if $(SELECT),parametric_batch,parametric) --cores $(NP) --rerun-incomplete --keep-going \
 	  $(if $(SELECT)$(FORCE),--config $(if $(SELECT),'parametric_select=$(SELECT)') $(if $(FORCE),parametric_force=true)) \
 	  $(if $(FORCE),--forcerun sample scene_run)
 	@echo; echo "parametric: $$(pwd)/data/cd_obstacles.csv (plots, summary: data/obstacles/; records: data/obstacles/runs/)"
@@ -104,7 +110,7 @@ parametric: setup
 # data/materials/runs/ are skipped; FORCE=1 reruns every run; a batch:
 # make materials SELECT='{"studies": ["e_n"]}' (and/or "alpha_c": [...])
 materials: setup
-	$(PY) -m snakemake $(if $(SELECT),materials_batch,materials) --cores $(NP) --rerun-incomplete --keep-going \
+	$(SMK) $(if $(SELECT),materials_batch,materials) --cores $(NP) --rerun-incomplete --keep-going \
 	  $(if $(SELECT)$(FORCE),--config $(if $(SELECT),'materials_select=$(SELECT)') $(if $(FORCE),materials_force=true)) \
 	  $(if $(FORCE),--forcerun sample scene_run)
 	@echo; echo "materials: $$(pwd)/data/cd_materials.csv (plots, summary: data/materials/; records: data/materials/runs/)"
@@ -115,7 +121,7 @@ materials: setup
 # trend tests and the plot (data/slow_drag/plateau.{md,csv,png}; decision 0032)
 PLATEAU_RUNS := results/slow_drag_plateau/runs
 slow-drag-plateau: setup
-	$(PY) -m snakemake --cores $(NP) --configfile config/slow_drag_plateau.yaml --config ranks=$(NP) \
+	$(SMK) --cores $(NP) --configfile config/slow_drag_plateau.yaml --config ranks=$(NP) \
 	  --rerun-incomplete --keep-going
 	@mkdir -p data/slow_drag/plateau/runs
 	@for d in $(PLATEAU_RUNS)/*/; do [ -e "$$d/provenance.json" ] && \
@@ -129,13 +135,13 @@ slow-drag-plateau: setup
 # runs are the atlas' records): data/slow_drag_bed.csv, data/slow_drag/bed.*; records under
 # data/slow_drag/bed/runs/ (commit them); FORCE=1 reruns all
 slow-drag-bed: setup
-	$(PY) -m snakemake slow_drag_bed --cores $(NP) --rerun-incomplete --keep-going --config ranks=$(NP) \
+	$(SMK) slow_drag_bed --cores $(NP) --rerun-incomplete --keep-going --config ranks=$(NP) \
 	  $(if $(FORCE),slow_drag_bed_force=true --forcerun sample scene_run)
 	@echo; echo "slow-drag-bed: $$(pwd)/data/slow_drag_bed.csv (plot, summary: data/slow_drag/bed.*; records: data/slow_drag/bed/runs/)"
 
 # the cohesion test: shear tests of the model material, c(alpha_c) (config/cohesion.yaml; about 1.5 h on 2 cores)
 cohesion: setup
-	$(PY) -m snakemake cohesion --cores $(NP) --rerun-incomplete --keep-going --config ranks=$(NP) \
+	$(SMK) cohesion --cores $(NP) --rerun-incomplete --keep-going --config ranks=$(NP) \
 	  $(if $(FORCE),cohesion_force=true --forcerun sample scene_run)
 	@echo; echo "cohesion: $$(pwd)/data/cohesion.csv (tests, plot, summary: data/cohesion/; records: data/cohesion/tests/)"
 
@@ -143,7 +149,7 @@ cohesion: setup
 # the next run is refused; this removes it. It removes every lock of this checkout:
 # only when no other sweep runs here
 unlock: setup
-	$(PY) -m snakemake --unlock --cores 1 --configfile $(CONFIG)
+	$(SMK) --unlock --cores 1 --configfile $(CONFIG)
 
 # contact-law verification table (binary collisions, 1 vs NP ranks)
 verify: setup
