@@ -155,3 +155,22 @@ def test_the_sweep_ranks_bench_sums_every_liggghts_run_and_checks_its_ranks(tmp_
     for bad in (["--ranks", "3"], ["--ranks", "0"], ["--ranks", "2", "2"], ["--cores", "2", "--repeats", "0"]):
         with pytest.raises(SystemExit, match=r"--ranks: each 1 \.\. --cores \(2\)"):
             bs.main(bad)
+
+
+def test_paired_speed_pairs_the_same_runs_and_gives_the_geometric_mean():
+    import numpy as np
+    from pipeline.benchmarks import paired_speed, paired_speed_summary
+    base = [{"run": f"r{i}", "method": "cannon" if i < 3 else "slow_drag", "particle_steps_per_s": 1e6}
+            for i in range(5)] + [{"run": "only_base", "method": "cannon", "particle_steps_per_s": 1e6}]
+    factors = [1.1, 1.2, 1.3, 2.0, 0.5]
+    new = [{"run": f"r{i}", "method": b["method"], "particle_steps_per_s": 1e6 * f}
+           for i, (b, f) in enumerate(zip(base, factors))] + [{"run": "r9", "method": "cannon",
+                                                               "particle_steps_per_s": None}]
+    t = paired_speed(base, new)
+    assert list(t["run"]) == ["r0", "r1", "r2", "r3", "r4"] and np.allclose(t["ratio"], factors)
+    s = paired_speed_summary(t).set_index("method")
+    assert s.loc["cannon", "n"] == 3 and s.loc["all", "n"] == 5
+    assert s.loc["cannon", "ratio_geomean"] == pytest.approx((1.1 * 1.2 * 1.3) ** (1 / 3))
+    assert s.loc["slow_drag", "ratio_geomean"] == pytest.approx(1.0)         # 2.0 and 0.5
+    assert s.loc["all", "ratio_lo"] < s.loc["all", "ratio_geomean"] < s.loc["all", "ratio_hi"]
+    assert (s.loc["slow_drag", "ratio_min"], s.loc["slow_drag", "ratio_max"]) == pytest.approx((0.5, 2.0))
