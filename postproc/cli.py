@@ -495,13 +495,11 @@ def answer(args, fr: float, fr_source: str):
         p = _on_bed(args, p, fits, path)
     if args.area != "min":
         try:
-            k = area_convention_factor(fits, p, args.area)
+            # moved to the asked bed by the bed ratio: the conventions' factor of that bed
+            k = area_convention_factor(fits, p, args.area,
+                                       h_e_m=args.h if p.get("bed_ratio") is not None else None)
         except ValueError as e:
             raise Refusal(f"error: atlas fits file {args.atlas}: --area {args.area}: {e}") from None
-        if p.get("bed_ratio") is not None:
-            # the bed ratio moved Cd to the asked bed: the conventions' factor of that bed
-            h_o, h = _obstacle_size(args, p, fits, None)[1], float(args.h)
-            k = min(h_o, h) / {"min": min, "max": max}[args.area](h_o, h)
         p.update(Cd=p["Cd"] * k, lo=p["lo"] * k, hi=p["hi"] * k, a=p["a"] * k, area_factor=k)
     try:
         other = None if measured or p["obstacle"] != "r44" else _other_method(p, args, fits)

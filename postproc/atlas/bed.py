@@ -151,9 +151,9 @@ def bed_ratio(table: pd.DataFrame, x: float, Fr: float, alpha_c: float, area: st
     corner = {}
     for f in {f0, f1}:
         for a in {a0, a1}:
-            y, var, w, pair = _between(_nodes(table, f, a, area), float(x))
-            corner[f, a] = (y, var + (sd_loo * 4 * w * (1 - w)) ** 2, pair,
-                            min(n[3] for n in _nodes(table, f, a, area)))
+            nodes = _nodes(table, f, a, area)
+            y, var, w, pair = _between(nodes, float(x))
+            corner[f, a] = (y, var + (sd_loo * 4 * w * (1 - w)) ** 2, pair, min(n[3] for n in nodes))
     wts: dict[tuple[float, float], float] = {}
     for k, wt in (((f0, a0), (1 - u) * (1 - v)), ((f1, a0), u * (1 - v)), ((f0, a1), (1 - u) * v),
                   ((f1, a1), u * v)):

@@ -306,14 +306,15 @@ def predict(fits: pd.DataFrame, Fr: float, alpha_c: float, obstacle: str = "r44"
     }
 
 
-def area_convention_factor(fits: pd.DataFrame, p: dict, area: str) -> float:
+def area_convention_factor(fits: pd.DataFrame, p: dict, area: str, h_e_m: float | None = None) -> float:
     """The factor that turns the prediction ``p`` (Cd under the fits' own S_o
     rule) into Cd under ``area`` ("min": S_o = l_o min(h_o, h_e), the
     experiments'; "max": l_o max(h_o, h_e), the cannon chapter's): S_o(rule) /
     S_o(area), with h_e the thickness of the runs of the fits used (their
     ``h_e_m``) and h_o the obstacle's. 1 where the two coincide (h_e = h_o, the
-    cannon's 4 cm flow on the 4 cm obstacle). ValueError when the fits lack
-    what it needs."""
+    cannon's 4 cm flow on the 4 cm obstacle). ``h_e_m``: the thickness the answer
+    is for when it is not the runs' (a slow drag moved to another bed by the bed
+    study's ratio, postproc.atlas.bed). ValueError when the fits lack what it needs."""
     if area not in ("min", "max"):
         raise ValueError(f"area = {area!r}: allowed 'min', 'max'")
     factors = []
@@ -324,7 +325,8 @@ def area_convention_factor(fits: pd.DataFrame, p: dict, area: str) -> float:
             raise ValueError(f"range {u['range']!r}: no h_e_m in the fits table (rebuild it: make atlas)")
         r = row.iloc[0]
         own, _ = parse_area_rule(r["area_rule"])
-        he, ho = float(r["h_e_m"]), float(r["obstacle_height_m"])
+        he = float(r["h_e_m"]) if h_e_m is None else float(h_e_m)
+        ho = float(r["obstacle_height_m"])
         pick = {"min": min, "max": max}
         factors.append(pick[own](ho, he) / pick[area](ho, he))
     if not factors or max(factors) - min(factors) > 1e-9 * max(factors):
